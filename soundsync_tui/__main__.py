@@ -1,0 +1,3 @@
+from soundsync_tui.cli import main
+
+raise SystemExit(main())

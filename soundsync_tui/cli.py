@@ -1,0 +1,76 @@
+"""The command line: the editor (``soundsync-tui [FILE] [options]``) and the
+quick-edit subcommands (``soundsync-tui check FILE`` ...).
+
+Each subcommand lives in ``soundsync_tui/commands/<name>.py`` and exposes
+``add_arguments(parser)`` and ``run(args) -> int``; modules are imported only
+when their command runs.  Exit codes: 0 fine (warnings allowed), 1 an error was
+found, 2 bad usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+# name -> (module, one-line help)
+SUBCOMMANDS: dict[str, tuple[str, str]] = {
+    "check": ("check", "check keyset and track files; print FILE:LINE:COL diagnostics"),
+    "info": ("info", "summarise a keyset or track file"),
+    "fmt": ("fmt", "print (or --write) a file in canonical layout"),
+    "event": ("event", "add, remove or move a keytrack event"),
+    "mark": ("mark", "add or remove a mark"),
+    "shift": ("shift", "shift events and marks by a number of frames"),
+    "fps": ("fps", "change a track's frame rate, keeping frames or time"),
+    "demo": ("demo", "open the built-in demo project"),
+    "image": ("image", "print a keyshape image as terminal cells"),
+    "recognize": ("recognize", "run a recognizer over sound files and write tracks"),
+}
+
+
+class UsageError(Exception):
+    """Bad usage: exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # noqa: D401 - argparse API
+        self.print_usage(sys.stderr)
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _subcommand(name: str, argv: list[str]) -> int:
+    module_name, help_text = SUBCOMMANDS[name]
+    module = importlib.import_module(f"soundsync_tui.commands.{module_name}")
+    parser = _Parser(prog=f"soundsync-tui {name}", description=help_text)
+    module.add_arguments(parser)
+    args = parser.parse_args(argv)
+    try:
+        return int(module.run(args) or 0)
+    except UsageError as exc:
+        print(f"soundsync-tui {name}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _top_help() -> str:
+    lines = [
+        "usage: soundsync-tui [TRACK | KEYSET | SOUND] [options]",
+        "       soundsync-tui COMMAND ...",
+        "",
+        "commands:",
+    ]
+    lines += [f"  {name:<10} {help_text}" for name, (_, help_text) in SUBCOMMANDS.items()]
+    lines += ["", "Run 'soundsync-tui COMMAND -h' for a command's options, 'soundsync-tui -h'"]
+    lines += ["for the editor's."]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] in SUBCOMMANDS:
+        return _subcommand(argv[0], argv[1:])
+    if argv and argv[0] in ("help", "--commands"):
+        print(_top_help())
+        return 0
+    from soundsync_tui.commands import edit_session
+
+    return edit_session.main(argv)
