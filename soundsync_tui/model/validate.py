@@ -1,0 +1,118 @@
+"""Checks across files: a track against its keyset, names against the project."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .diagnostics import Diagnostic, Reporter
+from .keyset import KeysetFile, load_keyset
+from .project import NameEscapes, Project
+from .track import TrackFile
+
+
+def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Diagnostic]:
+    """Keytracks that name no keyset, and events whose key is not in their keyset."""
+    rep = Reporter(track.path)
+    if keysets is None:
+        if track.keytracks:
+            kt = track.keytracks[0]
+            rep.warning(kt.block.begin.lineno, 1, "no-keyset",
+                        "no keyset file was found for this track, so its keys are not checked "
+                        "(give one with --keyset)")
+        return rep.finish()
+    for kt in track.keytracks:
+        ks = keysets.sets.get(kt.name)
+        begin = kt.block.begin
+        if ks is None:
+            if kt.name in keysets.rejected:
+                why = (f"keyset '{kt.name}' is defined more than once in {keysets.path} "
+                       "and is not loaded")
+            else:
+                known = ", ".join(keysets.sets) or "none"
+                why = f"keytrack '{kt.name}' names no keyset of {keysets.path} (it has: {known})"
+            rep.error(begin.lineno, begin.column(2), "unknown-keyset", why)
+            continue
+        names = set(ks.key_names)
+        for ev in kt.events:
+            if ev.key not in names:
+                rep.error(ev.line.lineno, ev.line.column(2), "unknown-key",
+                          f"key '{ev.key}' is not in {ks.kind} '{ks.name}' "
+                          f"(its keys: {', '.join(ks.key_names)})")
+    for config in track.recognizers:
+        _check_links(config, keysets, rep)
+    return rep.finish()
+
+
+def check_keyset_links(keysets: KeysetFile) -> list[Diagnostic]:
+    rep = Reporter(keysets.path)
+    for config in keysets.recognizers:
+        _check_links(config, keysets, rep)
+    return rep.finish()
+
+
+def _check_links(config, keysets: KeysetFile, rep: Reporter) -> None:
+    if config.block is None:
+        return
+    for child in config.block.children:
+        t = getattr(child, "tokens", None)
+        if not t or t[0] != "link" or len(t) != 4:
+            continue
+        if keysets.find_key(t[2], t[3]) is None:
+            rep.error(child.lineno, child.column(2), "recognizer-link",
+                      f"recognizer '{config.name}' links target '{t[1]}' to {t[2]}.{t[3]}, "
+                      "which is not a key of the keyset file")
+
+
+def check_project_files(file, project: Project) -> list[Diagnostic]:
+    """Warnings for image and sound files that cannot be found."""
+    rep = Reporter(file.path)
+    if isinstance(file, KeysetFile):
+        for ks in file.sets.values():
+            for key in ks.keys:
+                if key.image is None:
+                    continue
+                try:
+                    path = project.image_path(key.image)
+                except NameEscapes:
+                    continue  # already an error of the file itself
+                if not path.is_file():
+                    rep.warning(key.line.lineno, key.line.column(3), "image-not-found",
+                                f"image '{key.image}' of key '{key.name}' is not in {project.pix}")
+    elif isinstance(file, TrackFile) and file.sound and file.sound_line is not None:
+        try:
+            path = project.sound_path(file.sound, file.path)
+        except NameEscapes:
+            return rep.finish()
+        if not path.is_file():
+            rep.warning(file.sound_line.lineno, file.sound_line.column(1), "sound-not-found",
+                        f"sound file '{file.sound}' is neither next to the track nor in "
+                        f"{project.root / 'sound'}")
+    return rep.finish()
+
+
+def find_keyset_for(track: TrackFile, project: Project, *, nogeom: bool = True) -> KeysetFile | None:
+    """The keyset file beside the track or in the project that holds the keysets
+    its keytracks name (the one holding most of them)."""
+    wanted = {kt.name for kt in track.keytracks}
+    best, best_score = None, 0
+    track_path = Path(track.path).resolve() if track.path and not track.path.startswith("<") else None
+    for path in project.keyset_candidates(track_path):
+        if track_path is not None and path == track_path:
+            continue
+        try:
+            data = path.read_bytes()
+        except OSError:
+            continue
+        if not _looks_like_keyset(data):
+            continue
+        ks = load_keyset(path, nogeom=nogeom)
+        names = set(ks.sets) | set(ks.rejected)
+        score = len(wanted & names) if wanted else len(names)
+        if score > best_score:
+            best, best_score = ks, score
+    return best
+
+
+def _looks_like_keyset(data: bytes) -> bool:
+    head = data[:4096]
+    return b"begin keyset" in head or b"begin shapeset" in head or head.lstrip().startswith(b"wire")
