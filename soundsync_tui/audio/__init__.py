@@ -1,0 +1,24 @@
+"""Sound: open files (``source``), the waveform pyramid (``peaks``, ``peaks_cache``)
+and playback (``player``, with a silent fallback in ``silent`` and a recording
+fake for UI tests in ``fake``).
+
+This package never imports Textual, and importing it does not import
+``sounddevice`` (that happens in :func:`make_player`), so it works where
+PortAudio is missing.
+"""
+
+from __future__ import annotations
+
+from .peaks import Cancelled, Pyramid, build_pyramid
+from .peaks_cache import load_or_build_pyramid
+from .source import SoundError, SoundSource, open_sound
+
+__all__ = [
+    "Cancelled",
+    "Pyramid",
+    "SoundError",
+    "SoundSource",
+    "build_pyramid",
+    "load_or_build_pyramid",
+    "open_sound",
+]

@@ -1,0 +1,21 @@
+"""Shared helpers for the audio tests: synthetic sounds written to temporary files."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import soundfile as sf
+
+
+def write_wav(path, data, rate=48000, subtype="PCM_16"):
+    """Write an int16 ``(n, ch)`` or ``(n,)`` array as a sound file and return its path."""
+    sf.write(str(path), data, rate, subtype=subtype)
+    return path
+
+
+@pytest.fixture
+def noise_wav(tmp_path):
+    """A 2-channel 16-bit WAV of random samples with an odd length; returns (path, data)."""
+    rng = np.random.default_rng(7)
+    data = rng.integers(-32768, 32768, size=(100_003, 2), dtype=np.int16)
+    return write_wav(tmp_path / "noise.wav", data), data
