@@ -114,7 +114,8 @@ def render_cells(rgb: np.ndarray, width: int, height: int, mode: str = "truecolo
     if width and height and rgb.size:
         img = resize_to_fit(np.asarray(rgb, dtype=np.uint8), box_w, box_h)
         ih, iw = img.shape[:2]
-        y0, x0 = (box_h - ih) // 2, (box_w - iw) // 2
+        # start on a cell boundary: a top row of half cells draws badly in some fonts
+        y0, x0 = ((box_h - ih) // 2) & ~1, (box_w - iw) // 2
         canvas[y0 : y0 + ih, x0 : x0 + iw] = img
         mask[y0 : y0 + ih, x0 : x0 + iw] = True
     top, bottom = canvas[0::2], canvas[1::2]

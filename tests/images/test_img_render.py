@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from soundsync_tui.images import render
-from soundsync_tui.images.render import DEFAULT, LOWER, UPPER, render_cells, to_ansi, to_segments
+from soundsync_tui.images.render import DEFAULT, UPPER, render_cells, to_ansi, to_segments
 
 R, G, B, W = (255, 0, 0), (0, 255, 0), (0, 0, 255), (255, 255, 255)
 
@@ -41,12 +41,20 @@ def test_aspect_kept_and_centred_horizontally():
 
 
 def test_aspect_kept_and_centred_vertically_with_half_cells():
-    # a 4x1 strip in 4x2 cells: 4 pixels of 4 rows; centred at pixel row 1 -> lower half of row 0
-    img = _img([[R, G, B, W]])
-    cells = render_cells(img, 4, 2)
-    assert cells.chars == (LOWER * 4, " " * 4)
-    assert [_rgb(cells.fg[0, x]) for x in range(4)] == [R, G, B, W]
-    assert (cells.bg[0] == DEFAULT).all()
+    # a 6x1 strip in 6x3 cells: 6 pixel rows; centred at pixel row 2 -> top half of row 1
+    img = _img([[R, G, B, W, R, G]])
+    cells = render_cells(img, 6, 3)
+    assert cells.chars == (" " * 6, UPPER * 6, " " * 6)
+    assert [_rgb(cells.fg[1, x]) for x in range(6)] == [R, G, B, W, R, G]
+    assert (cells.bg[1] == DEFAULT).all() and (cells.fg[0] == DEFAULT).all()
+
+
+def test_odd_pixel_rows_end_in_a_top_half_cell():
+    # 2x3 pixels in 2x2 cells: pixel rows 0-2 are image, row 3 padding
+    cells = render_cells(_img([[R, G], [B, W], [G, R]]), 2, 2)
+    assert cells.chars == (UPPER * 2, UPPER * 2)
+    assert [_rgb(cells.fg[1, x]) for x in range(2)] == [G, R]
+    assert (cells.bg[1] == DEFAULT).all()
 
 
 def test_downscale_averages():
