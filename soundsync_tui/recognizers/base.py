@@ -1,0 +1,271 @@
+"""The recognizer contract.
+
+A recognizer analyses a sound and proposes key events.  It has a ``name``,
+settings declared as data (float and integer sliders, option lists, as
+SoundSync's panels had), named targets that the animator links to keyshapes,
+and ``recognize(samples, rate, fps, settings, progress, cancel)`` returning
+matches ``(frame, target, strength)``.  It may also propose marks.
+
+Settings and targets are declared in ``<name>.config`` beside the recognizer's
+module (see :mod:`soundsync_tui.recognizers.config`); a recognizer class points
+at that file and the registry reads it without running any recognizer code.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+Progress = Callable[[float], None]
+Cancel = Callable[[], bool]
+
+
+class RecognizerError(Exception):
+    """A recognizer could not run (bad settings, unusable sound...)."""
+
+
+class Cancelled(RecognizerError):
+    """The caller asked the recognizer to stop."""
+
+
+@dataclass(frozen=True)
+class FloatSetting:
+    """A float slider from ``min`` to ``max``."""
+
+    name: str
+    min: float
+    max: float
+    default: float
+    help: str = ""
+    kind = "float"
+
+    def parse(self, text: str | float) -> float:
+        try:
+            value = float(text)
+        except (TypeError, ValueError):
+            raise ValueError(f"{self.name} must be a number, not {text!r}") from None
+        if not math.isfinite(value) or not self.min <= value <= self.max:
+            raise ValueError(f"{self.name} must be between {self.min:g} and {self.max:g}, not {text}")
+        return value
+
+    def format(self, value: float) -> str:
+        return f"{value:g}"
+
+
+@dataclass(frozen=True)
+class IntSetting:
+    """An integer slider from ``min`` to ``max``."""
+
+    name: str
+    min: int
+    max: int
+    default: int
+    help: str = ""
+    kind = "int"
+
+    def parse(self, text: str | int) -> int:
+        try:
+            value = int(str(text).strip())
+        except ValueError:
+            raise ValueError(f"{self.name} must be a whole number, not {text!r}") from None
+        if not self.min <= value <= self.max:
+            raise ValueError(f"{self.name} must be between {self.min} and {self.max}, not {text}")
+        return value
+
+    def format(self, value: int) -> str:
+        return str(value)
+
+
+@dataclass(frozen=True)
+class OptionSetting:
+    """A choice among ``options``."""
+
+    name: str
+    options: tuple[str, ...]
+    default: str
+    help: str = ""
+    kind = "option"
+
+    def parse(self, text: str) -> str:
+        text = str(text).strip()
+        if text not in self.options:
+            raise ValueError(f"{self.name} must be one of {', '.join(self.options)}, not {text!r}")
+        return text
+
+    def format(self, value: str) -> str:
+        return value
+
+
+Setting = FloatSetting | IntSetting | OptionSetting
+
+
+@dataclass(frozen=True)
+class Target:
+    """A named target; ``image`` is an optional standard image file beside the config;
+    ``when`` restricts it to one value of an option setting (``("shapes", "preston")``)."""
+
+    name: str
+    image: str | None = None
+    when: tuple[str, str] | None = None
+
+
+@dataclass(frozen=True)
+class Match:
+    """A proposed event: at ``frame`` the ``target`` weighs ``strength``."""
+
+    frame: int
+    target: str
+    strength: float = 1.0
+
+
+@dataclass(frozen=True)
+class MarkMatch:
+    """A proposed mark: ``char`` at ``frame``."""
+
+    frame: int
+    char: str
+
+
+@dataclass
+class Result:
+    """What a run proposes: events and, for some recognizers, marks."""
+
+    matches: list[Match] = field(default_factory=list)
+    marks: list[MarkMatch] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)  # things the user should know
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A recognizer's declared interface, read from its ``.config`` file."""
+
+    name: str
+    description: str
+    settings: tuple[Setting, ...]
+    targets: tuple[Target, ...]
+
+    def setting(self, name: str) -> Setting | None:
+        return next((s for s in self.settings if s.name == name), None)
+
+    def defaults(self) -> dict[str, object]:
+        return {s.name: s.default for s in self.settings}
+
+    def resolve(self, given: Mapping[str, object] | None = None) -> dict[str, object]:
+        """Defaults overridden by ``given`` (strings as written in files, or values).
+
+        Raises
+        ------
+        RecognizerError
+            Naming every unknown setting or bad value.
+        """
+        values = self.defaults()
+        problems = []
+        for key, text in (given or {}).items():
+            setting = self.setting(key)
+            if setting is None:
+                known = ", ".join(s.name for s in self.settings) or "none"
+                problems.append(f"{self.name} has no setting {key!r} (settings: {known})")
+                continue
+            try:
+                values[key] = setting.parse(text)
+            except ValueError as exc:
+                problems.append(str(exc))
+        if problems:
+            raise RecognizerError("; ".join(problems))
+        return values
+
+    def active_targets(self, settings: Mapping[str, object] | None = None) -> list[Target]:
+        """The targets that apply under ``settings`` (raw or resolved)."""
+        values = self.resolve({k: v for k, v in (settings or {}).items() if self.setting(k)})
+        return [t for t in self.targets if t.when is None or values.get(t.when[0]) == t.when[1]]
+
+
+class Recognizer:
+    """Base class of recognizers.
+
+    Subclasses set ``name`` and implement :meth:`run`; the registry fills
+    ``spec`` from the ``.config`` file beside the subclass's module.
+    """
+
+    name: str = ""
+    spec: Spec
+
+    def __init__(self, spec: Spec) -> None:
+        self.spec = spec
+
+    @property
+    def settings(self) -> tuple[Setting, ...]:
+        return self.spec.settings
+
+    def targets(self, settings: Mapping[str, object] | None = None) -> list[Target]:
+        return self.spec.active_targets(settings)
+
+    def recognize(
+        self,
+        samples: np.ndarray,
+        rate: int,
+        fps: float,
+        settings: Mapping[str, object] | None = None,
+        progress: Progress | None = None,
+        cancel: Cancel | None = None,
+        *,
+        text: str | None = None,
+    ) -> list[Match]:
+        """Analyse ``samples`` (any channel count, ``(n,)`` or ``(n, channels)``) at
+        ``rate`` Hz and return matches at ``fps``.  See :meth:`analyse` for marks."""
+        return self.analyse(samples, rate, fps, settings, progress, cancel, text=text).matches
+
+    def analyse(
+        self,
+        samples: np.ndarray,
+        rate: int,
+        fps: float,
+        settings: Mapping[str, object] | None = None,
+        progress: Progress | None = None,
+        cancel: Cancel | None = None,
+        *,
+        text: str | None = None,
+    ) -> Result:
+        """Like :meth:`recognize` but returns the full :class:`Result` (events and marks)."""
+        from soundsync_tui.model.timing import check_fps
+
+        from .signal import as_mono
+
+        try:
+            fps = check_fps(fps)
+        except ValueError as exc:
+            raise RecognizerError(str(exc)) from None
+        if not isinstance(rate, int | np.integer) or rate <= 0:
+            raise RecognizerError(f"sample rate must be a positive whole number, not {rate!r}")
+        values = self.spec.resolve(settings)
+        mono = as_mono(samples)
+        job = _Job(progress, cancel)
+        result = self.run(mono, int(rate), fps, values, job, text=text)
+        job.report(1.0)
+        return result
+
+    def run(self, mono, rate, fps, settings, job, *, text=None) -> Result:  # pragma: no cover
+        raise NotImplementedError
+
+
+class _Job:
+    """Progress and cancellation for one run."""
+
+    def __init__(self, progress: Progress | None, cancel: Cancel | None) -> None:
+        self._progress = progress
+        self._cancel = cancel
+
+    def report(self, fraction: float) -> None:
+        if self._progress is not None:
+            self._progress(min(1.0, max(0.0, fraction)))
+
+    def check(self) -> None:
+        if self._cancel is not None and self._cancel():
+            raise Cancelled("recognition cancelled")
+
+    def step(self, fraction: float) -> None:
+        self.check()
+        self.report(fraction)

@@ -1,0 +1,101 @@
+"""Frame accuracy of proposed mouth shapes against known phoneme timings."""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+from soundsync_tui.model.timing import frames_in
+
+from ..base import Match
+from ..shapes import REST, SHAPE_SETS, espeak_to_arpabet, phone_shapes
+from .espeak import Utterance
+
+
+def reference_frames(utt: Utterance, fps: float, shape_set: str = "rhubarb") -> list[str]:
+    """The true shape of each frame: the shape of the phoneme under the frame's middle
+    (rest where espeak-ng reports nothing or a pause)."""
+    table, _ = SHAPE_SETS[shape_set]
+    rest = REST[shape_set]
+    phones = [espeak_to_arpabet(p.name) for p in utt.phonemes]
+    shapes = phone_shapes(phones, table, rest)
+    n = frames_in(len(utt.samples), fps, utt.rate)
+    out = [rest] * n
+    j = 0
+    segs = utt.phonemes
+    for f in range(n):
+        t = (f + 0.5) / fps
+        while j < len(segs) and segs[j].end <= t:
+            j += 1
+        if j < len(segs) and segs[j].start <= t:
+            out[f] = shapes[j]
+    return out
+
+
+def matches_to_frames(matches: list[Match], n: int, rest: str) -> list[str]:
+    """The shape held at each of ``n`` frames: each match holds until the next one."""
+    out = [rest] * n
+    ordered = sorted(matches, key=lambda m: m.frame)
+    for i, m in enumerate(ordered):
+        end = ordered[i + 1].frame if i + 1 < len(ordered) else n
+        for f in range(max(0, m.frame), min(n, end)):
+            out[f] = m.target
+    return out
+
+
+@dataclass
+class Score:
+    """Frame counts: ``exact`` hits, ``tolerant`` hits (the prediction matches the
+    truth at the frame or a neighbouring frame), and ``confusion[(truth, predicted)]``."""
+
+    frames: int = 0
+    exact: int = 0
+    tolerant: int = 0
+    confusion: Counter = field(default_factory=Counter)
+
+    @property
+    def exact_accuracy(self) -> float:
+        return self.exact / self.frames if self.frames else 0.0
+
+    @property
+    def accuracy(self) -> float:
+        """Accuracy with one frame of tolerance at boundaries."""
+        return self.tolerant / self.frames if self.frames else 0.0
+
+    def add(self, other: Score) -> Score:
+        self.frames += other.frames
+        self.exact += other.exact
+        self.tolerant += other.tolerant
+        self.confusion.update(other.confusion)
+        return self
+
+    def confusion_table(self) -> str:
+        """The confusion matrix as text, rows true shapes, columns predicted."""
+        labels = sorted({a for a, _ in self.confusion} | {b for _, b in self.confusion})
+        width = max([4] + [len(x) + 1 for x in labels])
+        lines = ["true\\pred".ljust(10) + "".join(x.rjust(width) for x in labels)]
+        for a in labels:
+            row = "".join(str(self.confusion.get((a, b), 0)).rjust(width) for b in labels)
+            lines.append(a.ljust(10) + row)
+        return "\n".join(lines)
+
+
+def score(truth: list[str], predicted: list[str]) -> Score:
+    """Compare per-frame shapes (``predicted`` is cut or padded to ``truth``'s length)."""
+    n = len(truth)
+    pred = (list(predicted) + [predicted[-1] if predicted else ""] * n)[:n]
+    s = Score(frames=n)
+    for f in range(n):
+        s.confusion[(truth[f], pred[f])] += 1
+        if pred[f] == truth[f]:
+            s.exact += 1
+            s.tolerant += 1
+        elif (f > 0 and pred[f] == truth[f - 1]) or (f + 1 < n and pred[f] == truth[f + 1]):
+            s.tolerant += 1
+    return s
+
+
+def score_matches(utt: Utterance, matches: list[Match], fps: float, shape_set="rhubarb") -> Score:
+    """Score a recognizer's matches for ``utt`` at ``fps``."""
+    truth = reference_frames(utt, fps, shape_set)
+    return score(truth, matches_to_frames(matches, len(truth), REST[shape_set]))

@@ -1,0 +1,142 @@
+"""Finding recognizers: the entry-point group ``soundsync_tui.recognizers``.
+
+The built-in recognizers are found the same way as third-party plug-ins.  Names
+are listed without importing anything; a recognizer's spec (settings, targets)
+is read from its ``<name>.config`` without running its code; a plug-in that
+fails to import, or raises while it runs, is reported and isolated.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+import traceback
+from collections.abc import Iterable
+from importlib.metadata import EntryPoint, entry_points
+
+from .base import Cancelled, Recognizer, RecognizerError, Result, Spec
+from .config import ConfigError, parse_config
+
+GROUP = "soundsync_tui.recognizers"
+
+
+class UnknownRecognizer(RecognizerError):
+    """No recognizer of that name is installed."""
+
+
+class RecognizerFailed(RecognizerError):
+    """A plug-in failed to load or raised an unexpected error while running."""
+
+
+class Registry:
+    """The installed recognizers.
+
+    Parameters
+    ----------
+    eps : iterable of EntryPoint, optional
+        The entry points to use (default: the installed ``soundsync_tui.recognizers``).
+    """
+
+    def __init__(self, eps: Iterable[EntryPoint] | None = None) -> None:
+        found = entry_points(group=GROUP) if eps is None else eps
+        self._eps: dict[str, EntryPoint] = {}
+        for ep in found:
+            self._eps.setdefault(ep.name, ep)
+        self._specs: dict[str, Spec] = {}
+        self._loaded: dict[str, Recognizer] = {}
+
+    def names(self) -> list[str]:
+        """Installed recognizer names, sorted (nothing is imported)."""
+        return sorted(self._eps)
+
+    def __contains__(self, name: str) -> bool:
+        return name in self._eps
+
+    def _entry(self, name: str) -> EntryPoint:
+        ep = self._eps.get(name)
+        if ep is None:
+            installed = ", ".join(self.names()) or "none"
+            raise UnknownRecognizer(f"no recognizer named {name!r} (installed: {installed})")
+        return ep
+
+    def spec(self, name: str) -> Spec:
+        """Settings and targets of ``name``, from its ``.config`` file.
+
+        Raises
+        ------
+        UnknownRecognizer, RecognizerFailed
+        """
+        if name not in self._specs:
+            ep = self._entry(name)
+            module = ep.value.split(":")[0]
+            package, _, _ = module.rpartition(".")
+            try:
+                res = importlib.resources.files(package or module) / f"{name}.config"
+                text = res.read_text(encoding="utf-8")
+            except Exception as exc:  # noqa: BLE001 - a broken plug-in must not crash us
+                raise RecognizerFailed(
+                    f"recognizer {name!r}: cannot read {name}.config beside {module}: {exc}"
+                ) from exc
+            try:
+                spec = parse_config(text, f"{module.replace('.', '/')}/../{name}.config")
+            except ConfigError as exc:
+                raise RecognizerFailed(f"recognizer {name!r}: {exc}") from exc
+            if spec.name != name:
+                raise RecognizerFailed(
+                    f"recognizer {name!r}: its {name}.config declares {spec.name!r}"
+                )
+            self._specs[name] = spec
+        return self._specs[name]
+
+    def load(self, name: str) -> Recognizer:
+        """Import and instantiate recognizer ``name``.
+
+        Raises
+        ------
+        UnknownRecognizer
+            Naming the installed recognizers.
+        RecognizerFailed
+            When the plug-in cannot be imported or is not a recognizer.
+        """
+        if name in self._loaded:
+            return self._loaded[name]
+        ep = self._entry(name)
+        spec = self.spec(name)
+        try:
+            cls = ep.load()
+        except Exception as exc:  # noqa: BLE001
+            raise RecognizerFailed(f"recognizer {name!r} failed to import ({ep.value}): {exc!r}") from exc
+        if not (isinstance(cls, type) and issubclass(cls, Recognizer)):
+            raise RecognizerFailed(f"recognizer {name!r}: {ep.value} is not a Recognizer class")
+        try:
+            instance = cls(spec)
+        except Exception as exc:  # noqa: BLE001
+            raise RecognizerFailed(f"recognizer {name!r} failed to start: {exc!r}") from exc
+        self._loaded[name] = instance
+        return instance
+
+
+def run_isolated(recognizer: Recognizer, samples, rate, fps, settings=None, progress=None,
+                 cancel=None, *, text=None) -> Result:
+    """Run ``recognizer.analyse``; an unexpected exception becomes ``RecognizerFailed``
+    naming the recognizer and the place it raised, so a broken plug-in cannot take the
+    caller down."""
+    try:
+        return recognizer.analyse(samples, rate, fps, settings, progress, cancel, text=text)
+    except (RecognizerError, Cancelled):
+        raise
+    except Exception as exc:  # noqa: BLE001
+        where = traceback.extract_tb(exc.__traceback__)[-1]
+        raise RecognizerFailed(
+            f"recognizer {recognizer.spec.name!r} raised {exc!r} at {where.filename}:{where.lineno}"
+        ) from exc
+
+
+_default: Registry | None = None
+
+
+def default_registry() -> Registry:
+    """The registry of installed recognizers (made once per process)."""
+    global _default
+    if _default is None:
+        _default = Registry()
+    return _default

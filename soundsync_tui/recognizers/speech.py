@@ -1,0 +1,49 @@
+"""What the phoneme and dialog recognizers share: timed phones to matched shapes."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from soundsync_tui.model.timing import frames_in
+
+from .base import Match
+from .rules import Rules, apply_rules, frame_shapes, frames_to_matches
+from .shapes import REST
+from .signal import frame_rms
+
+FILLER = {"rhubarb": "B", "preston": "etc"}
+
+
+def loudness_db(mono: np.ndarray, rate: int, fps: float) -> np.ndarray:
+    """Per-frame RMS in dB below the loudest frame (0 = loudest)."""
+    rms = frame_rms(mono, rate, fps).astype(np.float64)
+    peak = float(rms.max()) if len(rms) else 0.0
+    if peak <= 0:
+        return np.full(len(rms), -120.0)
+    return 20 * np.log10(np.maximum(rms, 1e-12) / peak)
+
+
+def shapes_from_phones(
+    segments: Sequence[tuple[str, float, float]],
+    mono: np.ndarray,
+    rate: int,
+    fps: float,
+    settings: Mapping[str, object],
+) -> list[Match]:
+    """Timed phones to matches: per-frame shapes, corrected by loudness (quiet frames
+    are pauses; a recognised pause over sound is speech), then the animation rules."""
+    rules = Rules.from_settings(settings)
+    n = frames_in(len(mono), fps, rate)
+    frames = frame_shapes(segments, fps, n, rules.shape_set)
+    rest, filler = REST[rules.shape_set], FILLER[rules.shape_set]
+    db = loudness_db(mono, rate, fps)
+    threshold = float(settings.get("silence_db", -38.0))
+    for f in range(n):
+        if db[f] < threshold:
+            frames[f] = rest
+        elif frames[f] == rest:
+            frames[f] = filler
+    frames = apply_rules(frames, rules)
+    return frames_to_matches(frames)

@@ -1,0 +1,138 @@
+"""PocketSphinx (5.x, en-us model shipped in the wheel): phone recognition and
+forced alignment, returning timed phone segments.
+
+Decoders are made once per process and configuration, and reused.
+"""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .base import RecognizerError
+from .shapes import normalise_phone
+from .signal import resample, to_pcm16
+
+RATE = 16000
+FRAME = 0.01  # PocketSphinx's feature frame (100 per second)
+
+_lock = threading.Lock()
+
+
+@dataclass(frozen=True)
+class PhoneSegment:
+    """A phone (ARPAbet, ``SIL`` for silence) from ``start`` to ``end`` seconds."""
+
+    phone: str
+    start: float
+    end: float
+
+
+@dataclass(frozen=True)
+class WordSegment:
+    """A word as aligned, with its phones."""
+
+    word: str
+    start: float
+    end: float
+    phones: tuple[PhoneSegment, ...]
+
+
+def _model_path() -> str:
+    try:
+        from pocketsphinx import get_model_path
+    except ImportError as exc:  # pragma: no cover - declared dependency
+        raise RecognizerError(f"pocketsphinx is not installed: {exc}") from exc
+    return get_model_path()
+
+
+@lru_cache(maxsize=8)
+def _decoder(kind: str, options: tuple[tuple[str, object], ...]):
+    from pocketsphinx import Decoder
+
+    mp = _model_path()
+    base = {"hmm": f"{mp}/en-us/en-us", "loglevel": "FATAL", "lm": None}
+    if kind == "allphone":
+        base["allphone"] = f"{mp}/en-us/en-us-phone.lm.bin"
+    else:
+        base["dict"] = f"{mp}/en-us/cmudict-en-us.dict"
+    base.update(dict(options))
+    try:
+        return Decoder(**base)
+    except (RuntimeError, ValueError) as exc:
+        raise RecognizerError(f"PocketSphinx could not start: {exc}") from exc
+
+
+PAD = 0.25  # seconds of quiet added before and after, so the decoder can open and close
+
+
+def prepare(mono: np.ndarray, rate: int) -> bytes:
+    """Mono float samples at any rate as 16 kHz 16-bit PCM for PocketSphinx, with
+    ``PAD`` seconds of faint noise before and after (times are reported without it)."""
+    x = resample(mono, rate, RATE)
+    pad = int(PAD * RATE)
+    noise = np.random.default_rng(0).normal(0.0, 1e-4, 2 * pad).astype(np.float32)
+    return to_pcm16(np.concatenate([noise[:pad], x, noise[pad:]]))
+
+
+def _decode(decoder, pcm: bytes) -> None:
+    decoder.start_utt()
+    decoder.process_raw(pcm, full_utt=True)
+    decoder.end_utt()
+
+
+def recognise_phones(pcm: bytes, **options) -> list[PhoneSegment]:
+    """Phone recognition (allphone search with the phone language model)."""
+    if not pcm:
+        return []
+    decoder = _decoder("allphone", tuple(sorted(options.items())))
+    with _lock:
+        _decode(decoder, pcm)
+        segs = [(s.word, s.start_frame, s.end_frame) for s in decoder.seg()]
+    return [PhoneSegment(normalise_phone(w), a * FRAME - PAD, (b + 1) * FRAME - PAD)
+        for w, a, b in segs]
+
+
+def has_word(word: str) -> bool:
+    """Whether the pronouncing dictionary knows ``word``."""
+    decoder = _decoder("align", ())
+    with _lock:
+        return decoder.lookup_word(word) is not None
+
+
+def align_words(pcm: bytes, words: list[str], **options) -> list[WordSegment]:
+    """Forced alignment of ``words`` (all in the dictionary) to the audio, with phones.
+
+    Returns an empty list when the alignment fails.
+    """
+    if not pcm or not words:
+        return []
+    decoder = _decoder("align", tuple(sorted(options.items())))
+    with _lock:
+        try:
+            decoder.set_align_text(" ".join(words))
+            _decode(decoder, pcm)
+            decoder.set_alignment()
+            _decode(decoder, pcm)
+            alignment = decoder.get_alignment()
+        except RuntimeError:
+            return []
+        if alignment is None:
+            return []
+        out = []
+        for w in alignment:
+            phones = tuple(
+                PhoneSegment(
+                    normalise_phone(p.name),
+                    p.start * FRAME - PAD,
+                    (p.start + p.duration) * FRAME - PAD,
+                )
+                for p in w
+            )
+            name = w.name.split("(")[0]
+            start, end = w.start * FRAME - PAD, (w.start + w.duration) * FRAME - PAD
+            out.append(WordSegment(name, start, end, phones))
+    return out

@@ -1,0 +1,41 @@
+import pytest
+
+from soundsync_tui.model import parse_keyset
+from soundsync_tui.recognizers.evaluation.espeak import synthesize
+
+KEYSET = """wire mywirefile 0
+
+begin keyset head
+    key open 0
+    key closed 10
+    key wide 20
+end
+
+begin keyset mouth
+    key A 0
+    key B 1
+    key C 2
+    key D 3
+    key E 4
+    key F 5
+    key G 6
+    key H 7
+    key X 8
+end
+
+begin keyset foot
+    key stomp 60
+    key lift 70
+end
+"""
+
+
+@pytest.fixture(scope="session")
+def hello():
+    """A short espeak-ng utterance with known phoneme timings (synthesised in memory)."""
+    return synthesize("Hello world, this is a test of the lip sync.")
+
+
+@pytest.fixture
+def keyset():
+    return parse_keyset(KEYSET, "mouth.keyset")
