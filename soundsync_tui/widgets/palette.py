@@ -58,6 +58,9 @@ def image_strips(thumb: Thumbnail, width: int, height: int, mode: str = "truecol
     return strips
 
 
+_IMAGE_CODES = ("key-without-image", "name-escapes-project")
+
+
 @dataclass
 class _Entry:
     keyset: str
@@ -75,7 +78,7 @@ def key_problem(keyset_file, keyset, key) -> str | None:
         return None
     line = getattr(getattr(key, "line", None), "lineno", None)
     for d in getattr(keyset_file, "diagnostics", ()):
-        if d.severity == "error" and line is not None and d.line == line:
+        if d.code in _IMAGE_CODES and line is not None and d.line == line:
             return d.message
     return (
         f"key '{key.name}' of {keyset.kind} '{keyset.name}' has no image; "
@@ -145,7 +148,8 @@ class KeyTile(Widget):
         self.refresh()
 
     def _text_lines(self, text: str, style: Style) -> list[Strip]:
-        t = Text(printable(text), style=style)
+        t = Text()
+        t.append(printable(text), style=style)
         lines = t.wrap(self.app.console, self.thumb_w, overflow="ellipsis")
         return [Strip(line.render(self.app.console), self.thumb_w) for line in lines]
 
@@ -157,7 +161,7 @@ class KeyTile(Widget):
                 lines = self._text_lines(self.entry.problem or "no image", base + Style(color="red"))
                 strip = lines[y] if y < len(lines) else Strip.blank(width, base)
             elif self._strips is None:
-                strip = Strip(Text("loading…", style=base).render(self.app.console)) if y == 0 else Strip.blank(width, base)
+                strip = self._text_lines("loading…", base)[0] if y == 0 else Strip.blank(width, base)
             else:
                 strip = self._strips[y] if y < len(self._strips) else Strip.blank(width, base)
             return strip.apply_style(base).adjust_cell_length(width, base)
@@ -173,7 +177,8 @@ class KeyTile(Widget):
             label.truncate(width, overflow="ellipsis")
             return Strip(label.render(self.app.console)).adjust_cell_length(width, base)
         if y == self.thumb_h + 1:
-            pos = Text(self.entry.position, style=base + Style(color="grey62"))
+            pos = Text()
+            pos.append(self.entry.position, style=base + Style(color="grey62"))
             pos.truncate(width, overflow="ellipsis")
             return Strip(pos.render(self.app.console)).adjust_cell_length(width, base)
         return Strip.blank(width, base)
