@@ -18,6 +18,7 @@ from .diagnostics import Diagnostic, Reporter
 
 BLANK, COMMENT, STATEMENT, BEGIN, END = range(5)
 MAX_DEPTH = 64
+_KINDS = {"begin": BEGIN, "end": END}
 
 _SEP_RE = re.compile(r"([ \t]+)")
 _TOKEN_RE = re.compile(r"[^ \t]+")
@@ -31,8 +32,9 @@ _BAD_BYTE_RE = re.compile("[\udc80-\udcff]+")
 
 
 class Line:
-    """One line: ``raw`` text without its ending, ``eol`` (``\\n``, ``\\r\\n`` or
-    ``""`` for a last line without newline), its ``tokens`` and ``kind``."""
+    """One line: ``raw`` text without its ending, ``eol`` (``\\n``, ``\\r\\n``;
+    for the last line also ``""`` without newline or ``\\r`` for a lone carriage
+    return), its ``tokens`` and ``kind``."""
 
     __slots__ = ("raw", "eol", "tokens", "kind", "lineno")
 
@@ -212,11 +214,19 @@ def iter_lines(children):
 
 
 def dump(doc: Document) -> str:
+    """The text of ``doc``.  Only the last line may end without a newline (or
+    with a lone ``\\r``): when an edit has put lines after such a line, it
+    gets the file's line ending, so lines never run together."""
     parts = [doc.bom]
     append = parts.append
+    open_end = False
     for line in iter_lines(doc.children):
+        if open_end:
+            parts[-1] = doc.eol()
         append(line.raw)
-        append(line.eol)
+        eol = line.eol
+        append(eol)
+        open_end = eol == "" or eol == "\r"
     return "".join(parts)
 
 
@@ -244,26 +254,62 @@ def parse(data: bytes | str, path: str = "<text>") -> Document:
         bom, text = "\ufeff", text[1:]
     raws = text.split("\n")
     last = raws.pop()
+    if last:
+        raws.append(last)
     builder = _Builder(rep)
-    make = _make
+    place = builder.place
+    kinds = _KINDS
+    crlf = "\r" in text
+    new = Line.__new__
+    slow: list[Line] = []
     lineno = 0
+    children = builder.children
     for raw in raws:
         lineno += 1
-        if raw and raw[-1] == "\r":
-            line = make(raw[:-1], "\r\n", lineno)
+        line = new(Line)
+        if crlf and raw[-1:] == "\r":
+            raw = raw[:-1]
+            line.eol = "\r\n"
         else:
-            line = make(raw, "\n", lineno)
-        if line.kind < BEGIN:
-            builder.children.append(line)
+            line.eol = "\n"
+        line.raw = raw
+        line.lineno = lineno
+        body = raw.lstrip("\t")
+        if body.isprintable():
+            tokens = body.split()
         else:
-            builder.place(line)
+            tokens = _TOKEN_RE.findall(raw)
+            slow.append(line)
+        line.tokens = tokens
+        if tokens:
+            first = tokens[0]
+            kind = kinds.get(first, STATEMENT)
+            if kind == STATEMENT:
+                if first[0] == "#":
+                    line.kind = COMMENT
+                else:
+                    line.kind = STATEMENT
+                children.append(line)
+                continue
+            line.kind = kind
+            if kind == COMMENT:
+                children.append(line)
+                continue
+            place(line)
+            children = builder.children
+        else:
+            line.kind = BLANK
+            children.append(line)
     if last:
-        lineno += 1
-        line = make(last, "", lineno)
-        if line.kind < BEGIN:
-            builder.children.append(line)
+        if line.raw != last:
+            # a last line ending in a lone "\r" (a CRLF file cut short): the
+            # "\r" is its line ending, kept on save, and worth a warning
+            line.eol = "\r"
+            rep.warning(lineno, len(line.raw) + 1, "lone-carriage-return",
+                        "the last line ends with a carriage return without a line feed; "
+                        "it is kept as it is")
         else:
-            builder.place(line)
+            line.eol = ""
     for block, _ in builder.stack[1:]:
         rep.error(
             block.begin.lineno, 1, "unclosed-block",
@@ -271,33 +317,8 @@ def parse(data: bytes | str, path: str = "<text>") -> Document:
             f"before the end of the file (line {max(lineno, 1)})",
         )
     root = builder.root
-    _scan_text(text, raws, last, rep, bad_utf8, bom)
+    _scan_lines(slow, rep, bad_utf8)
     return Document(root, path, rep.finish(), bom)
-
-
-def _make(raw: str, eol: str, lineno: int) -> Line:
-    line = Line.__new__(Line)
-    line.raw = raw
-    line.eol = eol
-    if raw.isascii() and raw.isprintable():
-        tokens = raw.split()
-    else:
-        tokens = _TOKEN_RE.findall(raw)
-    line.tokens = tokens
-    if not tokens:
-        line.kind = BLANK
-    else:
-        first = tokens[0]
-        if first[0] == "#":
-            line.kind = COMMENT
-        elif first == "begin":
-            line.kind = BEGIN
-        elif first == "end":
-            line.kind = END
-        else:
-            line.kind = STATEMENT
-    line.lineno = lineno
-    return line
 
 
 class _Builder:
@@ -366,38 +387,19 @@ class _Builder:
         self.children = stack[-1][1]
 
 
-def _scan_text(text: str, raws: list[str], last: str, rep: Reporter, bad_utf8: bool, bom: str):
-    """Report control characters and invalid bytes with their line and column."""
-    ctrl = _CONTROL_RE.search(text) is not None
-    if not ctrl and not bad_utf8:
-        return
-    starts = [0]
-    pos = 0
-    for raw in raws:
-        pos += len(raw) + 1
-        starts.append(pos)
-    import bisect
-
-    def where(offset: int) -> tuple[int, int]:
-        i = bisect.bisect_right(starts, offset) - 1
-        return i + 1, offset - starts[i] + 1
-
-    if ctrl:
-        for m in _CONTROL_RE.finditer(text):
-            ln, col = where(m.start())
-            ch = m.group()
-            rep.error(
-                ln, col, "control-character",
-                f"control character U+{ord(ch):04X} in the text",
-            )
-    if bad_utf8:
-        for m in _BAD_BYTE_RE.finditer(text):
-            ln, col = where(m.start())
-            shown = " ".join(f"{ord(c) - 0xDC00:02x}" for c in m.group()[:8])
-            rep.warning(
-                ln, col, "invalid-utf8",
-                f"bytes that are not UTF-8 ({shown}); they are kept as they are",
-            )
+def _scan_lines(lines: list[Line], rep: Reporter, bad_utf8: bool) -> None:
+    """Report control characters and invalid bytes in the lines that are not
+    plainly printable, with their line and column."""
+    for line in lines:
+        raw = line.raw
+        for m in _CONTROL_RE.finditer(raw):
+            rep.error(line.lineno, m.start() + 1, "control-character",
+                      f"control character U+{ord(m.group()):04X} in the text")
+        if bad_utf8:
+            for m in _BAD_BYTE_RE.finditer(raw):
+                shown = " ".join(f"{ord(c) - 0xDC00:02x}" for c in m.group()[:8])
+                rep.warning(line.lineno, m.start() + 1, "invalid-utf8",
+                            f"bytes that are not UTF-8 ({shown}); they are kept as they are")
 
 
 def new_line(tokens: list[str], *, indent: str = "", sep: str = " ", eol: str = "\n") -> Line:

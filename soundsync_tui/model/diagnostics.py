@@ -12,6 +12,8 @@ CODES = {
     # lines and bytes
     "invalid-utf8": "bytes that are not UTF-8 (kept as they are)",
     "control-character": "a control character in the text",
+    "lone-carriage-return": "the last line ends with a carriage return alone (kept)",
+    "unreadable-file": "a file that cannot be read at all",
     "too-many-diagnostics": "further problems of one kind are not listed",
     # structure
     "unclosed-block": "a begin without its end",
@@ -78,6 +80,27 @@ class Diagnostic:
         return self.severity == ERROR
 
 
+def printable(text: str) -> str:
+    """``text`` with every character that is not printable (control, format,
+    separator other than the space, lone surrogates from invalid UTF-8) shown as
+    an escape such as ``\\x1b`` or ``\\u202e``, so it is safe on a terminal."""
+    if text.isprintable():
+        return text
+    out = []
+    for c in text:
+        if c.isprintable():
+            out.append(c)
+        else:
+            n = ord(c)
+            if 0xDC80 <= n <= 0xDCFF:  # an invalid byte kept by surrogateescape
+                out.append(f"\\x{n - 0xDC00:02x}")
+            elif n < 0x100:
+                out.append(f"\\x{n:02x}")
+            else:
+                out.append(f"\\u{n:04x}")
+    return "".join(out)
+
+
 class Reporter:
     """Collects diagnostics for one file, capping each code so a hostile file
     (a million bad lines) cannot flood the output."""
@@ -89,14 +112,17 @@ class Reporter:
         self.items: list[Diagnostic] = []
         self._counts: dict[str, int] = {}
         self._dropped: dict[str, int] = {}
+        self._first_dropped: dict[str, tuple[int, int, str]] = {}
 
     def add(self, line: int, column: int, severity: str, code: str, message: str) -> None:
         n = self._counts.get(code, 0)
         self._counts[code] = n + 1
         if n >= self.LIMIT_PER_CODE:
+            if code not in self._dropped:
+                self._first_dropped[code] = (line, column, severity)
             self._dropped[code] = self._dropped.get(code, 0) + 1
             return
-        self.items.append(Diagnostic(self.path, line, column, severity, code, message))
+        self.items.append(Diagnostic(self.path, line, column, severity, code, printable(message)))
 
     def error(self, line: int, column: int, code: str, message: str) -> None:
         self.add(line, column, ERROR, code, message)
@@ -105,13 +131,15 @@ class Reporter:
         self.add(line, column, WARNING, code, message)
 
     def finish(self) -> list[Diagnostic]:
+        """Every diagnostic sorted by place; for each capped code, one
+        ``too-many-diagnostics`` entry where the first unlisted one was."""
         out = list(self.items)
         for code, n in self._dropped.items():
-            severity = next(d.severity for d in self.items if d.code == code)
+            line, column, severity = self._first_dropped[code]
             out.append(
                 Diagnostic(
-                    self.path, 1, 1, severity, "too-many-diagnostics",
-                    f"{n} more problems [{code}] are not listed",
+                    self.path, line, column, severity, "too-many-diagnostics",
+                    f"{n} more problems [{code}] from here on are not listed",
                 )
             )
         out.sort(key=lambda d: (d.line, d.column))

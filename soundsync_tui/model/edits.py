@@ -217,9 +217,10 @@ def _add_block(edit: Edit, doc, words: list[str], index: int | None = None) -> B
         nodes.append(Line("", eol))
     if nxt is None:
         last = doc.last_line()
-        if last is not None and last.eol == "":
+        if last is not None and last.eol in ("", "\r"):
+            if last.eol == "":  # keep the file without a final newline
+                block.end.eol = ""
             edit.step(_SetEol(last, eol))
-            block.end.eol = ""
     edit.step(_Insert(top, index, nodes))
     return block
 

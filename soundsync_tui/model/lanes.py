@@ -95,22 +95,27 @@ class LaneChange:
 
     # -- checks ----------------------------------------------------------
     def _check(self) -> None:
+        """Refuse an event landing on a frame another event keeps (two events
+        already sharing a frame in the file do not block other edits)."""
         if not self.lane.unique_frames:
             return
         removed = {id(x) for x in self.removes}
         changed = {id(x): f for x, f in self.changes}
-        taken: dict[float, object] = {}
+        kept: set[float] = set()
+        landing: list[float] = []
         for item in self.lane.items():
             if id(item) in removed:
                 continue
-            frame = changed.get(id(item), {}).get("frame", item.frame)
-            if frame in taken:
+            fields = changed.get(id(item))
+            if fields is not None and "frame" in fields:
+                landing.append(fields["frame"])
+            else:
+                kept.add(item.frame)
+        landing.extend(item.frame for item in self.adds)
+        for frame in landing:
+            if frame in kept:
                 raise EditError(f"frame {format_frame(frame)} already has an event")
-            taken[frame] = item
-        for item in self.adds:
-            if item.frame in taken:
-                raise EditError(f"frame {format_frame(item.frame)} already has an event")
-            taken[item.frame] = item
+            kept.add(frame)
 
     # -- apply / revert ----------------------------------------------------
     def apply(self) -> None:

@@ -1,0 +1,167 @@
+"""Shared by the quick-edit commands: reading a file as keyset or track (by
+content), finding its project and keyset, parsing frames, saving, and printing
+text from files safely."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from soundsync_tui.model import timing
+from soundsync_tui.model.blockfile import STATEMENT, Block, Document, parse
+from soundsync_tui.model.diagnostics import Diagnostic, printable
+from soundsync_tui.model.keyset import KeysetFile, load_keyset, read_keyset
+from soundsync_tui.model.numbers import parse_number
+from soundsync_tui.model.project import Project
+from soundsync_tui.model.track import TrackFile, read_track
+from soundsync_tui.model.validate import find_keyset_for
+
+_TRACK_WORDS = {"keytrack", "marktrack", "sound", "fps"}
+_KEYSET_WORDS = {"keyset", "shapeset", "wire"}
+
+
+class FileProblem(Exception):
+    """A file that cannot be read at all (missing, a folder, unreadable)."""
+
+
+def say(text: str, *, err: bool = False) -> None:
+    """Print ``text`` with anything unprintable escaped (text from files)."""
+    stream = sys.stderr if err else sys.stdout
+    print("\n".join(printable(part) for part in text.split("\n")), file=stream)
+
+
+def fail(command: str, message: str) -> int:
+    """Print ``soundsync-tui COMMAND: error: MESSAGE`` on stderr; return 1."""
+    say(f"soundsync-tui {command}: error: {message}", err=True)
+    return 1
+
+
+def kind_of(doc: Document) -> str:
+    """``"track"`` or ``"keyset"``, judged by the file's top-level content (a file
+    with neither kind of content counts as a track when its name says so)."""
+    track = keyset = 0
+    for node in doc.children:
+        if node.__class__ is Block:
+            word = node.kind_name
+        elif node.kind == STATEMENT:
+            word = node.tokens[0]
+        else:
+            continue
+        if word in _TRACK_WORDS:
+            track += 1
+        elif word in _KEYSET_WORDS:
+            keyset += 1
+    if track == keyset:
+        return "keyset" if doc.path.endswith((".keyset", ".ks")) else "track"
+    return "track" if track > keyset else "keyset"
+
+
+def read_doc(path) -> Document:
+    """Parse the file at ``path``; :class:`FileProblem` when it cannot be read."""
+    p = Path(path)
+    try:
+        data = p.read_bytes()
+    except IsADirectoryError:
+        raise FileProblem(f"{path}: is a folder, not a file") from None
+    except FileNotFoundError:
+        raise FileProblem(f"{path}: no such file") from None
+    except OSError as exc:
+        raise FileProblem(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    return parse(data, str(path))
+
+
+def read_any(path, *, nogeom: bool = True) -> KeysetFile | TrackFile:
+    """The file at ``path`` as a keyset or track file, recognised by content."""
+    doc = read_doc(path)
+    if kind_of(doc) == "keyset":
+        return read_keyset(doc, nogeom=nogeom)
+    return read_track(doc)
+
+
+def read_track_file(path) -> TrackFile:
+    """The track file at ``path`` (:class:`FileProblem` when it is not one)."""
+    doc = read_doc(path)
+    if kind_of(doc) != "track":
+        raise FileProblem(f"{path}: is a keyset file, not a track file")
+    return read_track(doc)
+
+
+def project_for(path, explicit=None) -> Project:
+    return Project.find(path, explicit)
+
+
+def keyset_for(track: TrackFile, keyset_path=None, project: Project | None = None,
+               *, nogeom: bool = True) -> KeysetFile | None:
+    """The keyset file given with ``--keyset``, else the one found beside the
+    track or in its project (:func:`~soundsync_tui.model.validate.find_keyset_for`)."""
+    if keyset_path is not None:
+        doc = read_doc(keyset_path)
+        return read_keyset(doc, nogeom=nogeom)
+    if project is None:
+        project = project_for(track.path)
+    return find_keyset_for(track, project, nogeom=nogeom)
+
+
+def load_keyset_file(path, *, nogeom: bool = True) -> KeysetFile:
+    try:
+        return load_keyset(path, nogeom=nogeom)
+    except OSError as exc:
+        raise FileProblem(f"{path}: cannot be read ({exc.strerror or exc})") from None
+
+
+def frame_arg(text: str, fps: float) -> float:
+    """A frame given on the command line: a number (``24``, ``12.5``), a timecode
+    (``00:00:01:00``) or seconds (``1.5s``).  ``ValueError`` otherwise."""
+    value = parse_number(text)
+    if value is not None:
+        return value
+    return float(timing.parse_time(text, fps))
+
+
+def number_arg(text: str, what: str) -> float:
+    value = parse_number(text)
+    if value is None:
+        raise ValueError(f"{what} '{text}' is not a number")
+    return value
+
+
+def format_diagnostic(d: Diagnostic) -> str:
+    return printable(str(d))
+
+
+def open_track(command: str, path):
+    """The track at ``path``, or ``None`` after printing why it cannot be edited."""
+    try:
+        return read_track_file(path)
+    except FileProblem as exc:
+        fail(command, str(exc))
+        return None
+
+
+def apply_and_save(command: str, track: TrackFile, make_edit) -> int:
+    """Build the edit (``make_edit()``), apply it, save the track atomically and
+    say what was done; 1 (nothing written) when the edit cannot be made."""
+    from soundsync_tui.model.edits import EditError
+    from soundsync_tui.model.save import save
+
+    try:
+        edit = make_edit()
+        edit.apply()
+    except EditError as exc:
+        return fail(command, f"{track.path}: {exc}")
+    try:
+        save(track)
+    except OSError as exc:
+        return fail(command, f"{track.path}: cannot be written ({exc.strerror or exc})")
+    say(f"{track.path}: {edit.label}")
+    return 0
+
+
+def usage_value(parse, *args):
+    """Call ``parse(*args)``; a ``ValueError`` becomes a usage error (exit 2)."""
+    from soundsync_tui.cli import UsageError
+
+    try:
+        return parse(*args)
+    except ValueError as exc:
+        raise UsageError(printable(str(exc))) from None

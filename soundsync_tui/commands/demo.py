@@ -1,0 +1,75 @@
+"""``soundsync-tui demo [--fresh]``: open the built-in demo project.
+
+Copies the packaged frog project (``soundsync_tui/demo/frog``: sound, keyset,
+track and keyshape images) to the user data folder
+(``platformdirs.user_data_dir("soundsync-tui")/demo``) the first time, or
+again with ``--fresh`` (overwriting the user's changes to it), then opens its
+track in the editor.
+"""
+
+from __future__ import annotations
+
+import shutil
+from importlib import resources
+from pathlib import Path
+
+from ._files import fail, say
+
+TRACK = "frog.track"
+
+
+def add_arguments(parser) -> None:
+    """Declare the command's options."""
+    parser.add_argument("--fresh", action="store_true",
+                        help="copy the demo again, overwriting the earlier copy")
+
+
+def demo_folder() -> Path:
+    """Where the demo project is copied."""
+    from platformdirs import user_data_dir
+
+    return Path(user_data_dir("soundsync-tui")) / "demo"
+
+
+def _copy_tree(source, target: Path) -> None:
+    """Copy a resources Traversable folder (works from a wheel or a zip too)."""
+    target.mkdir(parents=True, exist_ok=True)
+    for entry in source.iterdir():
+        if entry.name == "__pycache__":
+            continue
+        if entry.is_dir():
+            _copy_tree(entry, target / entry.name)
+        else:
+            (target / entry.name).write_bytes(entry.read_bytes())
+
+
+def install_demo(fresh: bool = False) -> Path:
+    """Copy the demo project when it is not there yet (or ``fresh``); return
+    the path of its track file."""
+    folder = demo_folder()
+    track = folder / TRACK
+    if fresh and folder.exists():
+        shutil.rmtree(folder)
+    if not track.is_file():
+        source = resources.files("soundsync_tui") / "demo" / "frog"
+        tmp = folder.with_name(folder.name + ".partial")
+        if tmp.exists():
+            shutil.rmtree(tmp)
+        _copy_tree(source, tmp)
+        if folder.exists():
+            shutil.rmtree(folder)
+        tmp.rename(folder)
+    return track
+
+
+def run(args) -> int:
+    """Copy the demo if needed, then hand its track to the editor."""
+    try:
+        track = install_demo(args.fresh)
+    except OSError as exc:
+        return fail("demo", f"cannot copy the demo project to {demo_folder()}: "
+                    f"{exc.strerror or exc}")
+    say(f"demo project: {track.parent}")
+    from soundsync_tui.commands import edit_session
+
+    return int(edit_session.main([str(track)]) or 0)

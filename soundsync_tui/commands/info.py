@@ -1,0 +1,94 @@
+"""``soundsync-tui info FILE``: what a keyset or track file holds.
+
+A keyset file: its wire line, every keyset and shapeset with its keys.  A
+track file: sound, fps, length in frames and timecode, marks, and the events
+of each keytrack.  Exit 1 when the file has errors (``check`` lists them).
+"""
+
+from __future__ import annotations
+
+from soundsync_tui.model import timing
+from soundsync_tui.model.diagnostics import ERROR
+from soundsync_tui.model.keyset import KeysetFile
+from soundsync_tui.model.track import TrackFile
+
+from ._files import FileProblem, fail, read_any, say
+
+
+def add_arguments(parser) -> None:
+    """Declare the command's options."""
+    parser.add_argument("file", metavar="FILE", help="a keyset or track file")
+
+
+def keyset_summary(ks: KeysetFile) -> list[str]:
+    """The lines ``info`` prints for a keyset file."""
+    out = [f"{ks.path}: keyset file"]
+    if ks.wire is not None:
+        out.append(f"wire {ks.wire.name}, neutral frame {timing.format_frame(ks.wire.neutral_frame)}")
+    else:
+        out.append("no wire line")
+    for s in ks.sets.values():
+        head = f"{s.kind} {s.name}: {len(s.keys)} key{'s' if len(s.keys) != 1 else ''}"
+        if s.kind == "shapeset":
+            head += f" (control {s.dag} {s.channel})"
+        out.append(head)
+        for k in s.keys:
+            number = k.frame if s.kind == "keyset" else k.value
+            where = "frame" if s.kind == "keyset" else "value"
+            image = k.image if k.image is not None else "(no image)"
+            out.append(f"  {k.name:<12} {where} {timing.format_frame(number):<6} {image}")
+    for name, lines in ks.rejected.items():
+        out.append(f"not loaded: '{name}' is defined more than once (lines "
+                   f"{', '.join(map(str, lines))})")
+    for r in ks.recognizers:
+        out.append(f"recognizer {r.name}: {len(r.settings)} settings, {len(r.links)} links")
+    return out
+
+
+def track_summary(tf: TrackFile) -> list[str]:
+    """The lines ``info`` prints for a track file."""
+    fps = tf.fps
+    last = tf.last_frame()
+    out = [f"{tf.path}: track file"]
+    out.append(f"sound {tf.sound}" if tf.sound else "no sound")
+    out.append(f"fps {timing.format_frame(fps)}" + ("" if tf.fps_line else " (no fps line: default)"))
+    out.append(f"length {last + 1} frames ({timing.timecode(last, fps)} at the last event or mark, "
+               f"{timing.frame_to_seconds(last, fps):.2f} s)")
+    if tf.marks:
+        chars = "".join(m.char for m in tf.marks[:40])
+        out.append(f"marktrack: {len(tf.marks)} marks ({chars}{'...' if len(tf.marks) > 40 else ''})")
+    else:
+        out.append("marktrack: no marks")
+    for kt in tf.keytracks:
+        n = len(kt.events)
+        line = f"keytrack {kt.name}: {n} event{'s' if n != 1 else ''}"
+        if n:
+            a, b = kt.frames[0], kt.frames[-1]
+            keys = sorted({e.key for e in kt.events})
+            line += (f", frames {timing.format_frame(a)}-{timing.format_frame(b)} "
+                     f"({timing.timecode(a, fps)}-{timing.timecode(b, fps)}), "
+                     f"keys {', '.join(keys)}")
+        out.append(line)
+    for r in tf.recognizers:
+        out.append(f"recognizer {r.name}: {len(r.settings)} settings, {len(r.links)} links")
+    return out
+
+
+def summary(file) -> list[str]:
+    lines = keyset_summary(file) if isinstance(file, KeysetFile) else track_summary(file)
+    errors = sum(d.severity == ERROR for d in file.diagnostics)
+    warnings = len(file.diagnostics) - errors
+    if errors or warnings:
+        lines.append(f"{errors} error(s), {warnings} warning(s): "
+                     f"run 'soundsync-tui check {file.path}' to list them")
+    return lines
+
+
+def run(args) -> int:
+    """Print the summary; 1 when the file cannot be read or has errors."""
+    try:
+        file = read_any(args.file)
+    except FileProblem as exc:
+        return fail("info", str(exc))
+    say("\n".join(summary(file)))
+    return 1 if any(d.severity == ERROR for d in file.diagnostics) else 0
