@@ -39,3 +39,8 @@ def hello():
 @pytest.fixture
 def keyset():
     return parse_keyset(KEYSET, "mouth.keyset")
+
+
+@pytest.fixture
+def keyset_text():
+    return KEYSET

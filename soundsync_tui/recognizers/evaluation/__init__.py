@@ -1,0 +1,1 @@
+"""Measuring recognizers: espeak-ng speech with known phoneme timings, and frame scoring."""

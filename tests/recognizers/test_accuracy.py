@@ -1,0 +1,89 @@
+"""Frame accuracy on espeak-ng speech with known phoneme timings (24 fps).
+
+Floors are regression guards well below what the code reaches (see
+bench/RESULTS.md for the figures on the larger corpus)."""
+
+import pytest
+
+from soundsync_tui.recognizers.evaluation.corpus import HARVARD, VOICES
+from soundsync_tui.recognizers.evaluation.espeak import synthesize
+from soundsync_tui.recognizers.evaluation.scoring import Score, score_matches
+from soundsync_tui.recognizers.registry import Registry
+
+FPS = 24
+
+
+@pytest.fixture(scope="module")
+def corpus():
+    picks = (1, 4, 10, 16)
+    return [synthesize(HARVARD[i], voice=VOICES[n % len(VOICES)]) for n, i in enumerate(picks)]
+
+
+def run(name, utts, settings=None, shape_set="rhubarb", text=lambda u: u.text):
+    rec = Registry().load(name)
+    total = Score()
+    for u in utts:
+        matches = rec.recognize(u.samples, u.rate, FPS, settings, text=text(u))
+        total.add(score_matches(u, matches, FPS, shape_set))
+    return total
+
+
+def test_phoneme_accuracy_floor(corpus):
+    s = run("phoneme", corpus)
+    assert s.accuracy >= 0.70
+    assert s.exact_accuracy >= 0.55
+
+
+def test_dialog_accuracy_floor_and_beats_phoneme(corpus):
+    s = run("dialog", corpus)
+    assert s.accuracy >= 0.87
+    assert s.exact_accuracy >= 0.72
+    assert s.accuracy > run("phoneme", corpus).accuracy + 0.08
+    # the lips close for M, B, P: most closed-mouth frames are found
+    closed = sum(v for (t, _), v in s.confusion.items() if t == "A")
+    assert s.confusion[("A", "A")] >= 0.5 * closed
+
+
+def test_preston_blair_shapes(corpus):
+    s = run("dialog", corpus, {"shapes": "preston"}, "preston")
+    assert s.accuracy >= 0.85
+
+
+def test_dialog_tolerates_text_that_does_not_match(corpus):
+    def garbled(u):
+        words = u.text.split()
+        words[2] = "banana"
+        del words[-2]
+        return " ".join(words)
+
+    assert run("dialog", corpus, text=garbled).accuracy >= 0.65
+
+
+def test_dialog_marks_word_starts(corpus):
+    u = corpus[0]
+    result = Registry().load("dialog").analyse(u.samples, u.rate, FPS, text=u.text)
+    assert [m.char for m in result.marks] == [w[0] for w, _ in u.words]
+    for mark, (_, start) in zip(result.marks, u.words, strict=True):
+        assert abs(mark.frame - start * FPS) <= 2
+
+
+def test_unknown_words_are_left_out_and_reported(corpus):
+    u = corpus[0]
+    text = u.text.replace("sheet", "sheet zqxv")
+    result = Registry().load("dialog").analyse(u.samples, u.rate, FPS, text=text)
+    assert any("zqxv" in note for note in result.notes)
+    assert score_matches(u, result.matches, FPS).accuracy >= 0.8
+
+
+@pytest.mark.parametrize("rate", [8000, 48000])
+def test_other_rates_and_channels(corpus, rate):
+    import numpy as np
+
+    from soundsync_tui.recognizers.signal import resample
+
+    u = corpus[1]
+    x = resample(u.samples, u.rate, rate)
+    stereo = np.stack([x, x], axis=1)
+    base = score_matches(u, Registry().load("dialog").recognize(u.samples, u.rate, FPS, text=u.text), FPS)
+    other = score_matches(u, Registry().load("dialog").recognize(stereo, rate, FPS, text=u.text), FPS)
+    assert other.accuracy >= base.accuracy - (0.15 if rate == 8000 else 0.05)

@@ -1,0 +1,72 @@
+import pytest
+
+from soundsync_tui.model import History, Link, dump, parse_track
+from soundsync_tui.recognizers.apply import apply_result, options_from, plan_events
+from soundsync_tui.recognizers.base import MarkMatch, Match, RecognizerError, Result
+
+LINKS = [Link("closed", "head", "closed"), Link("half", "head", "open"),
+         Link("extreme", "head", "wide"), Link("stomp", "foot", "stomp")]
+
+TRACK = """fps 24
+
+begin keytrack head
+    event 0 closed flat 1.0
+    event 10 wide flat 1.0
+    event 20 open flat 1.0
+    event 40 closed flat 1.0
+end
+"""
+
+
+def events(track, name="head"):
+    return [(e.frame, e.key, e.smooth, e.value) for e in track.keytrack(name).events]
+
+
+def result():
+    return Result([Match(0, "closed"), Match(12, "half", 0.5), Match(16, "extreme", 0.8),
+                   Match(25, "closed"), Match(14, "stomp", 0.9)], [MarkMatch(12, "h")])
+
+
+def test_replace_is_one_undoable_edit():
+    track = parse_track(TRACK)
+    history = History()
+    apply_result(track, result(), LINKS, 10, 30, history=history, smooth="linear", value=1.0)
+    assert events(track) == [(0, "closed", "flat", 1.0), (10, "closed", "linear", 1.0),
+                             (12, "open", "linear", 0.5), (16, "wide", "linear", 0.8),
+                             (25, "closed", "linear", 1.0), (40, "closed", "flat", 1.0)]
+    assert events(track, "foot") == [(14, "stomp", "linear", 0.9)]
+    assert [(m.frame, m.char) for m in track.marks] == [(12, "h")]
+    assert len(history.done) == 1
+    history.undo()
+    assert dump(track.doc) == TRACK
+    history.redo()
+    assert events(track)[2] == (12, "open", "linear", 0.5)
+
+
+def test_merge_keeps_events_between():
+    track = parse_track(TRACK)
+    apply_result(track, Result([Match(12, "half"), Match(20, "extreme")]), LINKS, 10, 30,
+                 mode="merge", smooth="smooth", value=0.5)
+    assert events(track) == [(0, "closed", "flat", 1.0), (10, "wide", "flat", 1.0),
+                             (12, "open", "smooth", 0.5), (20, "wide", "smooth", 0.5),
+                             (40, "closed", "flat", 1.0)]
+
+
+def test_offset_moves_results_and_the_held_pose_starts_the_range():
+    plan = plan_events(Result([Match(0, "half"), Match(8, "closed")]), LINKS, 100, 200, offset=95)
+    assert plan["head"] == [(100, "open", "linear", 1.0), (103, "closed", "linear", 1.0)]
+
+
+def test_unlinked_targets_and_bad_options_are_refused():
+    track = parse_track(TRACK)
+    with pytest.raises(RecognizerError):
+        apply_result(track, Result([Match(0, "mystery")]), LINKS, 0, 10)
+    with pytest.raises(RecognizerError):
+        apply_result(track, result(), LINKS, 0, 10, smooth="bumpy")
+    with pytest.raises(RecognizerError):
+        apply_result(track, result(), LINKS, 0, 10, mode="overwrite")
+    assert dump(track.doc) == TRACK
+
+
+def test_options_come_from_settings():
+    assert options_from({"smooth": "flat", "value": 0.7}) == {"smooth": "flat", "value": 0.7}
