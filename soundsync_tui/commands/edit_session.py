@@ -1,10 +1,30 @@
-"""``soundsync-tui [FILE] [options]``: open the editor (until it lands: print info)."""
+"""``soundsync-tui [FILE] [options]``: open the editor."""
 
 from __future__ import annotations
 
+import sys
+
 
 def main(argv: list[str]) -> int:
-    from soundsync_tui.cli import _top_help
+    from soundsync_tui.loading import LoadError, load_session, parser
 
-    print(_top_help())
-    return 0 if not argv else 2
+    if "--list-devices" in argv:
+        from soundsync_tui.audio.player import list_devices
+
+        for d in list_devices():
+            print(d)
+        return 0
+    parser()  # argparse errors exit 2 before anything opens
+    try:
+        services = load_session(argv)
+    except LoadError as exc:
+        print(f"soundsync-tui: {exc}", file=sys.stderr)
+        return 1
+    from soundsync_tui.app import make_app
+    from soundsync_tui.recovery import Recovery
+
+    services.recovery = Recovery.for_session(services.session)
+    app = make_app(services)
+    with services.recovery.guard(services.session):
+        app.run()
+    return 0

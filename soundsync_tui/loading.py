@@ -1,0 +1,140 @@
+"""From the command line to an editing session: what the opened file is
+(track, keyset or sound, by content), its keyset, project, sound and player."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .model import timing
+from .model.keyset import load_keyset
+from .model.project import NameEscapes, Project
+from .model.track import load_track, new_track
+from .model.validate import find_keyset_for
+from .session import Session
+
+SOUND_MAGIC = (b"RIFF", b"FORM", b"fLaC", b"OggS", b"ID3", b"\xff\xfb", b"\xff\xf3", b"\xff\xf2",
+               b".snd", b"RF64", b"caff")
+
+
+class LoadError(Exception):
+    """A file that cannot be opened (the message names it and why)."""
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="soundsync-tui",
+        description="Terminal editor for SoundSync lip-sync tracks. Run 'soundsync-tui help' "
+                    "for the quick-edit commands.")
+    p.add_argument("file", nargs="?", help="a track, keyset or sound file")
+    p.add_argument("--keyset", help="the keyset file of the track")
+    p.add_argument("--project", help="the project folder (default: found from the file)")
+    p.add_argument("--sound", help="the sound file (default: the track's sound line)")
+    p.add_argument("-fps", "--fps", type=float, help="frame rate of a new track (default 30)")
+    p.add_argument("-nogeom", "--nogeom", action="store_true",
+                   help="images only, no geometry (always the case here)")
+    p.add_argument("-a", "--bell", action="store_true",
+                   help="ring the terminal bell when an event is inserted or deleted")
+    p.add_argument("-v", "--verbose", action="store_true", help="say more")
+    p.add_argument("--ascii", action="store_true", help="pure ASCII drawing")
+    p.add_argument("--audio-device", help="output device (name or number)")
+    p.add_argument("--no-audio", action="store_true", help="do not open an audio device")
+    p.add_argument("--no-images", action="store_true", help="a key list instead of images")
+    p.add_argument("--list-devices", action="store_true", help="list audio devices and exit")
+    return p
+
+
+def sniff(path: Path) -> str:
+    """``"sound"``, ``"keyset"`` or ``"track"``, by content."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4096)
+    except OSError as exc:
+        raise LoadError(f"{path}: {exc.strerror or exc}") from None
+    if head.startswith(SOUND_MAGIC):
+        return "sound"
+    if b"\x00" in head[:512]:
+        return "sound"
+    if b"begin keyset" in head or b"begin shapeset" in head or head.lstrip().startswith(b"wire"):
+        return "keyset"
+    return "track"
+
+
+def load_session(argv, base=None, make_player=None):
+    """Parse ``argv`` (editor options) and build the app's services."""
+    from .app import Services
+
+    args = parser().parse_args(argv)
+    keysets = track = None
+    sound_path = None
+    sound_problem = None
+    fps_question = None
+    track_is_new = False
+    if args.file:
+        path = Path(args.file)
+        if not path.exists():
+            raise LoadError(f"{path}: no such file")
+        kind = sniff(path)
+    else:
+        path, kind = None, None
+    project = Project.find(path or Path.cwd(), args.project)
+    asked_fps = args.fps
+    if asked_fps is not None:
+        try:
+            asked_fps = timing.check_fps(asked_fps)
+        except ValueError as exc:
+            raise LoadError(f"-fps: {exc}") from None
+    if kind == "track":
+        track = load_track(path)
+        if asked_fps is not None and asked_fps != track.fps:
+            fps_question = (track.fps, asked_fps)
+    elif kind == "keyset":
+        keysets = load_keyset(path)
+    elif kind == "sound":
+        sound_path = path
+    if args.keyset:
+        kp = Path(args.keyset)
+        if not kp.is_file():
+            raise LoadError(f"{kp}: no such keyset file")
+        keysets = load_keyset(kp)
+    if track is None:
+        fps = asked_fps or timing.DEFAULT_FPS
+        folder = (path.parent if path else Path.cwd())
+        stem = path.stem if path else "new"
+        target = folder / f"{stem}.track"
+        n = 2
+        while target.exists():
+            target = folder / f"{stem}-{n}.track"
+            n += 1
+        sound_name = sound_path.name if sound_path is not None else None
+        track = new_track(fps, sound_name, path=str(target))
+        track_is_new = True
+    if keysets is None and kind == "track":
+        keysets = find_keyset_for(track, project)
+    if args.sound:
+        sound_path = Path(args.sound)
+    elif sound_path is None and track.sound:
+        try:
+            sound_path = project.sound_path(track.sound, track.path)
+        except NameEscapes as exc:
+            sound_problem = f"sound: {exc}"
+    if sound_path is not None and not sound_path.is_file():
+        sound_problem = f"sound file {sound_path.name} not found"
+        sound_path = None
+    session = Session(track, keysets, project, bell=args.bell)
+    session.track_is_new = track_is_new
+    player = None
+    if args.no_audio:
+        from .audio.silent import SilentPlayer
+
+        player = SilentPlayer("--no-audio")
+    elif make_player is not None:
+        player = make_player(args.audio_device)
+    else:
+        from .audio.player import make_player as real
+
+        player = real(args.audio_device)
+    services = Services(session, player=player, sound_path=sound_path, sound_problem=sound_problem,
+                        ascii_only=args.ascii, verbose=args.verbose, images=not args.no_images,
+                        fps_question=fps_question)
+    return services

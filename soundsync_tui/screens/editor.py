@@ -1,0 +1,369 @@
+"""The editor screen: information bar, timeline, palette and preview,
+diagnostics and footer.  It maps keys to :class:`~soundsync_tui.session.Session`
+actions and tells the widgets to redraw; it holds no editing logic itself."""
+
+from __future__ import annotations
+
+from textual import events, on
+from textual.app import ComposeResult
+from textual.containers import Horizontal, Vertical
+from textual.screen import Screen
+from textual.widgets import Footer, Static
+
+from ..images.labels import printable
+from ..model.timing import parse_time
+from ..session import MARK_LANE
+from ..widgets.diagnostics_panel import DiagnosticsPanel
+from ..widgets.infobar import InfoBar
+from ..widgets.timeline import Timeline
+from .dialogs import Choice, EventDialog, KeyChooser, TextPrompt
+from .keymap import bindings
+from .playback import Playback
+
+
+class EditorScreen(Screen):
+    BINDINGS = bindings()
+
+    DEFAULT_CSS = """
+    EditorScreen { layout: vertical; }
+    #main { height: 1fr; }
+    #lanes { width: 1fr; height: 1fr; overflow-y: auto; }
+    #side { width: 46; height: 1fr; border-left: solid $panel-lighten-2; }
+    #side.-hidden { display: none; }
+    #keys { height: auto; }
+    DiagnosticsPanel.-hidden { display: none; }
+    """
+
+    def __init__(self, services):
+        super().__init__()
+        self.services = services
+        self.session = services.session
+        self.view = services.viewport
+        self.playback = Playback(services, self)
+        self.pending_mark = False
+
+    # -- layout ------------------------------------------------------------------
+    def compose(self) -> ComposeResult:
+        s = self.services
+        yield InfoBar(self.session, self.view, id="info")
+        with Horizontal(id="main"):
+            with Vertical(id="lanes"):
+                yield Timeline(self.session, self.view, ascii_only=s.ascii_only, id="timeline")
+            with Vertical(id="side"):
+                yield from self._side_widgets()
+        yield DiagnosticsPanel(id="diagnostics")
+        yield Footer()
+
+    def _side_widgets(self):
+        s = self.services
+        if s.make_palette is not None:
+            yield from s.make_palette(self.session)
+        else:
+            yield Static(self._key_list(), id="keys")
+
+    def _key_list(self):
+        from rich.text import Text
+
+        text = Text()
+        ks = self.session.keyset_of()
+        if ks is None:
+            text.append("no keyset", style="dim")
+            return text
+        for i, key in enumerate(ks.keys[:9]):
+            text.append(f"{i + 1} ", style="bold")
+            text.append(printable(key.name) + "\n")
+        return text
+
+    def on_mount(self) -> None:
+        self.timeline.focus()
+        self.refresh_diagnostics()
+        self.playback.start()
+        self._fit_layout(self.size.width, self.size.height)
+
+    def on_resize(self, event: events.Resize) -> None:
+        self._fit_layout(event.size.width, event.size.height)
+
+    def _fit_layout(self, width: int, height: int) -> None:
+        side = self.query_one("#side")
+        side.set_class(width < 100, "-hidden")
+        self.query_one(DiagnosticsPanel).set_class(height < 20, "-hidden")
+        self.timeline.wave_height = 6 if height >= 30 else 4 if height >= 20 else 2
+        self.timeline.refresh_all()
+        self.timeline.refresh(layout=True)
+
+    @property
+    def timeline(self) -> Timeline:
+        return self.query_one(Timeline)
+
+    # -- redraw ------------------------------------------------------------------
+    def changed(self, *, doc: bool = False, follow: bool = True) -> None:
+        """Redraw after an action (``doc``: the document changed)."""
+        s = self.session
+        if follow:
+            self.view.follow(s.playhead)
+        s.update_selection()
+        if doc:
+            self.view.set_length(s.length)
+            self.services.on_change(s)
+        self.timeline.refresh()
+        self.query_one(InfoBar).refresh()
+        self.services.show_pose(self, s.playhead)
+        if doc:
+            self.refresh_diagnostics()
+
+    def refresh_diagnostics(self) -> None:
+        self.query_one(DiagnosticsPanel).show(self.session.diagnostics())
+
+    def _ring(self, before: int) -> None:
+        if self.session.bells > before:
+            self.app.bell()
+
+    def _edit(self, fn, *args) -> bool:
+        before = self.session.bells
+        ok = fn(*args)
+        self._ring(before)
+        self.changed(doc=ok)
+        return ok
+
+    # -- movement ------------------------------------------------------------------
+    def action_frame(self, delta: int) -> None:
+        self.session.move_by(delta)
+        self.playback.stepped()
+        self.changed()
+
+    def action_event(self, direction: int) -> None:
+        if self.session.next_event(direction) is None:
+            self.session.message = "no more events in this lane"
+        self.playback.stepped()
+        self.changed()
+
+    def action_home(self) -> None:
+        self.session.move_to(0)
+        self.changed()
+
+    def action_end(self) -> None:
+        self.session.move_to(self.session.length - 1)
+        self.changed()
+
+    def action_goto(self) -> None:
+        def done(text):
+            if not text:
+                return
+            try:
+                self.session.move_to(parse_time(text, self.session.fps))
+            except ValueError as exc:
+                self.session.message = str(exc)
+            self.changed()
+
+        self.app.push_screen(TextPrompt("go to frame, timecode HH:MM:SS:FF or seconds (2.5s)"), done)
+
+    def action_lane(self, delta: int) -> None:
+        self.session.step_lane(delta)
+        self.services.lane_changed(self)
+        self.changed(follow=False)
+
+    # -- selection and zoom ------------------------------------------------------------
+    def action_select(self) -> None:
+        self.session.toggle_selection()
+        self.changed()
+
+    def action_clear_selection(self) -> None:
+        self.pending_mark = False
+        self.session.clear_selection()
+        self.changed(follow=False)
+
+    def action_zoom_in(self) -> None:
+        sel = self.session.selection.normalized() if self.session.selection else None
+        self.view.zoom_in(self.session.playhead, sel)
+        self.playback.view_changed()
+        self.changed()
+
+    def action_zoom_out(self) -> None:
+        self.view.zoom_out(self.session.playhead)
+        self.playback.view_changed()
+        self.changed()
+
+    def action_zoom_fit(self) -> None:
+        self.view.fit_all()
+        self.playback.view_changed()
+        self.changed(follow=False)
+
+    # -- playback (delegated) ------------------------------------------------------------
+    def action_play_view(self) -> None:
+        self.playback.play_view()
+
+    def action_play_from(self) -> None:
+        self.playback.play_from()
+
+    def action_toggle_reverse(self) -> None:
+        self.playback.toggle("reverse")
+
+    def action_toggle_fast(self) -> None:
+        self.playback.toggle("fast")
+
+    def action_toggle_loop(self) -> None:
+        self.playback.toggle("loop")
+
+    def action_toggle_scrub(self) -> None:
+        self.playback.toggle("scrub")
+
+    # -- editing ----------------------------------------------------------------------
+    def action_insert(self, n: int) -> None:
+        self._edit(self.session.insert_key, n)
+
+    def action_choose_key(self) -> None:
+        ks = self.session.keyset_of()
+        if ks is None:
+            self.session.message = "no keyset for this lane"
+            self.changed(follow=False)
+            return
+
+        def done(key):
+            if key:
+                self._edit(self.session.insert_named, key)
+
+        self.app.push_screen(KeyChooser(ks), done)
+
+    def action_delete(self) -> None:
+        self._edit(self.session.delete)
+
+    def action_move(self, delta: int) -> None:
+        self._edit(self.session.move_events, delta)
+
+    def action_cycle_smooth(self) -> None:
+        self._edit(self.session.cycle_smooth)
+
+    def action_nudge(self, delta: float) -> None:
+        self._edit(self.session.nudge_value, delta)
+
+    def action_edit_event(self) -> None:
+        s = self.session
+        if s.lane == MARK_LANE:
+            s.message = "choose a keytrack lane"
+            self.changed(follow=False)
+            return
+        kt = s.keytrack()
+        ev = kt.event_at(s.playhead) if kt else None
+        ks = s.keyset_of()
+        keys = ks.key_names if ks else []
+        if ev is None and not keys:
+            s.message = "no event here and no keyset to choose a key from"
+            self.changed(follow=False)
+            return
+        dialog = EventDialog(s.playhead, ev.key if ev else keys[0], ev.smooth if ev else "flat",
+                             ev.value if ev else 1.0, keys)
+
+        def done(result):
+            if result:
+                self._edit(s.set_event, *result)
+
+        self.app.push_screen(dialog, done)
+
+    def action_mark(self) -> None:
+        self.pending_mark = True
+        self.session.message = "mark: type one character (escape cancels)"
+        self.changed(follow=False)
+
+    def on_key(self, event: events.Key) -> None:
+        if not self.pending_mark:
+            return
+        if event.key == "escape":
+            return
+        event.stop()
+        event.prevent_default()
+        char = event.character
+        self.pending_mark = False
+        if not char or not char.isprintable() or char.isspace():
+            self.session.message = "a mark is one printable character"
+            self.changed(follow=False)
+            return
+        self._edit(self.session.insert_mark, char)
+
+    def action_copy(self) -> None:
+        self.session.copy()
+        self.changed(follow=False)
+
+    def action_cut(self) -> None:
+        self._edit(self.session.cut)
+
+    def action_paste(self) -> None:
+        self._edit(self.session.paste)
+
+    def action_undo(self) -> None:
+        self._edit(self.session.undo)
+
+    def action_redo(self) -> None:
+        self._edit(self.session.redo)
+
+    # -- files ------------------------------------------------------------------------
+    def action_save(self) -> None:
+        self.services.save(self)
+
+    def action_open(self) -> None:
+        def done(path):
+            if path:
+                self.services.open_path(self, path)
+
+        self.app.push_screen(TextPrompt("open a track, keyset or sound file", "path"), done)
+
+    def action_help(self) -> None:
+        from .help import HelpScreen
+
+        self.app.push_screen(HelpScreen())
+
+    def action_quit_editor(self) -> None:
+        if not self.session.dirty:
+            self.playback.close()
+            self.app.exit()
+            return
+
+        def done(choice):
+            if choice == "save":
+                if self.services.save(self):
+                    self.playback.close()
+                    self.app.exit()
+            elif choice == "discard":
+                self.playback.close()
+                self.app.exit()
+
+        self.app.push_screen(Choice("There are unsaved changes. Save them before quitting?",
+                                    [("save", "Save"), ("discard", "Quit without saving"),
+                                     ("cancel", "Cancel")]), done)
+
+    # -- mouse and panels ------------------------------------------------------------
+    @on(Timeline.Clicked)
+    def _clicked(self, msg: Timeline.Clicked) -> None:
+        s = self.session
+        s.move_to(msg.frame)
+        if msg.lane is not None:
+            s.set_lane(msg.lane)
+            self.services.lane_changed(self)
+        self.playback.stepped()
+        self.changed(follow=False)
+
+    @on(Timeline.Dragged)
+    def _dragged(self, msg: Timeline.Dragged) -> None:
+        s = self.session
+        if msg.scrub:
+            s.move_to(msg.end)
+            self.playback.scrub_now()
+        else:
+            s.select(msg.start, msg.end, all_lanes=msg.ruler)
+            s.move_to(msg.end)
+        self.changed(follow=False)
+
+    @on(Timeline.Wheel)
+    def _wheel(self, msg: Timeline.Wheel) -> None:
+        if msg.zoom:
+            if msg.direction < 0:
+                self.view.zoom_in(msg.frame)
+            else:
+                self.view.zoom_out(msg.frame)
+        else:
+            self.view.pan(msg.direction * max(1, self.view.width // 8))
+        self.playback.view_changed()
+        self.changed(follow=False)
+
+    @on(DiagnosticsPanel.Jump)
+    def _jump(self, msg: DiagnosticsPanel.Jump) -> None:
+        self.services.jump_to(self, msg.diagnostic)

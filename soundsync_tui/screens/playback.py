@@ -1,0 +1,198 @@
+"""The sound under the editor: the waveform pyramid (built in a worker, with
+progress, while the lanes are already usable) and the player (play, loop,
+fast, reverse, scrub), moving the playhead while it plays."""
+
+from __future__ import annotations
+
+import threading
+
+from ..model import timing
+
+
+class Playback:
+    def __init__(self, services, screen):
+        self.services = services
+        self.screen = screen
+        self.session = services.session
+        self.player = services.player
+        self.pyramid = None
+        self.source = None
+        self.loop = False
+        self.fast = False
+        self.reverse = False
+        self.scrub = False
+        self._cancel = threading.Event()
+        self._timer = None
+        self._play_end = None
+
+    # -- start-up -------------------------------------------------------------
+    def start(self) -> None:
+        info = self.screen.query_one("#info")
+        info.audio = self._audio_text()
+        tl = self.screen.timeline
+        if self.services.sound_path is None:
+            tl.wave_status = self.services.sound_problem or "no sound"
+            return
+        tl.wave_status = "reading the sound…"
+        self.screen.run_worker(self._load, thread=True, exclusive=True, group="sound")
+
+    def _audio_text(self) -> str:
+        p = self.player
+        if p is None or not p.available:
+            return f"audio off: {getattr(p, 'reason', 'no player')}"
+        flags = [n for n, on in (("loop", self.loop), ("x1.25", self.fast), ("rev", self.reverse),
+                                 ("scrub", self.scrub)) if on]
+        return "audio on" + (f" ({', '.join(flags)})" if flags else "")
+
+    def _load(self) -> None:
+        from ..audio.peaks_cache import load_or_build_pyramid
+        from ..audio.source import SoundError, open_sound
+
+        app = self.screen.app
+        try:
+            source = open_sound(self.services.sound_path)
+        except SoundError as exc:
+            app.call_from_thread(self._failed, str(exc))
+            return
+        except OSError as exc:
+            app.call_from_thread(self._failed, f"cannot read the sound: {exc}")
+            return
+
+        def progress(fraction: float) -> None:
+            app.call_from_thread(self._progress, fraction)
+
+        try:
+            pyramid = load_or_build_pyramid(self.services.sound_path, progress=progress,
+                                            cancel=self._cancel)
+        except Exception as exc:  # noqa: BLE001 - shown to the user, the editor goes on
+            app.call_from_thread(self._failed, f"waveform: {exc}")
+            return
+        samples = None
+        if self.player is not None:
+            try:
+                samples = source.read(0, None, dtype="float32")
+            except Exception:  # noqa: BLE001
+                samples = None
+        app.call_from_thread(self._loaded, source, pyramid, samples)
+
+    def _progress(self, fraction: float) -> None:
+        tl = self.screen.timeline
+        tl.wave_status = f"computing the waveform… {fraction:.0%}"
+        tl.wave_version += 1
+        tl.refresh()
+
+    def _failed(self, reason: str) -> None:
+        tl = self.screen.timeline
+        tl.wave_status = reason
+        tl.wave_version += 1
+        tl.refresh()
+
+    def _loaded(self, source, pyramid, samples) -> None:
+        self.source, self.pyramid = source, pyramid
+        s = self.session
+        s.sound_frames = source.frames_at(s.fps)
+        if samples is not None and self.player is not None:
+            self.player.load(samples, source.rate)
+        self.screen.view.set_length(s.length)
+        self.view_changed()
+        self.screen.query_one("#info").audio = self._audio_text()
+        self.screen.changed(follow=False)
+
+    # -- waveform ----------------------------------------------------------------
+    def view_changed(self) -> None:
+        tl = self.screen.timeline
+        if self.pyramid is None:
+            return
+        v, s = self.screen.view, self.session
+        rate = self.source.rate
+        start = max(0, timing.frame_to_sample(v.first, s.fps, rate))
+        end = timing.frame_to_sample(v.last, s.fps, rate)
+        if end <= start:
+            end = start + 1
+        tl.wave_columns = self.pyramid.columns(start, end, v.width)
+        tl.wave_status = None
+        tl.wave_version += 1
+
+    # -- playing -------------------------------------------------------------------
+    def _rate(self) -> int | None:
+        return self.source.rate if self.source is not None else None
+
+    def play_view(self) -> None:
+        s, v = self.session, self.screen.view
+        if self.player is not None and self.player.playing:
+            self.stop()
+            return
+        if s.selection is not None:
+            a, b = s.selection.normalized()
+        else:
+            a, b = v.visible_frames()
+        self._play(a, b + 1)
+
+    def play_from(self) -> None:
+        if self.player is not None and self.player.playing:
+            self.stop()
+            return
+        self._play(self.session.playhead, self.session.length)
+
+    def _play(self, a: int, b: int) -> None:
+        rate = self._rate()
+        info = self.screen.query_one("#info")
+        if self.player is None or rate is None:
+            self.session.message = "no sound to play"
+            self.screen.changed(follow=False)
+            return
+        fps = self.session.fps
+        start, end = timing.frame_to_sample(a, fps, rate), timing.frame_to_sample(b, fps, rate)
+        self.player.play(start, end, loop=self.loop, speed=1.25 if self.fast else 1.0,
+                         reverse=self.reverse)
+        info.playing = "▶ playing" if not self.reverse else "◀ playing"
+        self._play_end = (a, b)
+        if self._timer is None:
+            self._timer = self.screen.set_interval(1 / 30, self._tick)
+        self.screen.changed(follow=False)
+
+    def _tick(self) -> None:
+        p, rate = self.player, self._rate()
+        if p is None or rate is None:
+            return
+        if not p.playing:
+            self.stop()
+            return
+        frame = timing.sample_to_frame(p.position, self.session.fps, rate)
+        if frame != self.session.playhead:
+            self.session.move_to(frame)
+            self.screen.changed()
+
+    def stop(self) -> None:
+        if self.player is not None:
+            self.player.stop()
+        if self._timer is not None:
+            self._timer.stop()
+            self._timer = None
+        self.screen.query_one("#info").playing = ""
+        self.screen.changed(follow=False)
+
+    def toggle(self, what: str) -> None:
+        setattr(self, what, not getattr(self, what))
+        self.session.message = f"{what} {'on' if getattr(self, what) else 'off'}"
+        self.screen.query_one("#info").audio = self._audio_text()
+        self.screen.changed(follow=False)
+
+    def stepped(self) -> None:
+        """The playhead moved by a key: scrub that frame when scrubbing is on."""
+        if self.scrub:
+            self.scrub_now()
+
+    def scrub_now(self) -> None:
+        if self.player is None or self._rate() is None:
+            return
+        self.player.scrub(self.session.playhead, self.session.fps)
+
+    def close(self) -> None:
+        self._cancel.set()
+        if self.player is not None:
+            try:
+                self.player.stop()
+                self.player.close()
+            except Exception:  # noqa: BLE001 - quitting anyway
+                pass

@@ -1,0 +1,41 @@
+"""The side panel of the editor: the keyshape palette and the pose preview
+(from the image widgets), kept in step with the playhead and current lane."""
+
+from __future__ import annotations
+
+from textual.css.query import NoMatches
+
+
+def side_widgets(services, session):
+    from ..widgets.palette import KeyPalette
+    from ..widgets.preview import PosePreview
+
+    mode = "ascii" if services.ascii_only else "truecolor"
+    current = session.lane_name()
+    palette_mode = "truecolor" if mode == "ascii" else mode
+    yield PosePreview(session.keysets, session.project, session.track, current_keyset=current,
+                      image_size=(12, 6), mode=palette_mode, id="preview")
+    yield KeyPalette(session.keysets, session.project, current, thumb_size=(8, 4),
+                     mode=palette_mode, id="palette")
+
+
+def show_pose(screen, session, frame: int) -> None:
+    try:
+        palette = screen.query_one("#palette")
+    except NoMatches:
+        return
+    palette.set_active(session.active_keys(frame))
+    try:
+        screen.query_one("#preview").show_frame(frame)
+    except NoMatches:
+        pass
+
+
+def lane_changed(screen, session) -> None:
+    try:
+        palette = screen.query_one("#palette")
+    except NoMatches:
+        return
+    name = session.lane_name()
+    if name is not None and name != palette.current_keyset:
+        palette.current_keyset = name

@@ -1,0 +1,49 @@
+"""The problems of the open files; choosing one jumps to it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from rich.text import Text
+from textual.message import Message
+from textual.widgets import OptionList
+from textual.widgets.option_list import Option
+
+from ..images.labels import printable
+
+
+class DiagnosticsPanel(OptionList):
+    DEFAULT_CSS = """
+    DiagnosticsPanel { height: 5; border-top: solid $panel-lighten-2; }
+    """
+
+    class Jump(Message):
+        def __init__(self, diagnostic):
+            super().__init__()
+            self.diagnostic = diagnostic
+
+    def __init__(self, *, id: str | None = None):
+        super().__init__(id=id)
+        self.items = []
+
+    def show(self, diagnostics) -> None:
+        self.items = list(diagnostics)
+        self.clear_options()
+        if not self.items:
+            self.add_option(Option(Text("no problems", style="dim"), disabled=True))
+            return
+        options = []
+        for i, d in enumerate(self.items):
+            colour = "#ff6b6b" if d.severity == "error" else "#ffcc66"
+            text = Text(no_wrap=True, overflow="ellipsis")
+            text.append(f"{d.severity[:4]} ", style=f"bold {colour}")
+            text.append(f"{printable(Path(d.path).name)}:{d.line}:{d.column} ", style="dim")
+            text.append(printable(d.message))
+            text.append(f" [{d.code}]", style="dim")
+            options.append(Option(text, id=str(i)))
+        self.add_options(options)
+
+    def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
+        event.stop()
+        if event.option.id is not None:
+            self.post_message(self.Jump(self.items[int(event.option.id)]))

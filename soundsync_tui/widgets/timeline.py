@@ -1,0 +1,241 @@
+"""The timeline: ruler, waveform, mark lane and keytrack lanes, drawn with the
+Line API (``render_line`` returning Strips; rows cached per view and document
+version, the playhead and selection laid over at render time)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from rich.segment import Segment
+from rich.style import Style
+from textual import events
+from textual.message import Message
+from textual.strip import Strip
+from textual.widget import Widget
+
+from ..session import MARK_LANE
+from . import timeline_draw as D
+
+GUTTER = 9
+
+STYLES = {
+    "bg": Style(color="#808080", bgcolor="#101418"),
+    "grid": Style(color="#3a4048", bgcolor="#101418"),
+    "ruler": Style(color="#c0c8d0", bgcolor="#101418"),
+    "second": Style(color="#f0d060", bgcolor="#101418", bold=True),
+    "seconds": Style(color="#f0d060", bgcolor="#101418"),
+    "peak": Style(color="#2e7d6b", bgcolor="#101418"),
+    "rms": Style(color="#5fe0b8", bgcolor="#101418"),
+    "status": Style(color="#e0e0e0", bgcolor="#101418", italic=True),
+    "mark": Style(color="#ffcc66", bgcolor="#101418", bold=True),
+    "unknown": Style(color="#ff5050", bgcolor="#101418", bold=True),
+    "gutter": Style(color="#a0a8b0", bgcolor="#1c2128"),
+    "gutter_current": Style(color="#101418", bgcolor="#7fb4ff", bold=True),
+}
+_KEY_COLOURS = ["#7fb4ff", "#ff9f6b", "#b8e986", "#e58fff", "#ffd866", "#6be0ff", "#ff6b9f",
+                "#c0c0ff"]
+for _i, _c in enumerate(_KEY_COLOURS):
+    STYLES[f"key{_i}"] = Style(color=_c, bgcolor="#101418", bold=True)
+PLAYHEAD = Style(bgcolor="#e8e8e8", color="#101418")
+SELECTION = Style(bgcolor="#2a3f66")
+
+
+@dataclass
+class RowKind:
+    kind: str  # labels, ticks, wave, marks, events, curve
+    lane: int | None = None
+    index: int = 0
+
+
+class Timeline(Widget, can_focus=True):
+    """Draws a :class:`~soundsync_tui.session.Session` through a
+    :class:`~soundsync_tui.viewport.Viewport`."""
+
+    DEFAULT_CSS = """
+    Timeline { height: auto; min-height: 4; }
+    """
+
+    class Clicked(Message):
+        def __init__(self, frame: int, lane: int | None, ruler: bool):
+            super().__init__()
+            self.frame, self.lane, self.ruler = frame, lane, ruler
+
+    class Dragged(Message):
+        def __init__(self, start: int, end: int, lane: int | None, ruler: bool, scrub: bool):
+            super().__init__()
+            self.start, self.end, self.lane, self.ruler, self.scrub = start, end, lane, ruler, scrub
+
+    class Wheel(Message):
+        def __init__(self, direction: int, zoom: bool, frame: int):
+            super().__init__()
+            self.direction, self.zoom, self.frame = direction, zoom, frame
+
+    def __init__(self, session, viewport, *, ascii_only: bool = False, wave_height: int = 6,
+                 id: str | None = None):
+        super().__init__(id=id)
+        self.session = session
+        self.view = viewport
+        self.ascii_only = ascii_only
+        self.glyphs = D.ASCII if ascii_only else D.UNICODE
+        self.wave_height = wave_height
+        self.wave_columns = None  # (mins, maxs, rms) for the current view
+        self.wave_status: str | None = "no sound"
+        self.wave_version = 0
+        self._cache: dict[int, tuple[tuple, D.Row]] = {}
+        self._drag_from: tuple[int, int | None, bool, bool] | None = None
+
+    # -- layout --------------------------------------------------------------
+    def rows(self) -> list[RowKind]:
+        out = [RowKind("labels"), RowKind("ticks")]
+        out += [RowKind("wave", None, i) for i in range(self.wave_height)]
+        out.append(RowKind("marks", MARK_LANE))
+        for lane in range(len(self.session.lane_names)):
+            out += [RowKind("events", lane), RowKind("curve", lane)]
+        return out
+
+    def get_content_height(self, container, viewport, width) -> int:
+        return len(self.rows())
+
+    def time_width(self) -> int:
+        return max(1, self.size.width - GUTTER)
+
+    def refresh_all(self) -> None:
+        self._cache.clear()
+        self.refresh()
+
+    # -- drawing --------------------------------------------------------------
+    def _row(self, y: int, kind: RowKind) -> D.Row:
+        s, v = self.session, self.view
+        key = (v.version, v.width, s.version, self.wave_version, len(s.lane_names))
+        hit = self._cache.get(y)
+        if hit is not None and hit[0] == key:
+            return hit[1]
+        g, length = self.glyphs, s.length
+        if kind.kind in ("labels", "ticks"):
+            labels, ticks = D.ruler_rows(v, s.fps, length, g)
+            row = labels if kind.kind == "labels" else ticks
+        elif kind.kind == "wave":
+            rows = D.wave_rows(v, self.wave_columns, self.wave_height, g, self.wave_status,
+                               s.sound_frames)
+            for i, r in enumerate(rows):
+                self._cache[y - kind.index + i] = (key, r)
+            row = rows[kind.index]
+        elif kind.kind == "marks":
+            row = D.mark_row(v, s.track, length, g, self.ascii_only)
+        else:
+            kt = s.keytrack(kind.lane)
+            ks = s.keyset_of(kind.lane)
+            ev, curve = D.event_rows(v, kt, ks, length, g, self.ascii_only)
+            first_y = y if kind.kind == "events" else y - 1
+            self._cache[first_y] = (key, ev)
+            self._cache[first_y + 1] = (key, curve)
+            row = ev if kind.kind == "events" else curve
+        self._cache[y] = (key, row)
+        return row
+
+    def _gutter(self, kind: RowKind) -> tuple[str, Style]:
+        s = self.session
+        text = ""
+        if kind.kind == "labels":
+            text = "frame"
+        elif kind.kind == "ticks":
+            text = f"{s.fps:g} fps"
+        elif kind.kind == "wave" and kind.index == 0:
+            text = "sound"
+        elif kind.kind == "marks":
+            text = "marks"
+        elif kind.kind == "events":
+            text = D.safe_text(s.lane_names[kind.lane], self.ascii_only)
+        current = kind.lane is not None and kind.lane == s.lane and kind.kind != "curve" \
+            or kind.kind == "curve" and kind.lane == s.lane
+        style = STYLES["gutter_current"] if current else STYLES["gutter"]
+        text = (text[: GUTTER - 1]).ljust(GUTTER - 1) + " "
+        return text, style
+
+    def _overlay_columns(self, kind: RowKind) -> tuple[range | None, range | None]:
+        s = self.session
+        play = self._frame_cols(s.playhead, s.playhead)
+        sel = None
+        if s.selection is not None:
+            a, b = s.selection.normalized()
+            in_lane = s.selection.all_lanes or kind.lane == s.lane or kind.kind in ("labels", "ticks")
+            if in_lane:
+                sel = self._frame_cols(a, b)
+        return play, sel
+
+    def _frame_cols(self, a: int, b: int) -> range | None:
+        v = self.view
+        c0 = int((a - v.first) // v.fpc)
+        c1 = int((b + 1 - v.first) / v.fpc - 1e-9)
+        c0, c1 = max(c0, 0), min(c1, v.width - 1)
+        if c1 < c0:
+            c1 = c0
+        if c0 >= v.width or c1 < 0 or (b + 1) <= v.first:
+            return None
+        return range(c0, c1 + 1)
+
+    def render_line(self, y: int) -> Strip:
+        rows = self.rows()
+        width = self.size.width
+        if y >= len(rows) or width <= 0:
+            return Strip.blank(width)
+        if self.view.width != self.time_width():
+            self.view.resize(self.time_width(), self.session.length)
+        kind = rows[y]
+        row = self._row(y, kind)
+        gtext, gstyle = self._gutter(kind)
+        segments = [Segment(gtext[:width], gstyle)]
+        play, sel = self._overlay_columns(kind)
+        chars, styles = row.chars, row.styles
+        run_text, run_style = [], None
+        for col in range(min(len(chars), width - GUTTER)):
+            st = STYLES[styles[col]]
+            if sel is not None and col in sel:
+                st = st + SELECTION
+            if play is not None and col in play:
+                st = st + PLAYHEAD
+            if st is not run_style and st != run_style:
+                if run_text:
+                    segments.append(Segment("".join(run_text), run_style))
+                run_text, run_style = [], st
+            run_text.append(chars[col])
+        if run_text:
+            segments.append(Segment("".join(run_text), run_style))
+        return Strip(segments, width).adjust_cell_length(width)
+
+    # -- mouse ------------------------------------------------------------------
+    def _hit(self, x: int, y: int) -> tuple[int, int | None, bool, bool]:
+        rows = self.rows()
+        kind = rows[y] if 0 <= y < len(rows) else RowKind("labels")
+        col = max(0, x - GUTTER)
+        frame = self.view.frame_at(col)
+        ruler = kind.kind in ("labels", "ticks")
+        wave = kind.kind == "wave"
+        return frame, kind.lane, ruler, wave
+
+    def on_mouse_down(self, event: events.MouseDown) -> None:
+        frame, lane, ruler, wave = self._hit(event.x, event.y)
+        self._drag_from = (frame, lane, ruler, bool(event.shift) and (ruler or wave))
+        self.capture_mouse()
+        self.post_message(self.Clicked(frame, lane, ruler))
+
+    def on_mouse_move(self, event: events.MouseMove) -> None:
+        if self._drag_from is None or not event.button:
+            return
+        start, lane, ruler, scrub = self._drag_from
+        frame, *_ = self._hit(event.x, event.y)
+        self.post_message(self.Dragged(start, frame, lane, ruler, scrub))
+
+    def on_mouse_up(self, event: events.MouseUp) -> None:
+        self._drag_from = None
+        self.release_mouse()
+
+    def on_mouse_scroll_down(self, event: events.MouseScrollDown) -> None:
+        frame, *_ = self._hit(event.x, event.y)
+        self.post_message(self.Wheel(1, bool(event.ctrl), frame))
+        event.stop()
+
+    def on_mouse_scroll_up(self, event: events.MouseScrollUp) -> None:
+        frame, *_ = self._hit(event.x, event.y)
+        self.post_message(self.Wheel(-1, bool(event.ctrl), frame))
+        event.stop()

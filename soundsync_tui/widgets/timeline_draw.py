@@ -1,0 +1,226 @@
+"""Drawing the timeline rows as cells: characters and style names per column.
+
+Pure functions of the session, the viewport and the waveform columns; the
+widget turns the cells into Strips and caches them.  Text from files is
+sanitised (:func:`safe_char`).
+"""
+
+from __future__ import annotations
+
+import math
+import unicodedata
+
+from ..model.curves import weights_at
+from ..model.timing import format_frame
+
+UNICODE = {
+    "flat": "┃", "linear": "╱", "smooth": "∿", "grid": "┊", "tick10": "│", "tick1": "╵",
+    "second": "┃", "many": "╪", "base": "─", "levels": " ▁▂▃▄▅▆▇█",
+    "full": "█", "upper": "▀", "lower": "▄", "center": "─",
+}
+ASCII = {
+    "flat": "|", "linear": "/", "smooth": "~", "grid": ":", "tick10": "|", "tick1": "'",
+    "second": "!", "many": "#", "base": "-", "levels": " .:-=+*#%",
+    "full": "#", "upper": "'", "lower": ".", "center": "-",
+}
+
+KEY_COLOURS = 8  # style names key0 .. key7
+
+
+def safe_char(ch: str, ascii_only: bool = False) -> str:
+    """One cell's character: control/format/combining/wide characters become '?'."""
+    if not ch:
+        return " "
+    cat = unicodedata.category(ch)
+    if cat[0] in "CZ" and ch != " " or cat in ("Mn", "Me", "Mc"):
+        return "?"
+    if ascii_only and not ch.isascii():
+        return "?"
+    if unicodedata.east_asian_width(ch) in ("W", "F"):
+        return "?"
+    return ch
+
+
+def safe_text(text: str, ascii_only: bool = False) -> str:
+    return "".join(safe_char(c, ascii_only) for c in text)
+
+
+class Row:
+    """``width`` cells: characters and style names."""
+
+    __slots__ = ("chars", "styles")
+
+    def __init__(self, width: int, fill: str = " ", style: str = "bg"):
+        self.chars = [fill] * width
+        self.styles = [style] * width
+
+    def put(self, col: int, text: str, style: str) -> None:
+        for i, ch in enumerate(text):
+            c = col + i
+            if 0 <= c < len(self.chars):
+                self.chars[c] = ch
+                self.styles[c] = style
+
+
+def label_step(fpc: float, width_chars: int) -> int:
+    """Frames between ruler labels: a multiple of 10 (or 1, 2, 5) wide enough."""
+    for step in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000,
+                 100000, 200000, 500000):
+        if step / fpc >= width_chars + 1:
+            return step
+    return 1000000
+
+
+def _column_has_multiple(view, col: int, n: float) -> float | None:
+    a, b = view.column_frames(col)
+    m = math.ceil(a / n - 1e-9) * n
+    return m if m < b - 1e-9 else None
+
+
+def ruler_rows(view, fps: float, length: int, g: dict) -> tuple[Row, Row]:
+    w = view.width
+    labels, ticks = Row(w), Row(w, g["base"], "grid")
+    step = label_step(view.fpc, len(str(int(view.last))) + 1)
+    first, last = view.visible_frames()
+    f = math.ceil(first / step) * step
+    while f <= last:
+        col = view.column_of(f)
+        if col is not None:
+            labels.put(col, str(f), "ruler")
+        f += step
+    sec = max(1, round(fps))
+    for col in range(w):
+        a, _ = view.column_frames(col)
+        if a >= length:
+            ticks.chars[col] = " "
+            continue
+        if _column_has_multiple(view, col, fps) is not None:
+            ticks.chars[col], ticks.styles[col] = g["second"], "second"
+        elif _column_has_multiple(view, col, 10) is not None:
+            ticks.chars[col], ticks.styles[col] = g["tick10"], "ruler"
+        elif view.fpc <= 1 and _column_has_multiple(view, col, 1) is not None:
+            ticks.chars[col] = g["tick1"]
+    # seconds labels after each second tick, when there is room
+    s_step = max(1, math.ceil((6 * view.fpc) / sec))
+    s = math.ceil(first / (sec * s_step)) * s_step
+    while s * sec <= last:
+        col = view.column_of(s * fps)
+        if col is not None and col + 1 < w:
+            ticks.put(col + 1, f"{s}s", "seconds")
+        s += s_step
+    return labels, ticks
+
+
+def wave_rows(view, columns, height: int, g: dict, status: str | None, sound_frames: int) -> list[Row]:
+    """Waveform rows from per-column (mins, maxs, rms) in [-1, 1]; ``status``
+    replaces the drawing (computing, no sound)."""
+    w = view.width
+    rows = [Row(w) for _ in range(height)]
+    if columns is None:
+        mid = rows[height // 2]
+        for col in range(w):
+            a, _ = view.column_frames(col)
+            if a < max(sound_frames, 1):
+                mid.chars[col], mid.styles[col] = g["center"], "grid"
+        if status:
+            mid.put(max(0, (w - len(status)) // 2), status[:w], "status")
+        return rows
+    mins, maxs, rms = columns
+    sub = 2 * height
+    for col in range(w):
+        lo, hi, r = float(mins[col]), float(maxs[col]), float(rms[col])
+        if lo > hi:  # no samples in this column (past the end)
+            continue
+        top = int(math.floor((1 - hi) / 2 * sub))
+        bottom = int(math.ceil((1 - lo) / 2 * sub))
+        if bottom <= top:
+            top = min(top, sub - 1)
+            bottom = top + 1
+        rtop = (1 - r) / 2 * sub
+        rbot = (1 + r) / 2 * sub
+        for y in range(height):
+            u, d = 2 * y, 2 * y + 1
+            up = top <= u < bottom
+            down = top <= d < bottom
+            if not (up or down):
+                continue
+            ch = g["full"] if up and down else g["upper"] if up else g["lower"]
+            inner = rtop <= d and u < rbot
+            rows[y].chars[col] = ch
+            rows[y].styles[col] = "rms" if inner else "peak"
+    return rows
+
+
+def grid_row(view, length: int, g: dict) -> Row:
+    row = Row(view.width)
+    for col in range(view.width):
+        a, _ = view.column_frames(col)
+        if a < length and _column_has_multiple(view, col, 10) is not None:
+            row.chars[col], row.styles[col] = g["grid"], "grid"
+    return row
+
+
+def mark_row(view, track, length: int, g: dict, ascii_only: bool) -> Row:
+    row = grid_row(view, length, g)
+    first, last = view.first, view.last
+    used: dict[int, int] = {}
+    for m in track.marks_between(math.floor(first), last):
+        col = view.column_of(m.frame)
+        if col is None:
+            continue
+        used[col] = used.get(col, 0) + 1
+        ch = safe_char(m.char, ascii_only) if used[col] == 1 else "+"
+        row.chars[col], row.styles[col] = ch, "mark"
+    return row
+
+
+def key_style(keyset, key: str) -> str:
+    if keyset is None:
+        return "key0"
+    i = keyset.index(key)
+    return "unknown" if i < 0 else f"key{i % KEY_COLOURS}"
+
+
+def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tuple[Row, Row]:
+    """The events row (glyph + label per event) and the curve row."""
+    events_row = grid_row(view, length, g)
+    curve = Row(view.width)
+    if kt is None or not kt.events:
+        return events_row, curve
+    w = view.width
+    first, last = view.first, view.last
+    visible = kt.events_between(math.floor(first), last)
+    cols = [view.column_of(e.frame) for e in visible]
+    for i, (e, col) in enumerate(zip(visible, cols, strict=True)):
+        if col is None:
+            continue
+        style = key_style(keyset, e.key)
+        nxt = next((c for c in cols[i + 1:] if c is not None and c != col), w)
+        crowded = i + 1 < len(cols) and cols[i + 1] == col
+        glyph = g["many"] if crowded else g.get(e.smooth, "?")
+        events_row.chars[col], events_row.styles[col] = glyph, style
+        label = safe_text(e.key, ascii_only)
+        if e.value != 1.0:
+            label += ("x" if ascii_only else "×") + format_frame(round(e.value, 3))
+        room = nxt - col - 1
+        if room > 0:
+            events_row.put(col + 1, label[:room], style)
+    # the curve: weight of the key of the next event (its incoming transition)
+    levels = g["levels"]
+    top = max(1.0, max(abs(e.value) for e in kt.events))
+    events = kt.events
+    for col in range(w):
+        a, b = view.column_frames(col)
+        if a >= length:
+            break
+        mid = (a + b) / 2 if view.fpc > 1 else a
+        j = kt.index_before(mid)
+        if j < 0:
+            continue
+        target = events[j + 1] if j + 1 < len(events) else events[j]
+        weight = weights_at(events, mid).get(target.key, 0.0)
+        level = int(round(max(0.0, min(1.0, weight / top)) * (len(levels) - 1)))
+        if level:
+            curve.chars[col] = levels[level]
+            curve.styles[col] = key_style(keyset, target.key)
+    return events_row, curve
