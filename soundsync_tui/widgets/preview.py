@@ -344,7 +344,8 @@ class PosePreview(Horizontal):
         for name in self.keyset_names:
             keyset = self.keyset_file.sets[name]
             layer = []
-            for key_name, weight in weights_at(_events(self.track, name), frame).items():
+            weights = weights_at(_events(self.track, name), frame)
+            for key_name, weight in sorted(weights.items()):  # fixed order: same sums every run
                 thumb, problem = self._thumb(keyset, key_name)
                 if weight > 0 and thumb is not None and not problem:
                     layer.append((weight, thumb.rgb))
