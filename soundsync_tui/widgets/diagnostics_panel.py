@@ -36,7 +36,7 @@ class DiagnosticsPanel(OptionList):
         for i, d in enumerate(self.items):
             colour = "#ff6b6b" if d.severity == "error" else "#ffcc66"
             text = Text(no_wrap=True, overflow="ellipsis")
-            text.append(f"{d.severity[:4]} ", style=f"bold {colour}")
+            text.append(f"{d.severity:<8}", style=f"bold {colour}")
             text.append(f"{printable(Path(d.path).name)}:{d.line}:{d.column} ", style="dim")
             text.append(printable(d.message))
             text.append(f" [{d.code}]", style="dim")

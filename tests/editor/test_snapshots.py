@@ -1,0 +1,175 @@
+"""SVG snapshots of the editor's workflows (under tests/snapshots/editor/).
+
+The project is the demo's keyset, track and images with a synthetic sound
+(tone bursts), so the waveform is the same on every machine."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import soundfile as sf
+from pytest_textual_snapshot import SVGImageExtension
+
+from tests.editor.conftest import DEMO
+
+SNAPSHOTS = Path(__file__).resolve().parents[1] / "snapshots" / "editor"
+
+
+class EditorSVGExtension(SVGImageExtension):
+    @classmethod
+    def dirname(cls, *, test_location) -> str:
+        return str(SNAPSHOTS)
+
+
+@pytest.fixture
+def snapshot(snapshot):
+    original = type(snapshot).use_extension
+    snapshot.use_extension = lambda extension_class=None: original(snapshot, EditorSVGExtension)
+    return snapshot
+
+
+@pytest.fixture
+def project(tmp_path, monkeypatch):
+    target = tmp_path / "frog"
+    shutil.copytree(DEMO, target)
+    rate = 16000
+    t = np.arange(int(rate * 2.2)) / rate
+    envelope = np.clip(np.sin(2 * np.pi * 1.3 * t), 0, None) ** 2
+    tone = 0.8 * envelope * np.sin(2 * np.pi * 220 * t)
+    (target / "sound").mkdir(exist_ok=True)
+    sf.write(target / "sound" / "frog.wav", tone.astype(np.float32), rate, subtype="PCM_16")
+    monkeypatch.setenv("SOUNDSYNC_TUI_STATE", str(tmp_path / "state"))
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    return target
+
+
+def app_for(track, *extra):
+    from soundsync_tui.app import make_app
+    from soundsync_tui.loading import load_session
+
+    return make_app(load_session([str(track), "--no-audio", *extra]))
+
+
+async def settle(pilot):
+    await pilot.pause()
+    await pilot.app.workers.wait_for_complete()
+    await pilot.pause()
+    await pilot.pause()
+
+
+class TestOpenDemo:
+    """The demo opened: information bar with file, fps, timecode 00:00:00:00 and
+    frame 0; the ruler with frame numbers and seconds; the waveform of three tone
+    bursts; the mark lane (R, I, f); the head and foot lanes with their events,
+    smoothing glyphs, values and curves; the playhead on frame 0; the footer."""
+
+    def test_80x24(self, project, snap_compare):
+        assert snap_compare(app_for(project / "frog.track"), terminal_size=(80, 24),
+                            run_before=settle)
+
+    def test_200x50(self, project, snap_compare):
+        """At 200x50 the palette and the pose preview show beside the lanes and the
+        diagnostics panel says there are no problems."""
+        assert snap_compare(app_for(project / "frog.track"), terminal_size=(200, 50),
+                            run_before=settle)
+
+    def test_ascii(self, project, snap_compare):
+        """--ascii: the same screen drawn with ASCII characters only."""
+        assert snap_compare(app_for(project / "frog.track", "--ascii", "--no-images"),
+                            terminal_size=(100, 30), run_before=settle)
+
+
+class TestZoomAndSelection:
+    """Zoomed in twice around frame 20: the ruler labels every 5 frames, wider
+    event labels; then a selection of frames 20-30 highlighted in the head lane."""
+
+    def test_zoomed_selection(self, project, snap_compare):
+        async def run(pilot):
+            await settle(pilot)
+            await pilot.press("L", "L", "plus", "plus", "v", "L", "v")
+            await pilot.pause()
+
+        assert snap_compare(app_for(project / "frog.track", "--no-images"),
+                            terminal_size=(100, 30), run_before=run)
+
+
+class TestEditing:
+    """After inserting 'wide' at frame 2, moving the event of frame 4 to 6,
+    cycling its smoothing to linear and lowering its value to 0.9: the head lane
+    shows ╱open×0.9 at frame 6 and the [+] unsaved marker is on."""
+
+    def test_insert_move_smooth_value(self, project, snap_compare):
+        async def run(pilot):
+            await settle(pilot)
+            await pilot.press("l", "l", "3", "w", "greater_than_sign", "greater_than_sign", "t",
+                              "left_square_bracket")
+            await pilot.pause()
+
+        assert snap_compare(app_for(project / "frog.track", "--no-images"),
+                            terminal_size=(100, 30), run_before=run)
+
+    def test_undo_everything(self, project, snap_compare):
+        """The same edits, then undone: the lanes are as opened, the message says
+        what the last undo undid and the unsaved marker is off."""
+
+        async def run(pilot):
+            await settle(pilot)
+            await pilot.press("l", "l", "3", "w", "greater_than_sign", "t")
+            await pilot.press("u", "u", "u", "u")
+            await pilot.pause()
+
+        assert snap_compare(app_for(project / "frog.track", "--no-images"),
+                            terminal_size=(100, 30), run_before=run)
+
+    def test_mark(self, project, snap_compare):
+        """A mark 'k' inserted at frame 8 in the mark lane (the current lane)."""
+
+        async def run(pilot):
+            await settle(pilot)
+            await pilot.press("k", "right", "right", "right", "right", "right", "right", "right",
+                              "right", "m", "k")
+            await pilot.pause()
+
+        assert snap_compare(app_for(project / "frog.track", "--no-images"),
+                            terminal_size=(100, 30), run_before=run)
+
+
+class TestScreens:
+    def test_help(self, project, snap_compare):
+        """The help screen lists every binding with its keys."""
+
+        async def run(pilot):
+            await settle(pilot)
+            await pilot.press("question_mark")
+            await pilot.pause()
+
+        assert snap_compare(app_for(project / "frog.track", "--no-images"),
+                            terminal_size=(100, 40), run_before=run)
+
+    def test_unsaved_quit_prompt(self, project, snap_compare):
+        """q with an unsaved edit asks: Save / Quit without saving / Cancel."""
+
+        async def run(pilot):
+            await settle(pilot)
+            await pilot.press("2", "q")
+            await pilot.pause()
+
+        assert snap_compare(app_for(project / "frog.track", "--no-images"),
+                            terminal_size=(100, 30), run_before=run)
+
+    def test_broken_file(self, project, snap_compare):
+        """A track with a bad smooth type, a key not in its keyset, two events on
+        one frame and a control character: the lanes still show every loadable
+        event and the diagnostics panel lists each problem with line and column."""
+        track = project / "frog.track"
+        text = track.read_text()
+        text = text.replace("event 9 closed linear 1.0", "event 9 closed wobbly 1.0")
+        text = text.replace("event 14 wide smooth 0.8", "event 14 grin smooth 0.8\n        event 14 wide flat 1.0")
+        text = text.replace("mark 30 f", "mark 30 \x1b")
+        track.write_text(text)
+        assert snap_compare(app_for(track, "--no-images"), terminal_size=(100, 34),
+                            run_before=settle)
