@@ -159,7 +159,9 @@ def read_bytes(path: str | os.PathLike) -> bytes:
         raise ImageLoadError(path, exc.strerror or str(exc)) from None
 
 
-def decode(data: bytes, path: str | os.PathLike = "<bytes>") -> Picture:
+def decode(
+    data: bytes, path: str | os.PathLike = "<bytes>", *, box: tuple[int, int] | None = None
+) -> Picture:
     """Decode image bytes of any supported format.
 
     Parameters
@@ -168,6 +170,9 @@ def decode(data: bytes, path: str | os.PathLike = "<bytes>") -> Picture:
         The file's content.
     path : str or PathLike
         Used in error messages only.
+    box : (int, int), optional
+        When given, the picture is reduced to fit ``box`` pixels (keeping its
+        aspect ratio) as it is decoded, which is faster than decoding whole.
 
     Raises
     ------
@@ -184,25 +189,25 @@ def decode(data: bytes, path: str | os.PathLike = "<bytes>") -> Picture:
         raise ImageLoadError(
             path, f"{fmt[8:]} images are not supported (use " + ", ".join(SUPPORTED) + ")"
         )
-    if fmt == "PIX":
-        return Picture(_decode_pix(data, path), "PIX")
-    try:
-        return Picture(_decode_pillow(data, fmt, path), fmt)
-    except ImageLoadError:
-        if fmt == "SGI" and pix.looks_like_pix(data):  # a 474-pixel-wide PIX file
-            return Picture(_decode_pix(data, path), "PIX")
-        raise
+    if fmt != "PIX":
+        try:
+            return Picture(_decode_pillow(data, fmt, path, box), fmt)
+        except ImageLoadError:
+            if not (fmt == "SGI" and pix.looks_like_pix(data)):  # a 474-pixel-wide PIX file
+                raise
+    rgb = _decode_pix(data, path)
+    return Picture(rgb if box is None else resize_to_fit(rgb, *box), "PIX")
 
 
-def load_image(path: str | os.PathLike) -> Picture:
-    """Load an image file, identified by its content.
+def load_image(path: str | os.PathLike, *, box: tuple[int, int] | None = None) -> Picture:
+    """Load an image file, identified by its content (see :func:`decode`).
 
     Raises
     ------
     ImageLoadError
         See :func:`decode`; also for a missing or unreadable file.
     """
-    return decode(read_bytes(path), path)
+    return decode(read_bytes(path), path, box=box)
 
 
 def _decode_pix(data: bytes, path) -> np.ndarray:
@@ -212,7 +217,7 @@ def _decode_pix(data: bytes, path) -> np.ndarray:
         raise ImageLoadError(path, f"Alias PIX: {exc}") from None
 
 
-def _decode_pillow(data: bytes, fmt: str, path) -> np.ndarray:
+def _decode_pillow(data: bytes, fmt: str, path, box) -> np.ndarray:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", Image.DecompressionBombWarning)
@@ -220,8 +225,13 @@ def _decode_pillow(data: bytes, fmt: str, path) -> np.ndarray:
                 w, h = im.size
                 if w > MAX_SIDE or h > MAX_SIDE or w * h > MAX_PIXELS or w == 0 or h == 0:
                     raise ImageLoadError(path, f"{fmt}: image too large or empty ({w}x{h})")
+                if box is not None and fmt == "JPEG":
+                    im.draft("RGB", box)  # let the decoder scale down by 1/2..1/8
                 im.load()
-                return _to_rgb(im)
+                rgb = _to_rgb_image(im)
+                if box is not None:
+                    rgb = _resize_image(rgb, *box)
+                return np.asarray(rgb)
     except ImageLoadError:
         raise
     except (Image.DecompressionBombError, Image.DecompressionBombWarning) as exc:
@@ -233,18 +243,28 @@ def _decode_pillow(data: bytes, fmt: str, path) -> np.ndarray:
         raise ImageLoadError(path, f"{fmt}: corrupt or truncated image ({reason})") from None
 
 
-def _to_rgb(im: Image.Image) -> np.ndarray:
+def _to_rgb_image(im: Image.Image) -> Image.Image:
     if im.mode in ("I", "I;16", "I;16B", "I;16L", "F"):
         arr = np.asarray(im, dtype=np.float64)
         hi = float(arr.max()) if arr.size else 0.0
         scale = 255.0 / (65535.0 if hi > 255 else 255.0)
         grey = np.clip(arr * scale, 0, 255).astype(np.uint8)
-        return np.repeat(grey[:, :, None], 3, axis=2)
+        return Image.fromarray(np.repeat(grey[:, :, None], 3, axis=2))
     if im.mode in ("RGBA", "LA", "PA") or (im.mode == "P" and "transparency" in im.info):
         rgba = np.asarray(im.convert("RGBA"), dtype=np.uint16)
         alpha = rgba[:, :, 3:4]
-        return ((rgba[:, :, :3] * alpha + 127) // 255).astype(np.uint8)  # over black
-    return np.array(im.convert("RGB"), dtype=np.uint8)
+        return Image.fromarray(((rgba[:, :, :3] * alpha + 127) // 255).astype(np.uint8))  # over black
+    return im if im.mode == "RGB" else im.convert("RGB")
+
+
+def _resize_image(im: Image.Image, box_w: int, box_h: int) -> Image.Image:
+    w, h = im.size
+    tw, th = fit_size(w, h, box_w, box_h)
+    if (tw, th) == (w, h):
+        return im
+    if tw < w and th < h:
+        return im.resize((tw, th), Image.Resampling.BOX, reducing_gap=3.0)
+    return im.resize((tw, th), Image.Resampling.BILINEAR)
 
 
 def fit_size(width: int, height: int, box_w: int, box_h: int) -> tuple[int, int]:
@@ -261,11 +281,9 @@ def fit_size(width: int, height: int, box_w: int, box_h: int) -> tuple[int, int]
 def resize_to_fit(rgb: np.ndarray, box_w: int, box_h: int) -> np.ndarray:
     """Resize an RGB array to fit a pixel box, keeping its aspect ratio."""
     h, w = rgb.shape[:2]
-    tw, th = fit_size(w, h, box_w, box_h)
-    if (tw, th) == (w, h):
+    if fit_size(w, h, box_w, box_h) == (w, h):
         return rgb
-    resample = Image.Resampling.BOX if tw < w and th < h else Image.Resampling.BILINEAR
-    return np.asarray(Image.fromarray(rgb).resize((tw, th), resample))
+    return np.asarray(_resize_image(Image.fromarray(rgb), box_w, box_h))
 
 
 def placeholder(size: int = 16) -> np.ndarray:
@@ -333,8 +351,8 @@ class ThumbnailCache:
                 return hit
             self.misses += 1
         try:
-            picture = load_image(path)
-            thumb = Thumbnail(resize_to_fit(picture.rgb, box_w, box_h), None, picture.format)
+            picture = load_image(path, box=(box_w, box_h))
+            thumb = Thumbnail(picture.rgb, None, picture.format)
         except ImageLoadError as exc:
             side = max(2, min(box_w, box_h))
             thumb = Thumbnail(placeholder(side), str(exc), None)

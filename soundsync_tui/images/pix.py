@@ -129,12 +129,12 @@ def decode_pix(data: bytes) -> np.ndarray:
             f"run at byte {HEADER.size + i * record} crosses the end of scanline {row} "
             f"(starts at column {int(starts[i]) % width}, {int(counts[i])} pixels)"
         )
-    pixels = np.repeat(records[: last + 1, 1:], counts, axis=0)
     if channels == 3:
-        rgb = pixels[:, ::-1]  # stored blue, green, red
+        runs = records[: last + 1, 3:0:-1]  # stored blue, green, red
     else:
-        rgb = np.repeat(pixels, 3, axis=1)
-    return np.ascontiguousarray(rgb).reshape(height, width, 3)
+        runs = np.repeat(records[: last + 1, 1:], 3, axis=1)
+    # reorder the (few) runs, not the (many) pixels; repeat gives a fresh array
+    return np.repeat(runs, counts, axis=0).reshape(height, width, 3)
 
 
 def encode_pix(rgb: np.ndarray, *, bits: int = 24, x_offset: int = 0, y_offset: int = 0) -> bytes:

@@ -1,0 +1,104 @@
+"""Benchmark: a keyshape palette's thumbnails, cold and cached.
+
+Loads and renders 20 keyshape images (384x288, 10 Alias PIX and 10 PNG, no
+extensions) into thumbnails of 16x8 cells, as the palette does:
+content sniffing, decoding, resizing, half-block rendering and Textual strips.
+
+- ``palette_cold_ms``: empty caches (every file read, decoded, resized, drawn)
+- ``palette_warm_ms``: the same 20 with the thumbnail and strip caches warm
+- ``baseline_pillow_ms``: a plain Pillow ``open`` + ``resize`` of the same 20
+  images saved as PNG (Pillow cannot read PIX), measured in the same run
+
+Run: ``python bench/images.py`` (median of ``--repeat`` runs, default 15).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from soundsync_tui.images import demo_art
+from soundsync_tui.images.load import ThumbnailCache
+from soundsync_tui.images.pix import encode_pix
+from soundsync_tui.widgets import palette
+
+CELLS = (16, 8)
+SIZE = (384, 288)
+
+
+def make_files(folder: Path) -> tuple[list[Path], list[Path]]:
+    """20 keyshape images in project form, and the same as PNG for the baseline."""
+    shapes = ["open", "closed", "wide", "open2", "croak", "stomp", "lift"]
+    ours, pngs = [], []
+    for i in range(20):
+        if i < len(shapes):
+            rgb = demo_art.draw_keyshape(shapes[i])
+        else:
+            rgb = demo_art.draw_reference(i - len(shapes) + 1, 13)
+        big = np.asarray(Image.fromarray(rgb).resize(SIZE, Image.Resampling.NEAREST))
+        path = folder / f"key.{i}"
+        if i % 2:
+            Image.fromarray(big).save(path, format="PNG")
+        else:
+            path.write_bytes(encode_pix(big))
+        png = folder / f"base{i}.png"
+        Image.fromarray(big).save(png, format="PNG")
+        ours.append(path)
+        pngs.append(png)
+    return ours, pngs
+
+
+def palette_pass(files: list[Path], cache: ThumbnailCache) -> None:
+    w, h = CELLS
+    for path in files:
+        thumb = cache.thumbnail(path, w, 2 * h)
+        strips = palette.image_strips(thumb, w, h)
+        assert len(strips) == h
+
+
+def baseline_pass(pngs: list[Path]) -> None:
+    w, h = CELLS
+    for path in pngs:
+        with Image.open(path) as im:
+            im.convert("RGB").resize((w, 2 * h * 3 // 4), Image.Resampling.BOX)
+
+
+def timed(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return (time.perf_counter() - t0) * 1000.0
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=15)
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        files, pngs = make_files(Path(tmp))
+        baseline_pass(pngs)  # warm the OS file cache and Pillow's plug-in imports
+        palette_pass(files, ThumbnailCache())
+        cold, warm, base = [], [], []
+        for _ in range(args.repeat):
+            palette._STRIP_CACHE.clear()
+            cache = ThumbnailCache()
+            cold.append(timed(lambda c=cache: palette_pass(files, c)))
+            warm.append(timed(lambda c=cache: palette_pass(files, c)))
+            base.append(timed(lambda: baseline_pass(pngs)))
+    med = statistics.median
+    print(f"files: 20 ({SIZE[0]}x{SIZE[1]}, 10 PIX + 10 PNG) -> {CELLS[0]}x{CELLS[1]} cells, "
+          f"median of {args.repeat}")
+    print(f"palette_cold_ms {med(cold):.2f}")
+    print(f"palette_warm_ms {med(warm):.3f}")
+    print(f"baseline_pillow_ms {med(base):.2f}  (Pillow open+resize of the same images as PNG)")
+    print(f"cold/baseline {med(cold) / med(base):.2f}x  warm/baseline {med(warm) / med(base):.3f}x")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
