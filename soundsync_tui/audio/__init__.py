@@ -11,14 +11,21 @@ from __future__ import annotations
 
 from .peaks import Cancelled, Pyramid, build_pyramid
 from .peaks_cache import load_or_build_pyramid
+from .player import Device, RealPlayer, list_devices, make_player
+from .silent import SilentPlayer
 from .source import SoundError, SoundSource, open_sound
 
 __all__ = [
     "Cancelled",
+    "Device",
     "Pyramid",
+    "RealPlayer",
+    "SilentPlayer",
     "SoundError",
     "SoundSource",
     "build_pyramid",
+    "list_devices",
     "load_or_build_pyramid",
+    "make_player",
     "open_sound",
 ]

@@ -1,0 +1,185 @@
+"""The silent player (the fallback without PortAudio or a device), make_player's
+fallbacks, device choice, the voice renderer and the recording fake."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from soundsync_tui.audio import player as player_mod
+from soundsync_tui.audio.fake import FakePlayer
+from soundsync_tui.audio.player import Device, find_device, make_player
+from soundsync_tui.audio.silent import SilentPlayer, as_playable
+from soundsync_tui.audio.voice import Renderer, make_play_voice, make_scrub_voice
+
+
+def test_silent_player_keeps_time():
+    p = SilentPlayer("no device")
+    assert not p.available and p.reason == "no device"
+    with pytest.raises(RuntimeError):
+        p.play(0, 10)
+    p.load(np.zeros(48000, np.float32), 48000)
+    p.play(0, 48000)
+    assert p.playing
+    time.sleep(0.05)
+    pos = p.position
+    assert 0 < pos < 48000 * 0.5  # about 2400 after 50 ms, generous for a busy machine
+    time.sleep(0.02)
+    assert p.position > pos
+    p.stop()
+    assert not p.playing
+    stopped = p.position
+    time.sleep(0.01)
+    assert p.position == stopped
+
+
+def test_silent_once_ends_loop_wraps_reverse_runs_backwards():
+    p = SilentPlayer()
+    p.load(np.zeros((1000, 2), np.float32), 48000)
+    p.play(100, 580)  # 10 ms
+    time.sleep(0.03)
+    assert not p.playing and p.position == 580
+    p.play(100, 580, loop=True)
+    time.sleep(0.03)
+    assert p.playing and 100 <= p.position < 580
+    p.play(100, 980, reverse=True, speed=1.25)
+    time.sleep(0.005)
+    assert 100 <= p.position < 979
+    p.scrub(2, 100)  # 480 samples a frame at 48 kHz / 100 fps
+    assert p.playing and 960 <= p.position < 1000
+    time.sleep(0.03)
+    assert not p.playing
+    p.scrub(50, 100)  # past the end: nothing to play
+    assert not p.playing
+
+
+def test_make_player_falls_back_without_portaudio():
+    code = (
+        "import ctypes.util\n"
+        "ctypes.util.find_library = lambda name: None\n"
+        "from soundsync_tui.audio.player import make_player as mp\n"
+        "import numpy as np\n"
+        "p = mp()\n"
+        "print(p.available, p.reason)\n"
+        "p.load(np.zeros(100, np.float32), 8000); p.play(); p.scrub(0, 30); p.stop()\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("False PortAudio not found")
+    assert "apt-get install libportaudio2" in out.stdout
+
+
+def test_make_player_without_devices_is_silent(monkeypatch):
+    monkeypatch.setattr(player_mod, "list_devices", lambda: [])
+    p = make_player()
+    assert not p.available and p.reason == "no audio output device"
+
+
+DEVICES = [
+    Device(0, "HDA Intel: ALC (hw:0,0)", "ALSA", 2, 48000.0, False),
+    Device(3, "pulse", "ALSA", 32, 44100.0, False),
+    Device(5, "default", "ALSA", 32, 44100.0, True),
+]
+
+
+def test_find_device_by_default_index_and_name():
+    assert find_device(None, DEVICES).index == 5
+    assert find_device("3", DEVICES).name == "pulse"
+    assert find_device(0, DEVICES).index == 0
+    assert find_device("PULSE", DEVICES).index == 3
+    assert "no output device number 9" == find_device("9", DEVICES)
+    assert "no output device named 'usb'" in find_device("usb", DEVICES)
+    assert "several" in find_device("a", DEVICES)
+    assert find_device(None, []) == "no audio output device"
+    assert str(DEVICES[2]).startswith("*   5  default")
+
+
+def test_make_player_with_an_unknown_device_says_so(monkeypatch):
+    monkeypatch.setattr(player_mod, "list_devices", lambda: DEVICES)
+    monkeypatch.setattr(player_mod, "_import_sounddevice", lambda: (object(), None))
+    p = make_player("usb")
+    assert not p.available and "no output device named 'usb'" in p.reason
+
+
+def test_as_playable_shapes():
+    a, r = as_playable(np.array([0, 16384, -32768], np.int16), 8000)
+    assert a.shape == (3, 1) and a.dtype == np.float32 and a[:, 0].tolist() == [0, 0.5, -1]
+    a, _ = as_playable(np.ones((4, 6), np.float32), 8000)
+    assert a.shape == (4, 1)
+    with pytest.raises(ValueError):
+        as_playable(np.zeros(0), 8000)
+    with pytest.raises(ValueError):
+        as_playable(np.zeros(5), 0)
+
+
+def test_voice_validation():
+    with pytest.raises(ValueError):
+        make_play_voice(100, 0, 50, speed=0)
+    with pytest.raises(ValueError):
+        make_play_voice(100, 60, 50)
+    v = make_play_voice(100, -5, 500, reverse=True)
+    assert (v.start, v.end, v.step, v.begin) == (0, 100, -1.0, 99.0)
+    s = make_scrub_voice(48000, 48000, 3, 30)
+    assert (s.start, s.end) == (4800, 6400) and s.envelope.shape == (1600, 1)
+    assert s.envelope[0, 0] < 0.05 and s.envelope[800, 0] == 1 and s.envelope[-1, 0] < 0.05
+    assert make_scrub_voice(48000, 48000, 30, 30) is None
+
+
+def render(renderer, frames, block=256):
+    out = np.zeros((frames, renderer.buffer.shape[1]), np.float32)
+    for k in range(0, frames, block):
+        renderer.render(out[k : k + block])
+    return out
+
+
+def test_renderer_in_process():
+    """The callback's arithmetic without a device (the real tests prove it through PortAudio)."""
+    buf = np.arange(1000, dtype=np.float32)[:, None] / 1000
+    r = Renderer(buf, 1000)
+    r.pending = make_play_voice(1000, 10, 300, loop=True)
+    out = render(r, 700)
+    np.testing.assert_array_equal(out[:290, 0], buf[10:300, 0])
+    np.testing.assert_array_equal(out[290:580, 0], buf[10:300, 0])
+    r.pending = make_play_voice(1000, 0, 1000, speed=1.25)
+    out = render(r, 900)
+    f = r.fade_len  # the looping voice it replaced fades out over the first samples
+    np.testing.assert_allclose(out[f:800, 0], np.arange(f, 800) * 1.25 / 1000, atol=1e-6)
+    assert np.all(out[:f, 0] > np.arange(f) * 1.25 / 1000)
+    assert not np.any(out[800:])
+    assert r.pending.done
+    # replacing a sounding voice fades it out instead of cutting it
+    r.pending = make_play_voice(1000, 500, 1000)
+    render(r, 256)
+    r.pending = None
+    out = render(r, 256)
+    gains = np.linspace(1, 0, f + 2)[1:-1]
+    np.testing.assert_allclose(out[:f, 0], buf[756 : 756 + f, 0] * gains, rtol=1e-6)
+    assert not np.any(out[f:])
+
+
+def test_fake_player_records_calls():
+    p = FakePlayer()
+    assert p.available
+    p.load(np.zeros((48000, 2), np.float32), 48000)
+    p.play(100, 2000, loop=True, speed=1.25)
+    p.scrub(3, 30)
+    p.stop()
+    assert p.names() == ["load", "play", "scrub", "stop"]
+    assert p.calls[1] == ("play", 100, 2000, True, 1.25, False)
+    assert p.calls[2] == ("scrub", 3, 30.0, 4800, 6400)
+    with pytest.raises(ValueError):
+        p.play(0, 10, speed=9)
+    assert FakePlayer(available=False, reason="audio off").reason == "audio off"
+
+
+def test_audio_package_imports_neither_textual_nor_sounddevice():
+    code = (
+        "import sys, soundsync_tui.audio, soundsync_tui.audio.player, soundsync_tui.audio.fake\n"
+        "print('textual' in sys.modules, 'sounddevice' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.stdout.split() == ["False", "False"], out.stderr
