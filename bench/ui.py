@@ -1,0 +1,212 @@
+"""Benchmark: editor start-up and key latency in a real pseudo-terminal.
+
+(a) process start to the first painted frame: the editor on the demo against
+    a bare Textual app (``startup_vs_bare_ratio``, goal <= 1.3);
+(b) median key-press-to-frame time for ``right`` and for inserting an event
+    (``1``) on a large document (a 60-minute sound, 20 keytracks of 5,000
+    events) at 200x50, against the same measurement on a minimal Line-API
+    Textual app (``key_latency_vs_floor_ratio``, goal <= 2).
+
+The key's bytes are written to the pty and the output is read until the
+frame that shows the change has arrived ("frame N" in the information bar,
+or the floor app's counter).
+
+    python bench/ui.py [--quick]
+"""
+
+from __future__ import annotations
+
+import os
+import pty
+import select
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BARE = textwrap.dedent("""
+    from textual.app import App
+    from textual.widgets import Static
+    class Bare(App):
+        def compose(self):
+            yield Static("READY-0")
+    Bare().run()
+""")
+FLOOR = textwrap.dedent("""
+    from textual.app import App
+    from textual.strip import Strip
+    from textual.widget import Widget
+    from rich.segment import Segment
+    class Lines(Widget):
+        n = 0
+        def render_line(self, y):
+            return Strip([Segment(f"frame {self.n} row {y}".ljust(self.size.width))])
+    class Floor(App):
+        BINDINGS = [("right", "step", "step"), ("1", "step", "step")]
+        def compose(self):
+            yield Lines()
+        def action_step(self):
+            w = self.query_one(Lines)
+            w.n += 1
+            w.refresh()
+    Floor().run()
+""")
+
+
+class Pty:
+    def __init__(self, argv, cwd=None, size=(200, 50), env=None):
+        self.master, slave = pty.openpty()
+        import fcntl
+        import struct
+        import termios
+
+        fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", size[1], size[0], 0, 0))
+        env = dict(os.environ if env is None else env, TERM="xterm-256color", COLUMNS=str(size[0]),
+                   LINES=str(size[1]))
+        self.t0 = time.perf_counter()
+        self.proc = subprocess.Popen(argv, stdin=slave, stdout=slave, stderr=slave, cwd=cwd,
+                                     env=env, close_fds=True, start_new_session=True)
+        os.close(slave)
+        self.buf = b""
+
+    def read_until(self, pattern: bytes, timeout: float = 60.0) -> float:
+        """Seconds until ``pattern`` has been read (from the last mark)."""
+        end = time.perf_counter() + timeout
+        while pattern not in self.buf:
+            left = end - time.perf_counter()
+            if left <= 0:
+                raise TimeoutError(pattern)
+            r, _, _ = select.select([self.master], [], [], left)
+            if r:
+                try:
+                    data = os.read(self.master, 65536)
+                except OSError:
+                    raise TimeoutError(pattern) from None
+                self.buf += data
+        return time.perf_counter()
+
+    def send(self, data: bytes) -> float:
+        self.buf = b""
+        t = time.perf_counter()
+        os.write(self.master, data)
+        return t
+
+    def drain(self, quiet: float = 0.3) -> None:
+        while True:
+            r, _, _ = select.select([self.master], [], [], quiet)
+            if not r:
+                return
+            try:
+                os.read(self.master, 65536)
+            except OSError:
+                return
+
+    def close(self) -> None:
+        try:
+            self.proc.kill()
+        except ProcessLookupError:
+            pass
+        self.proc.wait()
+        os.close(self.master)
+
+
+def startup(argv, marker: bytes, cwd=None, env=None) -> float:
+    p = Pty(argv, cwd=cwd, env=env)
+    try:
+        return p.read_until(marker) - p.t0
+    finally:
+        p.close()
+
+
+def key_latency(argv, cwd, keys: bytes, expect, n: int, env=None) -> float:
+    """Median seconds from writing ``keys`` to reading the frame ``expect(i)``."""
+    p = Pty(argv, cwd=cwd, env=env)
+    try:
+        p.read_until(expect(0))
+        p.drain(1.0)
+        times = []
+        for i in range(1, n + 1):
+            t = p.send(keys)
+            times.append(p.read_until(expect(i)) - t)
+            p.drain(0.05)
+        return statistics.median(times)
+    finally:
+        p.close()
+
+
+def make_large(folder: Path, minutes: float) -> Path:
+    import numpy as np
+    import soundfile as sf
+
+    rate = 8000
+    n = int(minutes * 60 * rate)
+    rng = np.random.default_rng(1)
+    with sf.SoundFile(folder / "long.wav", "w", rate, 1, "PCM_16") as f:
+        block = rate * 60
+        for start in range(0, n, block):
+            m = min(block, n - start)
+            f.write((rng.standard_normal(m) * 3000).astype(np.int16))
+    keys = ["a", "b", "c", "d", "e"]
+    ks = ["wire w 0"]
+    tr = ["sound long.wav", "fps 24", ""]
+    for t in range(20):
+        ks.append(f"begin keyset k{t}")
+        ks += [f"\tkey {k} {i * 10} img" for i, k in enumerate(keys)]
+        ks.append("end")
+        tr.append(f"begin keytrack k{t}")
+        tr += [f"\tevent {e * 17 + 5} {keys[e % 5]} flat 1.0" for e in range(5000)]
+        tr += ["end", ""]
+    (folder / "large.keyset").write_text("\n".join(ks) + "\n")
+    (folder / "large.track").write_text("\n".join(tr) + "\n")
+    (folder / "pix").mkdir()
+    return folder / "large.track"
+
+
+def main() -> int:
+    quick = "--quick" in sys.argv
+    py = sys.executable
+    tmp = Path(tempfile.mkdtemp())
+    env = dict(os.environ, XDG_CACHE_HOME=str(tmp / "cache"), XDG_STATE_HOME=str(tmp / "state"),
+               XDG_CONFIG_HOME=str(tmp / "config"))
+    try:
+        demo = tmp / "demo"
+        shutil.copytree(ROOT / "soundsync_tui" / "demo" / "frog", demo)
+        (tmp / "bare.py").write_text(BARE)
+        (tmp / "floor.py").write_text(FLOOR)
+        runs = 3 if quick else 7
+        bare = statistics.median(startup([py, str(tmp / "bare.py")], b"READY-0") for _ in range(runs))
+        editor = statistics.median(
+            startup([py, "-m", "soundsync_tui", "frog.track", "--no-audio"], b"frame 0", cwd=demo,
+                    env=env) for _ in range(runs))
+        print(f"bare_first_frame_ms {bare * 1000:.0f}")
+        print(f"editor_first_frame_ms {editor * 1000:.0f}")
+        print(f"startup_vs_bare_ratio {editor / bare:.2f}  (goal <= 1.3)")
+
+        large = make_large(tmp, 6 if quick else 60)
+        n = 10 if quick else 30
+        floor = key_latency([py, str(tmp / "floor.py")], tmp, b"\x1b[C",
+                            lambda i: f"frame {i} row 0".encode(), n)
+        cmd = [py, "-m", "soundsync_tui", str(large), "--no-audio", "--no-images"]
+        right = key_latency(cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env)
+        # insert: move one frame, then '1' inserts; wait for the message of the insert
+        insert = key_latency(cmd, tmp, b"1", lambda i: b"frame 0" if i == 0 else
+                             b"insert a at 0", 1 if quick else 3, env=env)
+        print(f"floor_key_ms {floor * 1000:.1f}")
+        print(f"editor_right_ms {right * 1000:.1f}")
+        print(f"editor_insert_ms {insert * 1000:.1f}")
+        print(f"key_latency_vs_floor_ratio {right / floor:.2f} (right), "
+              f"{insert / floor:.2f} (insert)  (goal <= 2)")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
+
+
