@@ -264,3 +264,23 @@ def test_dominant_keys_uses_the_track():
     kf = load_keyset(DEMO / "frog.keyset")
     track = parse_track("fps 24\nbegin keytrack foot\n    event 3 stomp flat 1.0\nend\n")
     assert dominant_keys(kf, track, 5) == {"head": None, "foot": "stomp"}
+
+
+@run
+@pytest.mark.parametrize("mode", ["ascii", "256"])
+async def test_palette_modes(mode):
+    kf, _, project = demo_files()
+    app = PaletteApp(kf, project, mode=mode)
+    async with app.run_test(size=(100, 40)) as pilot:
+        await settle(pilot)
+        tile = next(iter(app.query(KeyTile)))
+        rows = [tile.render_line(y) for y in range(6)]
+        segments = [seg for row in rows for seg in row]
+        if mode == "ascii":
+            assert all(seg.text.isascii() for seg in segments)
+            assert any(set(seg.text) - {" "} for seg in segments)  # the frog is drawn
+        else:
+            colours = {seg.style.color for seg in segments if seg.style and seg.style.color}
+            assert colours and all(c.number is not None and c.number >= 16 for c in colours
+                                   if c.type.name == "EIGHT_BIT")
+            assert any(c.type.name == "EIGHT_BIT" for c in colours)
