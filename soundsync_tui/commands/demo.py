@@ -4,7 +4,7 @@ Copies the packaged frog project (``soundsync_tui/demo/frog``: sound, keyset,
 track and keyshape images) to the user data folder
 (``platformdirs.user_data_dir("soundsync-tui")/demo``) the first time, or
 again with ``--fresh`` (overwriting the user's changes to it), then opens its
-track in the editor.
+track in the editor (``--no-edit``: only copy and say where).
 """
 
 from __future__ import annotations
@@ -22,6 +22,8 @@ def add_arguments(parser) -> None:
     """Declare the command's options."""
     parser.add_argument("--fresh", action="store_true",
                         help="copy the demo again, overwriting the earlier copy")
+    parser.add_argument("--no-edit", action="store_true",
+                        help="only copy the demo and print where it is")
 
 
 def demo_folder() -> Path:
@@ -70,6 +72,8 @@ def run(args) -> int:
         return fail("demo", f"cannot copy the demo project to {demo_folder()}: "
                     f"{exc.strerror or exc}")
     say(f"demo project: {track.parent}")
+    if args.no_edit:
+        return 0
     from soundsync_tui.commands import edit_session
 
     return int(edit_session.main([str(track)]) or 0)

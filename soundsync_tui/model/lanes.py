@@ -11,6 +11,16 @@ from .timing import format_frame
 from .track import Event, Keytrack, Mark, TrackFile
 
 
+def _as_written(name: str, value):
+    """``value`` as it reads back from the text a new line writes for it
+    (frames to 3 decimals, values to 4), so view and file always agree."""
+    if name == "frame":
+        return float(format_frame(value))
+    if name == "value":
+        return float(format_value(value))
+    return value
+
+
 class EditError(ValueError):
     """An edit that cannot be made (the message says why, for a person)."""
 
@@ -87,8 +97,13 @@ class LaneChange:
         self.doc = doc
         self.lane = lane
         self.adds = list(adds)
+        for item in self.adds:  # the view holds what the line will say
+            for name in ("frame", "value"):
+                if hasattr(item, name):
+                    setattr(item, name, _as_written(name, getattr(item, name)))
         self.removes = list(removes)
-        self.changes = [(item, dict(fields)) for item, fields in changes]
+        self.changes = [(item, {k: _as_written(k, v) for k, v in fields.items()})
+                        for item, fields in changes]
         self.label = label
         self._saved = None
         self._new_lines: dict[int, Line] = {}
