@@ -230,6 +230,10 @@ class PosePreview(Horizontal):
     def on_mount(self) -> None:
         self._sync_windows()
         self.run_worker(self._preload, thread=True, exclusive=True, group="preview-images")
+        # a frame asked for before mounting (or the start, frame 0) is shown now
+        frame = self._pending if self._pending is not None else (self.frame or 0.0)
+        self._pending = None
+        self._draw(frame)
 
     def _preload(self) -> None:
         w, h = self.image_size
@@ -280,7 +284,7 @@ class PosePreview(Horizontal):
     def show_frame(self, frame: float) -> None:
         """Show the pose at ``frame`` (coalesced; the last call always wins)."""
         self._pending = frame
-        if self._timer is not None:
+        if self._timer is not None or not self.is_mounted:
             return
         wait = MIN_INTERVAL - (time.monotonic() - self._last_draw)
         if wait <= 0:

@@ -236,7 +236,7 @@ async def test_windows_can_be_switched_off():
         assert not app.query_one("#reference-window").display
         assert not app.query_one("#mixed-window").display
         assert app.query_one("#keyset-window").display
-        assert str(prev.mixed_view.caption) == ""  # never drawn while off
+        assert str(prev.mixed_view.caption) == "frame 0"  # drawn at mount, not while off
         prev.show_mixed = True
         await pilot.pause()
         assert str(prev.mixed_view.caption) == "frame 4"
@@ -284,3 +284,25 @@ async def test_palette_modes(mode):
             assert colours and all(c.number is not None and c.number >= 16 for c in colours
                                    if c.type.name == "EIGHT_BIT")
             assert any(c.type.name == "EIGHT_BIT" for c in colours)
+
+
+@run
+async def test_preview_shows_a_frame_asked_before_mounting_or_frame_0():
+    kf, track, project = demo_files()
+
+    class Early(App):
+        def compose(self):
+            self.preview = PosePreview(kf, project, track, cache=ThumbnailCache(), image_size=(8, 4))
+            self.preview.show_frame(30)
+            yield self.preview
+
+    app = Early()
+    async with app.run_test(size=(120, 16)) as pilot:
+        await pilot.pause()
+        assert app.preview.frame == 30
+        assert str(app.preview.keyset_views["head"].caption) == "head: croak"
+    app = PreviewApp(kf, track, project, image_size=(8, 4))
+    async with app.run_test(size=(120, 16)) as pilot:
+        await pilot.pause()
+        prev = app.query_one(PosePreview)
+        assert prev.frame == 0 and str(prev.keyset_views["head"].caption) == "head: closed"
