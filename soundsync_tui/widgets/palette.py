@@ -61,6 +61,16 @@ def image_strips(thumb: Thumbnail, width: int, height: int, mode: str = "truecol
 _IMAGE_CODES = ("key-without-image", "name-escapes-project")
 
 
+def graphic_widget(protocol: str, width: int, height: int):
+    """A textual-image widget (Sixel or Kitty graphics) of a fixed cell size."""
+    from textual_image.widget import SixelImage, TGPImage
+
+    widget = (SixelImage if protocol == "sixel" else TGPImage)(None)
+    widget.styles.width = width
+    widget.styles.height = height
+    return widget
+
+
 @dataclass
 class _Entry:
     keyset: str
@@ -126,11 +136,13 @@ class KeyTile(Widget):
     }
     """
 
-    def __init__(self, entry: _Entry, thumb_size: tuple[int, int], mode: str):
+    def __init__(self, entry: _Entry, thumb_size: tuple[int, int], mode: str, protocol: str = "cells"):
         super().__init__(classes="-missing" if entry.path is None else "")
         self.entry = entry
         self.thumb_w, self.thumb_h = thumb_size
         self.mode = mode
+        self.protocol = protocol
+        self.graphic = None
         self.thumbnail: Thumbnail | None = None
         self._strips: list[Strip] | None = None
         self.styles.width = self.thumb_w + 2
@@ -138,10 +150,19 @@ class KeyTile(Widget):
         if entry.problem:
             self.tooltip = Text(printable(entry.problem))
 
+    def compose(self) -> ComposeResult:
+        if self.protocol in ("sixel", "kitty") and self.entry.path is not None:
+            self.graphic = graphic_widget(self.protocol, self.thumb_w, self.thumb_h)
+            yield self.graphic
+
     def set_thumbnail(self, thumb: Thumbnail, strips: list[Strip]) -> None:
         """Show a loaded thumbnail (its strips already rendered)."""
         self.thumbnail = thumb
         self._strips = strips
+        if self.graphic is not None:
+            from PIL import Image
+
+            self.graphic.image = Image.fromarray(thumb.rgb)
         if thumb.error:
             self.tooltip = Text(printable(thumb.error))
             self.add_class("-error")
@@ -160,6 +181,8 @@ class KeyTile(Widget):
             if self.entry.path is None:
                 lines = self._text_lines(self.entry.problem or "no image", base + Style(color="red"))
                 strip = lines[y] if y < len(lines) else Strip.blank(width, base)
+            elif self.graphic is not None:  # drawn by the graphics widget over this area
+                strip = Strip.blank(width, base)
             elif self._strips is None:
                 strip = self._text_lines("loading…", base)[0] if y == 0 else Strip.blank(width, base)
             else:
@@ -203,8 +226,12 @@ class KeyPalette(VerticalScroll):
         Thumbnail size in cells.
     cache : ThumbnailCache, optional
         Shared decoded-image cache (default: the process-wide one).
-    mode : {"truecolor", "256"}
+    mode : {"truecolor", "256", "ascii"}
         Cell colours (Textual downgrades further for poorer terminals).
+    protocol : {"cells", "sixel", "kitty"}
+        From :func:`soundsync_tui.images.graphics.choose_protocol` (called
+        before the app starts); anything but ``"cells"`` draws thumbnails with
+        textual-image.
     """
 
     DEFAULT_CSS = """
@@ -246,11 +273,13 @@ class KeyPalette(VerticalScroll):
         thumb_size: tuple[int, int] = (12, 6),
         cache: ThumbnailCache | None = None,
         mode: str = "truecolor",
+        protocol: str = "cells",
         name: str | None = None,
         id: str | None = None,
         classes: str | None = None,
     ):
         super().__init__(name=name, id=id, classes=classes)
+        self.protocol = protocol
         self.keyset_file = keyset_file
         self.project = project
         self.thumb_size = thumb_size
@@ -274,7 +303,7 @@ class KeyPalette(VerticalScroll):
             yield Static(header, classes="keyset-header" + (" -current" if current else ""))
             tiles = []
             for e in set_entries:
-                tile = KeyTile(e, self.thumb_size, self.mode)
+                tile = KeyTile(e, self.thumb_size, self.mode, self.protocol)
                 if self._active.get(e.keyset) == e.key:
                     tile.add_class("-active")
                 self.tiles[(e.keyset, e.key)] = tile

@@ -34,7 +34,7 @@ from soundsync_tui.images.render import render_cells, to_segments
 from soundsync_tui.images.sequence import ReferenceSequence, find_sequence
 from soundsync_tui.model.curves import dominant_key, weights_at
 from soundsync_tui.model.timing import format_frame
-from soundsync_tui.widgets.palette import image_strips
+from soundsync_tui.widgets.palette import graphic_widget, image_strips
 
 MIN_INTERVAL = 1 / 30
 """Shortest time between two redraws of the preview, in seconds."""
@@ -86,12 +86,7 @@ class ImageView(Widget):
 
     def compose(self) -> ComposeResult:
         if self.protocol in ("sixel", "kitty"):
-            from textual_image.widget import SixelImage, TGPImage
-
-            cls = SixelImage if self.protocol == "sixel" else TGPImage
-            self._graphic = cls(None)
-            self._graphic.styles.width = self.box[0]
-            self._graphic.styles.height = self.box[1]
+            self._graphic = graphic_widget(self.protocol, *self.box)
             yield self._graphic
 
     def show(self, thumb: Thumbnail | None, caption: str, strips: list[Strip] | None = None) -> None:

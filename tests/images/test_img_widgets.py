@@ -306,3 +306,21 @@ async def test_preview_shows_a_frame_asked_before_mounting_or_frame_0():
         await pilot.pause()
         prev = app.query_one(PosePreview)
         assert prev.frame == 0 and str(prev.keyset_views["head"].caption) == "head: closed"
+
+
+@run
+@pytest.mark.parametrize("protocol", ["kitty", "sixel"])
+async def test_palette_with_a_graphics_protocol_hands_thumbnails_to_textual_image(protocol):
+    from textual_image.widget import SixelImage, TGPImage
+
+    cls = SixelImage if protocol == "sixel" else TGPImage
+    kf, _, project = demo_files()
+    app = PaletteApp(kf, project, protocol=protocol)
+    async with app.run_test(size=(100, 40)) as pilot:
+        await settle(pilot)
+        graphics = list(app.query(cls))
+        assert len(graphics) == 7
+        assert all(g.image is not None for g in graphics)
+        tile = next(iter(app.query(KeyTile)))
+        assert tile.render_line(0).text.strip() == ""  # the cells under the graphic stay blank
+        assert "open" in tile.render_line(tile.thumb_h).text
