@@ -231,12 +231,19 @@ class PosePreview(Horizontal):
         self._draw(frame)
 
     def _preload(self) -> None:
-        w, h = self.image_size
+        paths = []
         for s in self.keyset_file.sets.values():
             for key in s.keys:
                 path = self._image_path(key.image)
                 if path is not None:
-                    self.cache.thumbnail(path, w, 2 * h)
+                    paths.append(path)
+        self._preload_paths(paths)
+
+    def _preload_paths(self, paths) -> None:
+        """Decode thumbnails ahead (in a thread worker) so drawing finds them cached."""
+        w, h = self.image_size
+        for path in paths:
+            self.cache.thumbnail(path, w, 2 * h)
 
     # -- windows on and off ------------------------------------------------
     def watch_show_keyset(self) -> None:
@@ -271,6 +278,10 @@ class PosePreview(Horizontal):
             self.reference = None
         else:
             self.reference = find_sequence(self.project.pix, name, first, start)
+            if self.is_mounted and len(self.reference):
+                paths = self.reference.paths
+                self.run_worker(lambda: self._preload_paths(paths), thread=True,
+                                exclusive=True, group="reference-images")
         if self.frame is not None:
             self._draw(self.frame)
         return self.reference

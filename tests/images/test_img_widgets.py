@@ -166,9 +166,12 @@ async def test_preview_shows_dominant_keys_and_reference():
         await settle(pilot)
         prev = app.query_one(PosePreview)
         prev.set_reference("ref", 1, start=10)
+        await app.workers.wait_for_complete()  # the 12 reference images decode in a worker
+        misses = prev.cache.misses
         prev.show_frame(12)
         await pilot.pause(0.1)
         assert prev.frame == 12
+        assert prev.cache.misses == misses  # drawing found every image cached
         assert str(prev.keyset_views["head"].caption) == "head: wide"  # closed -> wide, smooth
         assert str(prev.keyset_views["foot"].caption) == "foot: stomp"
         assert str(prev.reference_view.caption) == "ref.3"
