@@ -50,7 +50,7 @@ out = open(os.path.join(folder, f"capture-{n}.raw"), "wb", buffering=0)
 t0 = time.monotonic()
 total = 0
 while True:
-    b = os.read(fd, 4096)
+    b = os.read(fd, 1024)  # small steps: the stream's callbacks come at an even pace
     if not b:
         break
     out.write(b)

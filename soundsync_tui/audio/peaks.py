@@ -194,7 +194,7 @@ class Pyramid:
             m = len(pm) - 1
             a = np.minimum(a, m)
             b = np.clip(b, a, m)
-            mn, mx, ss = _reduce(pm, px, ps, a, b)
+            mn, mx, ss = _gather(pm, px, ps, a, b)
             np.minimum(mins, mn, out=mins)
             np.maximum(maxs, mx, out=maxs)
             sums += ss
@@ -212,6 +212,21 @@ def _check_query(start, end, n):
     if end <= start:
         raise ValueError(f"empty sample range [{start}, {end})")
     return start, end, n
+
+
+def _gather(pm, px, ps, a, b):
+    """min, max, sum over short ranges ``[a_i, b_i)`` (a few buckets each) of padded arrays.
+
+    Gathers a fixed-width window per range, the cells past ``b_i`` pointing at
+    the sentinel, so the cost is ``O(n * width)`` whatever lies between ranges.
+    """
+    n = len(a)
+    w = int((b - a).max()) if n else 0
+    if w <= 0:
+        return np.full(n, _IMAX, np.int16), np.full(n, _IMIN, np.int16), np.zeros(n)
+    idx = a[:, None] + np.arange(w)
+    idx = np.where(idx < b[:, None], idx, len(pm) - 1)
+    return pm[idx].min(axis=1), px[idx].max(axis=1), ps[idx].sum(axis=1)
 
 
 def _reduce(pm, px, ps, a, b, empty_is_point=False):
@@ -294,6 +309,7 @@ def build_pyramid(
     buf = np.empty((block, ch), np.int16)
     scratch = np.empty(block * ch, np.float32)
     ones = np.ones(BASE * ch, np.float32)
+    sq_out = np.empty(block // BASE, np.float32)
     pos = 0
     reported = -1.0
     while pos < total:
@@ -309,9 +325,9 @@ def build_pyramid(
             v.min(axis=1, out=mins[j : j + full])
             v.max(axis=1, out=maxs[j : j + full])
             f = scratch[: v.size].reshape(v.shape)
-            np.copyto(f, v)
-            np.square(f, out=f)
-            sumsq[j : j + full] = f @ ones
+            np.square(v, out=f, dtype=np.float32)  # int16 -> float32 squares in one pass
+            np.matmul(f, ones, out=sq_out[:full])
+            sumsq[j : j + full] = sq_out[:full]
         tail = got - full * BASE
         if tail:
             t = buf[full * BASE : got]
