@@ -362,6 +362,12 @@ class ThumbnailCache:
                 self._items.popitem(last=False)
         return thumb
 
+    def peek(self, path: str | os.PathLike, box_w: int, box_h: int) -> Thumbnail | None:
+        """The cached thumbnail, or None when it would have to be loaded."""
+        key = self._key(path, box_w, box_h)
+        with self._lock:
+            return self._items.get(key)
+
     def clear(self) -> None:
         """Forget every thumbnail."""
         with self._lock:

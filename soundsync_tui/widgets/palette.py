@@ -153,6 +153,10 @@ class KeyTile(Widget):
     def compose(self) -> ComposeResult:
         if self.protocol in ("sixel", "kitty") and self.entry.path is not None:
             self.graphic = graphic_widget(self.protocol, self.thumb_w, self.thumb_h)
+            if self.thumbnail is not None:
+                from PIL import Image
+
+                self.graphic.image = Image.fromarray(self.thumbnail.rgb)
             yield self.graphic
 
     def set_thumbnail(self, thumb: Thumbnail, strips: list[Strip]) -> None:
@@ -287,6 +291,8 @@ class KeyPalette(VerticalScroll):
         self.mode = mode
         self._active: dict[str, str | None] = {}
         self.tiles: dict[tuple[str, str], KeyTile] = {}
+        self.loads_started = 0
+        """Thumbnails the last composition had to load (the others were cached)."""
         self.set_reactive(KeyPalette.current_keyset, current_keyset)
 
     def compose(self) -> ComposeResult:
@@ -315,8 +321,19 @@ class KeyPalette(VerticalScroll):
         self._load_thumbnails()
 
     def _load_thumbnails(self) -> None:
-        jobs = [(key, tile.entry.path) for key, tile in self.tiles.items() if tile.entry.path]
-        self.run_worker(lambda: self._load(jobs), thread=True, exclusive=True, group="thumbnails")
+        tw, th = self.thumb_size
+        jobs = []
+        for key, tile in self.tiles.items():
+            if tile.entry.path is None:
+                continue
+            cached = self.cache.peek(tile.entry.path, tw, 2 * th)
+            if cached is not None:  # e.g. after a re-order: no "loading" flash
+                tile.set_thumbnail(cached, image_strips(cached, tw, th, self.mode))
+            else:
+                jobs.append((key, tile.entry.path))
+        self.loads_started = len(jobs)
+        if jobs:
+            self.run_worker(lambda: self._load(jobs), thread=True, exclusive=True, group="thumbnails")
 
     def _load(self, jobs) -> None:
         tw, th = self.thumb_size

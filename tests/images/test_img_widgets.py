@@ -81,8 +81,11 @@ async def test_palette_lists_every_key_current_keyset_first_numbered():
         ]
         assert all(t.thumbnail is not None and t.thumbnail.error is None for t in tiles)
         assert tiles[0].entry.position == "frame 60"
+        assert pal.loads_started == 7
         pal.current_keyset = "head"
-        await settle(pilot)
+        await pilot.pause()
+        assert pal.loads_started == 0  # re-ordered from the cache, nothing to load
+        assert all(t.thumbnail is not None for t in app.query(KeyTile))
         order = [(t.entry.keyset, t.entry.number) for t in app.query(KeyTile)]
         assert order[:5] == [("head", 1), ("head", 2), ("head", 3), ("head", 4), ("head", 5)]
         assert order[5:] == [("foot", None), ("foot", None)]
