@@ -8,6 +8,8 @@ and prints, for each:
 - ``raw_read_s``: the floor, ``soundfile.read(path, dtype="int16")`` of the whole file;
 - ``pyramid_s``: ``build_pyramid`` (all levels, min/max/RMS), and
   ``pyramid_vs_raw_read_ratio`` (goal <= 2.5);
+- ``open_with_cache_s``: ``load_or_build_pyramid`` the first time (build and
+  save) and the second (from the on-disk cache);
 - ``columns_query_ms``: a 200-column ``Pyramid.columns`` view at whole-file,
   1-minute and 1-second zooms, median over random positions (goal <= 1);
 
@@ -39,6 +41,7 @@ sys.path.insert(0, str(ROOT))
 
 from soundsync_tui.audio.capture import capture_env, make_capture_home  # noqa: E402
 from soundsync_tui.audio.peaks import build_pyramid  # noqa: E402
+from soundsync_tui.audio.peaks_cache import load_or_build_pyramid  # noqa: E402
 from soundsync_tui.audio.source import open_sound  # noqa: E402
 
 RATE = 48000
@@ -152,6 +155,12 @@ def main() -> int:
             print(f"pyramid_vs_raw_read_ratio {pyr_s / raw:.2f}  (goal <= 2.5)")
             for name, span in (("whole_file", pyr.frames), ("1_minute", 60 * RATE), ("1_second", RATE)):
                 print(f"columns_query_ms[{name}] {query_ms(pyr, span):.3f}  (goal <= 1)")
+            cache = tmp / "cache"
+            t = time.perf_counter()
+            load_or_build_pyramid(path, cache_dir=cache)
+            first = time.perf_counter() - t
+            second = best(lambda p=path, c=cache: load_or_build_pyramid(p, cache_dir=c), repeat)
+            print(f"open_with_cache_s first {first:.3f} (build + save)  second {second:.4f} (cached)")
             src.close()
         out = subprocess.run(
             [sys.executable, "-c", RSS_CHILD, str(longest), str(ROOT)],
