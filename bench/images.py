@@ -8,6 +8,9 @@ content sniffing, decoding, resizing, half-block rendering and Textual strips.
 - ``palette_warm_ms``: the same 20 with the thumbnail and strip caches warm
 - ``baseline_pillow_ms``: a plain Pillow ``open`` + ``resize`` of the same 20
   images saved as PNG (Pillow cannot read PIX), measured in the same run
+- ``preview_draw_ms``: one redraw of the preview (what each playback or scrub
+  frame costs), against ``baseline_one_thumbnail_cold_ms``, one thumbnail
+  made from scratch
 
 Run: ``python bench/images.py`` (median of ``--repeat`` runs, default 15).
 """
@@ -69,6 +72,46 @@ def baseline_pass(pngs: list[Path]) -> None:
             im.convert("RGB").resize((w, 2 * h * 3 // 4), Image.Resampling.BOX)
 
 
+def preview_draws(frames: int = 240) -> tuple[float, float]:
+    """Median ms of one PosePreview redraw (Keyset, Mixed, Reference windows of
+    12x6 cells) on the demo project, and of drawing one thumbnail from scratch
+    (decode + resize + cells) as a baseline, measured headless."""
+    import asyncio
+
+    from textual.app import App
+
+    from soundsync_tui.model import Project, load_keyset, load_track
+    from soundsync_tui.widgets.preview import PosePreview
+
+    demo = demo_art.DEMO_PIX.parent
+    kf, track = load_keyset(demo / "frog.keyset"), load_track(demo / "frog.track")
+    results: list[float] = []
+
+    class Bench(App):
+        def compose(self):
+            yield PosePreview(kf, Project(demo), track, image_size=(12, 6), cache=ThumbnailCache())
+
+    async def run():
+        app = Bench()
+        async with app.run_test(size=(120, 20)) as pilot:
+            prev = app.query_one(PosePreview)
+            prev.set_reference("ref", 1, start=0)
+            await app.workers.wait_for_complete()
+            await pilot.pause()
+            for i in range(frames):
+                t0 = time.perf_counter()
+                prev._draw((i * 0.37) % 45)  # the work show_frame does per redraw
+                results.append((time.perf_counter() - t0) * 1000.0)
+
+    asyncio.run(run())
+    singles = []
+    for _ in range(20):
+        t0 = time.perf_counter()
+        palette.image_strips(ThumbnailCache().thumbnail(demo_art.DEMO_PIX / "frog.10", 12, 12), 12, 6)
+        singles.append((time.perf_counter() - t0) * 1000.0)
+    return statistics.median(results), statistics.median(singles)
+
+
 def timed(fn) -> float:
     t0 = time.perf_counter()
     fn()
@@ -97,6 +140,9 @@ def main() -> int:
     print(f"palette_warm_ms {med(warm):.3f}")
     print(f"baseline_pillow_ms {med(base):.2f}  (Pillow open+resize of the same images as PNG)")
     print(f"cold/baseline {med(cold) / med(base):.2f}x  warm/baseline {med(warm) / med(base):.3f}x")
+    draw, single = preview_draws()
+    print(f"preview_draw_ms {draw:.2f}  (one redraw of the three windows; a frame at 24 fps is 41.7)")
+    print(f"baseline_one_thumbnail_cold_ms {single:.2f}  (decode+resize+cells of one image)")
     return 0
 
 
