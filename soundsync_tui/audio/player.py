@@ -241,7 +241,9 @@ class RealPlayer:
         if self._silent is not None:
             return self._silent.playing
         v = self._renderer.pending if self._renderer is not None else None
-        return v is not None and not v.done
+        if v is None or v.done:
+            return False
+        return self._stream is not None and bool(self._stream.active)  # a dead stream plays nothing
 
     @property
     def position(self) -> int:

@@ -83,10 +83,10 @@ def make_scrub_voice(length, rate, frame, fps) -> Voice | None:
         return None
     n = end - start
     fade = max(1, min(int(round(rate * SCRUB_FADE_S)), n // 4))
-    env = np.ones((n, 1), np.float32)
+    env = np.ones(n, np.float32)
     ramp = (0.5 - 0.5 * np.cos(np.pi * (np.arange(fade) + 0.5) / fade)).astype(np.float32)
-    env[:fade, 0] = ramp
-    env[n - fade :, 0] = np.minimum(env[n - fade :, 0], ramp[::-1])
+    env[:fade] = ramp
+    env[n - fade :] = np.minimum(env[n - fade :], ramp[::-1])
     return Voice(start, end, envelope=env, kind="scrub", frame=int(frame))
 
 
@@ -118,12 +118,13 @@ class Renderer:
         self._cur = _Cursor()
         self._old = _Cursor()
         self.fade_len = max(1, int(round(rate * STOP_FADE_S)))
-        self._fade_out = np.linspace(1.0, 0.0, self.fade_len + 2, dtype=np.float32)[1:-1, None]
+        self._fade_out = np.linspace(1.0, 0.0, self.fade_len + 2, dtype=np.float32)[1:-1]
         self._ramp = np.arange(MAX_BLOCK, dtype=np.float64)
         self._pp = np.empty(MAX_BLOCK, np.float64)
         self._fl = np.empty(MAX_BLOCK, np.float64)
         self._i0 = np.empty(MAX_BLOCK, np.intp)
         self._i1 = np.empty(MAX_BLOCK, np.intp)
+        self._frac = np.empty(MAX_BLOCK, np.float32)
         self._tmp = np.empty((MAX_BLOCK, ch), np.float32)
         self._tmp2 = np.empty((MAX_BLOCK, ch), np.float32)
         # for the playhead: read position at the start of the last block, and when
@@ -165,7 +166,9 @@ class Renderer:
             tmp = self._tmp2[:m]
             k = self.fade_len - old.fade_left
             self._voice_into(old, tmp)
-            np.multiply(tmp, self._fade_out[k : k + m], out=tmp)
+            gain = self._fade_out[k : k + m]
+            for ch in range(tmp.shape[1]):
+                np.multiply(tmp[:, ch], gain, out=tmp[:, ch])
             np.add(out[:m], tmp, out=out[:m])
             old.fade_left -= m
             if old.fade_left <= 0:
@@ -199,7 +202,9 @@ class Renderer:
             seg[...] = buf[p : p + c]
             if v.envelope is not None:
                 o = p - v.start
-                np.multiply(seg, v.envelope[o : o + c], out=seg)
+                env = v.envelope[o : o + c]
+                for ch in range(seg.shape[1]):
+                    np.multiply(seg[:, ch], env, out=seg[:, ch])
             k += c
             cur.pos = float(p + c)
 
@@ -227,12 +232,16 @@ class Renderer:
             np.add(i0, 1, out=i1)
             np.clip(i1, v.start, v.end - 1, out=i1)
             seg = out[:c]
-            np.take(self.buffer, i0, axis=0, out=seg)
+            np.take(self.buffer, i0, axis=0, out=seg, mode="clip")  # 'raise' would buffer
             tmp = self._tmp[:c]
-            np.take(self.buffer, i1, axis=0, out=tmp)
+            np.take(self.buffer, i1, axis=0, out=tmp, mode="clip")
             np.subtract(tmp, seg, out=tmp)
             np.subtract(pp[:c], fl, out=fl)  # the fractions
-            np.multiply(tmp, fl[:, None], out=tmp)
+            frac = self._frac[:c]
+            np.copyto(frac, fl, casting="same_kind")
+            # one channel at a time: same dtypes, no broadcasting, so no ufunc buffers
+            for ch in range(tmp.shape[1]):
+                np.multiply(tmp[:, ch], frac, out=tmp[:, ch])
             np.add(seg, tmp, out=seg)
         if c < n:
             out[c:].fill(0.0)

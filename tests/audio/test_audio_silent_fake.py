@@ -124,8 +124,8 @@ def test_voice_validation():
     v = make_play_voice(100, -5, 500, reverse=True)
     assert (v.start, v.end, v.step, v.begin) == (0, 100, -1.0, 99.0)
     s = make_scrub_voice(48000, 48000, 3, 30)
-    assert (s.start, s.end) == (4800, 6400) and s.envelope.shape == (1600, 1)
-    assert s.envelope[0, 0] < 0.05 and s.envelope[800, 0] == 1 and s.envelope[-1, 0] < 0.05
+    assert (s.start, s.end) == (4800, 6400) and s.envelope.shape == (1600,)
+    assert s.envelope[0] < 0.05 and s.envelope[800] == 1 and s.envelope[-1] < 0.05
     assert make_scrub_voice(48000, 48000, 30, 30) is None
 
 
@@ -183,3 +183,35 @@ def test_audio_package_imports_neither_textual_nor_sounddevice():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.stdout.split() == ["False", "False"], out.stderr
+
+
+@pytest.mark.parametrize(
+    "voice",
+    [
+        lambda n, r: make_play_voice(n, 0, n),
+        lambda n, r: make_play_voice(n, 100, 30_000, loop=True),
+        lambda n, r: make_play_voice(n, 0, n, speed=1.25),
+        lambda n, r: make_play_voice(n, 0, n, reverse=True),
+        lambda n, r: make_scrub_voice(n, r, 5, 30),
+    ],
+)
+def test_render_allocates_no_sample_buffers(voice):
+    """The callback's work, traced: no allocation anywhere near a block's size."""
+    import tracemalloc
+
+    block = 4096  # 32 KB of stereo float32: an allocated block would stand out
+    buf = np.random.default_rng(0).standard_normal((200_000, 2)).astype(np.float32)
+    r = Renderer(buf, 48000)
+    out = np.zeros((block, 2), np.float32)
+    r.pending = voice(len(buf), 48000)
+    r.render(out)  # first block (switching voices) outside the trace
+    tracemalloc.start()
+    try:
+        base = tracemalloc.get_traced_memory()[0]
+        tracemalloc.reset_peak()
+        for _ in range(20):
+            r.render(out)
+        peak = tracemalloc.get_traced_memory()[1] - base
+    finally:
+        tracemalloc.stop()
+    assert peak < 4096, f"render allocated up to {peak} bytes"
