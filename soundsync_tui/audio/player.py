@@ -172,10 +172,12 @@ class RealPlayer:
 
     # -- loading -----------------------------------------------------------
     def load(self, samples, rate) -> None:
-        """Take the sound (float32 mono or stereo) and open a stream at its rate."""
+        """Take the sound (mono or stereo, float32 or int16 — half the memory) and
+        open a stream at its rate."""
         buf, rate = as_playable(samples, rate)
         if buf.shape[1] > self.device.channels:
-            buf = np.ascontiguousarray(buf.mean(axis=1, keepdims=True))
+            scale = 1 / 32768 if buf.dtype == np.int16 else 1.0
+            buf = np.ascontiguousarray(buf.mean(axis=1, keepdims=True) * scale, dtype=np.float32)
         self.close()
         self.rate, (self.length, self.channels) = rate, buf.shape
         self.blocksize = max(64, 1 << round(np.log2(rate * self.BLOCK_SECONDS)))

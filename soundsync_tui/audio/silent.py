@@ -15,10 +15,12 @@ from .voice import Voice, make_play_voice, make_scrub_voice
 
 
 def as_playable(samples, rate) -> tuple[np.ndarray, int]:
-    """Check and shape ``samples`` for playback: ``(n, 1)`` or ``(n, 2)`` float32.
+    """Check and shape ``samples`` for playback: ``(n, 1)`` or ``(n, 2)``, float32 or int16.
 
     A 1-D array is mono; more than two channels are mixed down to mono.
-    Raises ``ValueError`` for an empty buffer or a rate that is not positive.
+    ``int16`` stays ``int16`` (half the memory; scaled as it plays), other
+    integer types and floats become ``float32``.  Raises ``ValueError`` for an
+    empty buffer or a rate that is not positive.
     """
     rate = int(rate)
     if rate <= 0:
@@ -28,10 +30,14 @@ def as_playable(samples, rate) -> tuple[np.ndarray, int]:
         a = a[:, None]
     if a.ndim != 2 or a.shape[0] == 0 or a.shape[1] == 0:
         raise ValueError(f"expected (frames,) or (frames, channels) samples, not shape {a.shape}")
+    if a.shape[1] > 2:
+        if a.dtype.kind in "iu":
+            a = a / float(np.iinfo(a.dtype).max + 1)
+        a = a.mean(axis=1, keepdims=True)
+    if a.dtype == np.int16:
+        return np.ascontiguousarray(a), rate
     if a.dtype.kind in "iu":
         a = a.astype(np.float32) / float(np.iinfo(a.dtype).max + 1)
-    if a.shape[1] > 2:
-        a = a.mean(axis=1, keepdims=True)
     return np.ascontiguousarray(a, dtype=np.float32), rate
 
 

@@ -102,7 +102,7 @@ class _Cursor:
 
 
 class Renderer:
-    """Renders the current voice of a preloaded ``(n, channels)`` float32 buffer.
+    """Renders the current voice of a preloaded ``(n, channels)`` float32 or int16 buffer.
 
     ``pending`` is the voice wanted (``None``: silence); the audio thread's
     :meth:`render` notices a new one at its next block, and fades out the one
@@ -110,7 +110,11 @@ class Renderer:
     """
 
     def __init__(self, buffer: np.ndarray, rate: int):
+        if buffer.dtype not in (np.float32, np.int16) or buffer.ndim != 2:
+            raise ValueError("the buffer must be (frames, channels) float32 or int16")
         self.buffer = buffer
+        # int16 buffers (half the memory of float32) are scaled block by block
+        self.scale = np.float32(1 / 32768) if buffer.dtype == np.int16 else None
         self.rate = int(rate)
         self.length = len(buffer)
         ch = buffer.shape[1]
@@ -125,6 +129,7 @@ class Renderer:
         self._i0 = np.empty(MAX_BLOCK, np.intp)
         self._i1 = np.empty(MAX_BLOCK, np.intp)
         self._frac = np.empty(MAX_BLOCK, np.float32)
+        self._raw = np.empty((MAX_BLOCK, ch), buffer.dtype)
         self._tmp = np.empty((MAX_BLOCK, ch), np.float32)
         self._tmp2 = np.empty((MAX_BLOCK, ch), np.float32)
         # for the playhead: read position at the start of the last block, and when
@@ -199,7 +204,7 @@ class Renderer:
                 return
             c = min(n - k, avail)
             seg = out[k : k + c]
-            seg[...] = buf[p : p + c]
+            self._load(seg, buf[p : p + c])
             if v.envelope is not None:
                 o = p - v.start
                 env = v.envelope[o : o + c]
@@ -207,6 +212,14 @@ class Renderer:
                     np.multiply(seg[:, ch], env, out=seg[:, ch])
             k += c
             cur.pos = float(p + c)
+
+    def _load(self, dst, src):
+        """Copy frames into float32 ``dst``, scaling int16 ones to [-1, 1)."""
+        if self.scale is None:
+            dst[...] = src
+        else:
+            np.copyto(dst, src, casting="unsafe")
+            np.multiply(dst, self.scale, out=dst)
 
     def _resample(self, cur, v, out, n):
         """Any speed or direction: linear interpolation between neighbouring frames."""
@@ -232,9 +245,16 @@ class Renderer:
             np.add(i0, 1, out=i1)
             np.clip(i1, v.start, v.end - 1, out=i1)
             seg = out[:c]
-            np.take(self.buffer, i0, axis=0, out=seg, mode="clip")  # 'raise' would buffer
             tmp = self._tmp[:c]
-            np.take(self.buffer, i1, axis=0, out=tmp, mode="clip")
+            if self.scale is None:
+                np.take(self.buffer, i0, axis=0, out=seg, mode="clip")  # 'raise' would buffer
+                np.take(self.buffer, i1, axis=0, out=tmp, mode="clip")
+            else:
+                raw = self._raw[:c]
+                np.take(self.buffer, i0, axis=0, out=raw, mode="clip")
+                self._load(seg, raw)
+                np.take(self.buffer, i1, axis=0, out=raw, mode="clip")
+                self._load(tmp, raw)
             np.subtract(tmp, seg, out=tmp)
             np.subtract(pp[:c], fl, out=fl)  # the fractions
             frac = self._frac[:c]

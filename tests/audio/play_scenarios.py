@@ -77,7 +77,8 @@ def main(out_path, device=None):
     time.sleep(0.3)  # let the device's buffers drain into the capture before closing
     report["callback_errors"] = p.callback_errors
     # a mono sound at another rate opens a second stream (a second capture)
-    p.load(signal(11025, 1, 2)[:, 0], 22050)
+    # as int16 (the player keeps it so, at half the memory)
+    p.load((signal(11025, 1, 2)[:, 0] * 32768).astype(np.int16), 22050)
     time.sleep(0.03)
     p.play(500, 3000)
     wait(p)

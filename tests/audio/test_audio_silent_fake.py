@@ -107,7 +107,11 @@ def test_make_player_with_an_unknown_device_says_so(monkeypatch):
 
 def test_as_playable_shapes():
     a, r = as_playable(np.array([0, 16384, -32768], np.int16), 8000)
+    assert a.shape == (3, 1) and a.dtype == np.int16  # kept: half the memory
+    a, r = as_playable(np.array([0, 1 << 30, -(1 << 31)], np.int32), 8000)
     assert a.shape == (3, 1) and a.dtype == np.float32 and a[:, 0].tolist() == [0, 0.5, -1]
+    a, _ = as_playable(np.full((4, 3), 16384, np.int16), 8000)
+    assert a.dtype == np.float32 and a[:, 0].tolist() == [0.5] * 4
     a, _ = as_playable(np.ones((4, 6), np.float32), 8000)
     assert a.shape == (4, 1)
     with pytest.raises(ValueError):
@@ -134,6 +138,19 @@ def render(renderer, frames, block=256):
     for k in range(0, frames, block):
         renderer.render(out[k : k + block])
     return out
+
+
+def test_int16_buffer_renders_like_float():
+    ints = np.random.default_rng(1).integers(-32768, 32768, size=(5000, 2)).astype(np.int16)
+    floats = ints.astype(np.float32) / 32768
+    for make in (
+        lambda: make_play_voice(5000, 10, 4000),
+        lambda: make_play_voice(5000, 10, 4000, speed=1.25, reverse=True),
+        lambda: make_scrub_voice(5000, 48000, 1, 30),
+    ):
+        a, b = Renderer(ints, 48000), Renderer(floats, 48000)
+        a.pending, b.pending = make(), make()
+        np.testing.assert_allclose(render(a, 4500), render(b, 4500), atol=1e-7)
 
 
 def test_renderer_in_process():
@@ -195,12 +212,15 @@ def test_audio_package_imports_neither_textual_nor_sounddevice():
         lambda n, r: make_scrub_voice(n, r, 5, 30),
     ],
 )
-def test_render_allocates_no_sample_buffers(voice):
+@pytest.mark.parametrize("dtype", ["float32", "int16"])
+def test_render_allocates_no_sample_buffers(voice, dtype):
     """The callback's work, traced: no allocation anywhere near a block's size."""
     import tracemalloc
 
     block = 4096  # 32 KB of stereo float32: an allocated block would stand out
-    buf = np.random.default_rng(0).standard_normal((200_000, 2)).astype(np.float32)
+    buf = np.random.default_rng(0).standard_normal((200_000, 2)).astype(np.float32) * 0.3
+    if dtype == "int16":
+        buf = (buf * 32768).astype(np.int16)
     r = Renderer(buf, 48000)
     out = np.zeros((block, 2), np.float32)
     r.pending = voice(len(buf), 48000)
