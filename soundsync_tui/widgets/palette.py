@@ -134,6 +134,9 @@ class KeyTile(Widget):
     KeyTile.-missing {
         border: round $error 60%;
     }
+    KeyTile.-error {
+        border: round $warning 60%;
+    }
     """
 
     def __init__(self, entry: _Entry, thumb_size: tuple[int, int], mode: str, protocol: str = "cells"):
