@@ -127,15 +127,15 @@ class KeyTile(Widget):
         border: round $panel-lighten-2;
         padding: 0;
     }
-    KeyTile.-active {
-        border: heavy $accent;
-        background: $accent 15%;
-    }
     KeyTile.-missing {
         border: round $error 60%;
     }
     KeyTile.-error {
         border: round $warning 60%;
+    }
+    KeyTile.-active {  /* last: the playhead's key shows even when broken */
+        border: heavy $accent;
+        background: $accent 15%;
     }
     """
 
