@@ -15,7 +15,6 @@ steps never queue up.
 from __future__ import annotations
 
 import contextlib
-import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,28 +39,12 @@ class Device:
         return f"{mark} {self.index:>3}  {self.name} ({self.hostapi}, {self.channels} ch, {self.default_rate:g} Hz)"
 
 
-@contextlib.contextmanager
-def _quiet_stderr():
-    """Silence what ALSA's C library prints on fd 2 (it would scribble over a TUI)."""
-    try:
-        saved = os.dup(2)
-    except OSError:
-        yield
-        return
-    try:
-        with open(os.devnull, "wb") as null:
-            os.dup2(null.fileno(), 2)
-        yield
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-
-
 def _import_sounddevice():
     """``(module, None)`` or ``(None, reason)``: importing it loads PortAudio."""
+    # PortAudio installs silent ALSA and JACK error handlers itself, so nothing
+    # reaches stderr (where Textual draws): no file descriptors are touched here.
     try:
-        with _quiet_stderr():
-            import sounddevice
+        import sounddevice
     except OSError as exc:  # the PortAudio library is missing
         return None, f"PortAudio not found ({exc}); install it with: apt-get install libportaudio2"
     except Exception as exc:  # noqa: BLE001 - any failure means no sound, never a crash
@@ -75,10 +58,9 @@ def list_devices() -> list[Device]:
     if sd is None:
         return []
     try:
-        with _quiet_stderr():
-            devices = sd.query_devices()
-            apis = sd.query_hostapis()
-            default = sd.default.device[1]
+        devices = sd.query_devices()
+        apis = sd.query_hostapis()
+        default = sd.default.device[1]
     except Exception:  # noqa: BLE001
         return []
     out = []
@@ -183,17 +165,16 @@ class RealPlayer:
         self.blocksize = max(64, 1 << round(np.log2(rate * self.BLOCK_SECONDS)))
         self._renderer = Renderer(buf, rate)
         try:
-            with _quiet_stderr():
-                self._stream = self._sd.OutputStream(
-                    samplerate=rate,
-                    channels=self.channels,
-                    dtype="float32",
-                    blocksize=self.blocksize,
-                    latency="low",
-                    device=self.device.index,
-                    callback=self._callback,
-                )
-                self._stream.start()
+            self._stream = self._sd.OutputStream(
+                samplerate=rate,
+                channels=self.channels,
+                dtype="float32",
+                blocksize=self.blocksize,
+                latency="low",
+                device=self.device.index,
+                callback=self._callback,
+            )
+            self._stream.start()
         except Exception as exc:  # noqa: BLE001 - a device that refuses means silence, not a crash
             self._stream = None
             self._go_silent(f"cannot open {self.device.name} at {rate} Hz: {exc}", buf, rate)
@@ -267,7 +248,7 @@ class RealPlayer:
         """Stop and close the stream."""
         if self._stream is not None:
             stream, self._stream = self._stream, None
-            with contextlib.suppress(Exception), _quiet_stderr():
+            with contextlib.suppress(Exception):
                 stream.stop()
                 stream.close()
         if self._silent is not None:

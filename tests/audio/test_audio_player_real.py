@@ -35,6 +35,7 @@ def played(tmp_path_factory):
         timeout=60,
     )
     assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""  # nothing may reach stderr: the editor draws there
     report = json.loads(out.read_text())
     assert report["available"], report["reason"]
     return report, read_captures(home)
