@@ -22,11 +22,13 @@ from .viewport import Viewport
 class Services:
     session: Session
     player: object | None = None
+    player_factory: object | None = None
     sound_path: Path | None = None
     sound_problem: str | None = None
     ascii_only: bool = False
     verbose: bool = False
     images: bool = True
+    graphics: str = "cells"  # or "sixel" / "kitty", chosen before the app starts
     viewport: Viewport = field(default=None)
     keymap_file: Path | None = None
     recovery: object | None = None

@@ -123,18 +123,21 @@ def load_session(argv, base=None, make_player=None):
         sound_path = None
     session = Session(track, keysets, project, bell=args.bell)
     session.track_is_new = track_is_new
-    player = None
-    if args.no_audio:
-        from .audio.silent import SilentPlayer
+    device = args.audio_device
 
-        player = SilentPlayer("--no-audio")
-    elif make_player is not None:
-        player = make_player(args.audio_device)
-    else:
+    def player_factory():
+        """Opening PortAudio takes a while: the editor calls this after its first frame."""
+        if args.no_audio:
+            from .audio.silent import SilentPlayer
+
+            return SilentPlayer("--no-audio")
+        if make_player is not None:
+            return make_player(device)
         from .audio.player import make_player as real
 
-        player = real(args.audio_device)
-    services = Services(session, player=player, sound_path=sound_path, sound_problem=sound_problem,
+        return real(device)
+
+    services = Services(session, player_factory=player_factory, sound_path=sound_path, sound_problem=sound_problem,
                         ascii_only=args.ascii, verbose=args.verbose, images=not args.no_images,
                         fps_question=fps_question)
     return services

@@ -69,6 +69,8 @@ class Viewport:
         self._changed()
 
     def set_length(self, length: int) -> None:
+        if max(1, length) == self.length:
+            return
         whole = abs(self.fpc - self.whole_fpc()) < 1e-9 and self.first == 0
         self.length = max(1, length)
         if whole:

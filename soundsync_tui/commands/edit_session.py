@@ -24,6 +24,10 @@ def main(argv: list[str]) -> int:
     from soundsync_tui.recovery import Recovery
 
     services.recovery = Recovery.for_session(services.session)
+    if services.images and not services.ascii_only:
+        from soundsync_tui.images.graphics import choose_protocol
+
+        services.graphics = choose_protocol()
     app = make_app(services)
     with services.recovery.guard(services.session):
         app.run()

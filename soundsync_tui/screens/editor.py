@@ -41,6 +41,7 @@ class EditorScreen(Screen):
         self.view = services.viewport
         self.playback = Playback(services, self)
         self.pending_mark = False
+        self._diag_timer = None
 
     # -- layout ------------------------------------------------------------------
     def compose(self) -> ComposeResult:
@@ -109,9 +110,16 @@ class EditorScreen(Screen):
         self.query_one(InfoBar).refresh()
         self.services.show_pose(self, s.playhead)
         if doc:
-            self.refresh_diagnostics()
+            self._schedule_diagnostics()
+
+    def _schedule_diagnostics(self) -> None:
+        """Re-check the files after an edit, once the keys stop (not per key)."""
+        if self._diag_timer is not None:
+            self._diag_timer.stop()
+        self._diag_timer = self.set_timer(0.25, self.refresh_diagnostics)
 
     def refresh_diagnostics(self) -> None:
+        self._diag_timer = None
         self.query_one(DiagnosticsPanel).show(self.session.diagnostics())
 
     def _ring(self, before: int) -> None:

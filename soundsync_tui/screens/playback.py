@@ -14,7 +14,6 @@ class Playback:
         self.services = services
         self.screen = screen
         self.session = services.session
-        self.player = services.player
         self.pyramid = None
         self.source = None
         self.loop = False
@@ -24,17 +23,40 @@ class Playback:
         self._cancel = threading.Event()
         self._timer = None
         self._play_end = None
+        self._samples = None
+
+    @property
+    def player(self):
+        return self.services.player
 
     # -- start-up -------------------------------------------------------------
     def start(self) -> None:
         info = self.screen.query_one("#info")
-        info.audio = self._audio_text()
+        info.audio = "audio: starting…" if self.player is None else self._audio_text()
+        if self.player is None and self.services.player_factory is not None:
+            self.screen.run_worker(self._open_player, thread=True, group="player")
         tl = self.screen.timeline
         if self.services.sound_path is None:
             tl.wave_status = self.services.sound_problem or "no sound"
             return
         tl.wave_status = "reading the sound…"
         self.screen.run_worker(self._load, thread=True, exclusive=True, group="sound")
+
+    def _open_player(self) -> None:
+        try:
+            player = self.services.player_factory()
+        except Exception as exc:  # noqa: BLE001 - no sound is normal; say why
+            from ..audio.silent import SilentPlayer
+
+            player = SilentPlayer(str(exc))
+        self.screen.app.call_from_thread(self._player_ready, player)
+
+    def _player_ready(self, player) -> None:
+        self.services.player = player
+        if self._samples is not None:
+            player.load(*self._samples)
+        self.screen.query_one("#info").audio = self._audio_text()
+        self.screen.changed(follow=False)
 
     def _audio_text(self) -> str:
         p = self.player
@@ -67,12 +89,10 @@ class Playback:
         except Exception as exc:  # noqa: BLE001 - shown to the user, the editor goes on
             app.call_from_thread(self._failed, f"waveform: {exc}")
             return
-        samples = None
-        if self.player is not None:
-            try:
-                samples = source.read(0, None, dtype="float32")
-            except Exception:  # noqa: BLE001
-                samples = None
+        try:
+            samples = source.read(0, None, dtype="int16")  # half the memory of float32
+        except Exception:  # noqa: BLE001 - the waveform still shows; playing says why
+            samples = None
         app.call_from_thread(self._loaded, source, pyramid, samples)
 
     def _progress(self, fraction: float) -> None:
@@ -91,8 +111,10 @@ class Playback:
         self.source, self.pyramid = source, pyramid
         s = self.session
         s.sound_frames = source.frames_at(s.fps)
-        if samples is not None and self.player is not None:
-            self.player.load(samples, source.rate)
+        if samples is not None:
+            self._samples = (samples, source.rate)
+            if self.player is not None:
+                self.player.load(samples, source.rate)
         self.screen.view.set_length(s.length)
         self.view_changed()
         self.screen.query_one("#info").audio = self._audio_text()

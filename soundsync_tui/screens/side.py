@@ -12,11 +12,11 @@ def side_widgets(services, session):
 
     mode = "ascii" if services.ascii_only else "truecolor"
     current = session.lane_name()
-    palette_mode = "truecolor" if mode == "ascii" else mode
+    protocol = services.graphics
     yield PosePreview(session.keysets, session.project, session.track, current_keyset=current,
-                      image_size=(12, 6), mode=palette_mode, id="preview")
+                      image_size=(12, 6), mode=mode, protocol=protocol, id="preview")
     yield KeyPalette(session.keysets, session.project, current, thumb_size=(8, 4),
-                     mode=palette_mode, id="palette")
+                     mode=mode, protocol=protocol, id="palette")
 
 
 def show_pose(screen, session, frame: int) -> None:

@@ -15,6 +15,7 @@ from ..images.labels import printable
 class DiagnosticsPanel(OptionList):
     DEFAULT_CSS = """
     DiagnosticsPanel { height: 5; border-top: solid $panel-lighten-2; }
+    DiagnosticsPanel.-empty { height: 2; }
     """
 
     class Jump(Message):
@@ -29,6 +30,7 @@ class DiagnosticsPanel(OptionList):
     def show(self, diagnostics) -> None:
         self.items = list(diagnostics)
         self.clear_options()
+        self.set_class(not self.items, "-empty")
         if not self.items:
             self.add_option(Option(Text("no problems", style="dim"), disabled=True))
             return

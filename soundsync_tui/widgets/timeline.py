@@ -106,7 +106,7 @@ class Timeline(Widget, can_focus=True):
     # -- drawing --------------------------------------------------------------
     def _row(self, y: int, kind: RowKind) -> D.Row:
         s, v = self.session, self.view
-        key = (v.version, v.width, s.version, self.wave_version, len(s.lane_names))
+        key = (v.version, v.width, s.length, len(s.lane_names), self._content_key(kind))
         hit = self._cache.get(y)
         if hit is not None and hit[0] == key:
             return hit[1]
@@ -132,6 +132,23 @@ class Timeline(Widget, can_focus=True):
             row = ev if kind.kind == "events" else curve
         self._cache[y] = (key, row)
         return row
+
+    def _content_key(self, kind: RowKind):
+        """What a row's drawing depends on besides the view: each edit gives the
+        lane it touched a new events list, so other lanes keep their rows."""
+        s = self.session
+        if kind.kind == "wave":
+            return ("wave", self.wave_version)
+        if kind.kind == "marks":
+            return ("marks", id(s.track.marks), len(s.track.marks), s.version)
+        if kind.kind in ("events", "curve"):
+            kt = s.keytrack(kind.lane)
+            if kt is None:
+                return ("lane", kind.lane, None)
+            ks = s.keyset_of(kind.lane)
+            last = kt.frames[-1] if kt.frames else None
+            return ("lane", kind.lane, id(kt.events), len(kt.events), last, id(ks))
+        return (kind.kind, s.fps)
 
     def _gutter(self, kind: RowKind) -> tuple[str, Style]:
         s = self.session

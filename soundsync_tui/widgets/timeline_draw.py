@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import unicodedata
+from bisect import bisect_left, bisect_right
 
 from ..model.curves import weights_at
 from ..model.timing import format_frame
@@ -182,44 +183,51 @@ def key_style(keyset, key: str) -> str:
 
 
 def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tuple[Row, Row]:
-    """The events row (glyph + label per event) and the curve row."""
+    """The events row (glyph + label per occupied column) and the curve row.
+
+    Works per visible column (two bisections each), so its cost does not grow
+    with the number of events in the view."""
     events_row = grid_row(view, length, g)
     curve = Row(view.width)
     if kt is None or not kt.events:
         return events_row, curve
     w = view.width
-    first, last = view.first, view.last
-    visible = kt.events_between(math.floor(first), last)
-    cols = [view.column_of(e.frame) for e in visible]
-    for i, (e, col) in enumerate(zip(visible, cols, strict=True)):
-        if col is None:
-            continue
+    frames, events = kt.frames, kt.events
+    occupied = []  # (column, index of its first event, count)
+    for col in range(w):
+        a, b = view.column_frames(col)
+        i = bisect_left(frames, a - 1e-9)
+        j = bisect_left(frames, b - 1e-9)
+        if j > i:
+            occupied.append((col, i, j - i))
+    for k, (col, i, count) in enumerate(occupied):
+        e = events[i]
         style = key_style(keyset, e.key)
-        nxt = next((c for c in cols[i + 1:] if c is not None and c != col), w)
-        crowded = i + 1 < len(cols) and cols[i + 1] == col
-        glyph = g["many"] if crowded else g.get(e.smooth, "?")
+        glyph = g["many"] if count > 1 else g.get(e.smooth, "?")
         events_row.chars[col], events_row.styles[col] = glyph, style
-        label = safe_text(e.key, ascii_only)
-        if e.value != 1.0:
-            label += ("x" if ascii_only else "×") + format_frame(round(e.value, 3))
+        nxt = occupied[k + 1][0] if k + 1 < len(occupied) else w
         room = nxt - col - 1
         if room > 0:
+            label = safe_text(e.key[: room + 1], ascii_only)
+            if count > 1:
+                label = f"{count}"
+            elif e.value != 1.0:
+                label += ("x" if ascii_only else "\u00d7") + format_frame(round(e.value, 3))
             events_row.put(col + 1, label[:room], style)
     # the curve: weight of the key of the next event (its incoming transition)
     levels = g["levels"]
-    top = max(1.0, max(abs(e.value) for e in kt.events))
-    events = kt.events
+    top = len(levels) - 1
     for col in range(w):
         a, b = view.column_frames(col)
         if a >= length:
             break
         mid = (a + b) / 2 if view.fpc > 1 else a
-        j = kt.index_before(mid)
+        j = bisect_right(frames, mid) - 1
         if j < 0:
             continue
         target = events[j + 1] if j + 1 < len(events) else events[j]
         weight = weights_at(events, mid).get(target.key, 0.0)
-        level = int(round(max(0.0, min(1.0, weight / top)) * (len(levels) - 1)))
+        level = int(round(max(0.0, min(1.0, weight)) * top))
         if level:
             curve.chars[col] = levels[level]
             curve.styles[col] = key_style(keyset, target.key)

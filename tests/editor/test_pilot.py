@@ -118,6 +118,8 @@ async def test_quit_asks_when_unsaved(demo):
 async def test_zoom(demo):
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
+        await app.workers.wait_for_complete()  # the sound sets the length
+        await pilot.pause()
         v = services.viewport
         whole = v.fpc
         await pilot.press("plus")
