@@ -303,6 +303,25 @@ class EditorScreen(Screen):
     def action_redo(self) -> None:
         self._edit(self.session.redo)
 
+    def action_recognize(self) -> None:
+        """The recognizer screen (screens/recognize.py) dismisses with
+        ``(edit, keyset_changed)`` or None; the edit is applied here, as one undo."""
+        try:
+            from .recognize import RecognizeScreen
+        except ImportError as exc:
+            self.session.message = f"recognizers unavailable: {exc}"
+            self.changed(follow=False)
+            return
+
+        def done(result):
+            if not result:
+                return
+            edit, keyset_changed = result
+            if self._edit(self.session._do, edit) and keyset_changed:
+                self.session.keysets_dirty = True
+
+        self.app.push_screen(RecognizeScreen(self.services), done)
+
     # -- files ------------------------------------------------------------------------
     def action_save(self) -> None:
         self.services.save(self)

@@ -59,6 +59,7 @@ KEYMAP: list[tuple[str, str, str, bool, str]] = [
     ("ctrl+v", "paste", "Paste", False, "clip.paste"),
     ("ctrl+z,u", "undo", "Undo", True, "history.undo"),
     ("ctrl+y,ctrl+r", "redo", "Redo", False, "history.redo"),
+    ("R", "recognize", "Recognize…", False, "recognize.open"),
     ("ctrl+s", "save", "Save", True, "file.save"),
     ("ctrl+o", "open", "Open…", False, "file.open"),
     ("question_mark", "help", "Help", True, "app.help"),
