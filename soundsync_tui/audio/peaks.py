@@ -23,9 +23,12 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .source import SoundError
+
 BASE = 256
 FACTOR = 8
 BLOCK_FRAMES = 1 << 16  # frames read per block while building (a multiple of BASE)
+INITIAL_BUCKETS = 1 << 16  # base buckets allocated before the data shows how many there are
 
 _IMAX = np.int16(32767)
 _IMIN = np.int16(-32768)
@@ -59,6 +62,7 @@ class Pyramid:
         self.channels = int(channels)
         self.frames = int(frames)
         self.reader = reader
+        self.problem: str | None = None  # set when the data could not all be read
         self._work = None
         self.levels = [(np.asarray(a), np.asarray(b), np.asarray(c)) for a, b, c in levels]
         # One sentinel bucket per level lets reduceat take an index equal to the length.
@@ -303,23 +307,34 @@ def build_pyramid(
     total = source.frames
     block = max(BASE, -(-int(block_frames) // BASE) * BASE)
     nbuckets = -(-total // BASE)
-    mins = np.empty(nbuckets, np.int16)
-    maxs = np.empty(nbuckets, np.int16)
-    sumsq = np.empty(nbuckets, np.float64)
+    # The header's length may be a lie (a FLAC can claim hundreds of hours):
+    # start small and grow with the data actually read.
+    cap = min(nbuckets, INITIAL_BUCKETS)
+    mins = np.empty(cap, np.int16)
+    maxs = np.empty(cap, np.int16)
+    sumsq = np.empty(cap, np.float64)
     buf = np.empty((block, ch), np.int16)
     scratch = np.empty(block * ch, np.float32)
     ones = np.ones(BASE * ch, np.float32)
     sq_out = np.empty(block // BASE, np.float32)
     pos = 0
     reported = -1.0
+    problem = None
     while pos < total:
         if cancel is not None and cancel.is_set():
             raise Cancelled(f"{source.path}: waveform cancelled")
-        got = source.read_into(pos, buf[: min(block, total - pos)])
+        got, error = _read_block(source, pos, buf[: min(block, total - pos)])
+        if error is not None:
+            if pos + got == 0:
+                raise error
+            problem = f"the data stops at sample {pos + got}: {error.reason}"
         if got <= 0:
             break  # the data ends before the header said (a truncated file)
         j = pos // BASE
         full = got // BASE
+        if j + full + 1 > len(mins):
+            cap = min(nbuckets, max(2 * len(mins), j + full + 1))
+            mins, maxs, sumsq = (_grown(a, cap) for a in (mins, maxs, sumsq))
         if full:
             v = buf[: full * BASE].reshape(full, BASE * ch)
             v.min(axis=1, out=mins[j : j + full])
@@ -335,20 +350,50 @@ def build_pyramid(
             maxs[j + full] = t.max()
             sumsq[j + full] = np.square(t, dtype=np.float64).sum()
         pos += got
-        if got < block:
+        if got < block or error is not None:
             break
         if progress is not None and pos / total - reported >= 0.01:
             reported = pos / total
             progress(min(1.0, reported))
     used = -(-pos // BASE)
     if used == 0:
-        from .source import SoundError
-
         raise SoundError(source.path, "contains no readable samples")
     levels = derive_levels(mins[:used].copy(), maxs[:used].copy(), sumsq[:used].copy())
     if progress is not None:
         progress(1.0)
-    return Pyramid(source.rate, ch, pos, levels, reader=_reader_for(source))
+    pyramid = Pyramid(source.rate, ch, pos, levels, reader=_reader_for(source))
+    pyramid.problem = problem
+    return pyramid
+
+
+def _read_block(source, pos: int, out: np.ndarray):
+    """Fill ``out`` from ``pos``: ``(frames read, SoundError or None)``.
+
+    When the whole block cannot be decoded (a FLAC whose header claims more
+    than it holds fails instead of reading short), read it in small pieces
+    up to the first one that fails.
+    """
+    try:
+        return source.read_into(pos, out), None
+    except SoundError:
+        pass
+    got = 0
+    piece = BASE * 16
+    while got < len(out):
+        try:
+            n = source.read_into(pos + got, out[got : got + piece])
+        except SoundError as exc:
+            return got, exc
+        got += n
+        if n < min(piece, len(out) - got + n):
+            break
+    return got, None
+
+
+def _grown(a: np.ndarray, size: int) -> np.ndarray:
+    out = np.empty(size, a.dtype)
+    out[: len(a)] = a
+    return out
 
 
 def _reader_for(source) -> Reader:

@@ -129,7 +129,8 @@ class SoundSource:
         want = out.dtype.name
         with self._lock:
             try:
-                self._file.seek(start)
+                if self._file.tell() != start:  # sequential reads need no seek (a
+                    self._file.seek(start)  # FLAC cannot seek to the end of its data)
                 if want == "int16" and self.reads_as_float:
                     tmp = self._file.read(len(out), dtype="float32", always_2d=True)
                     got = len(tmp)
@@ -140,8 +141,20 @@ class SoundSource:
                 else:
                     got = len(self._file.read(len(out), dtype=want, out=out))
             except _OPEN_ERRORS as exc:
+                self._reopen()  # libsndfile's handle may be unusable after a failed read
                 raise SoundError(self.path, f"cannot read samples: {_clean(exc)}") from exc
         return got
+
+    def _reopen(self) -> None:
+        try:
+            fresh = sf.SoundFile(str(self.path))
+        except _OPEN_ERRORS:
+            return
+        old, self._file = self._file, fresh
+        try:
+            old.close()
+        except _OPEN_ERRORS:
+            pass
 
     # -- lifetime --------------------------------------------------------
     def close(self) -> None:

@@ -188,6 +188,36 @@ def test_truncated_file_builds_from_the_data_there(tmp_path):
     check(pyr, data[: pyr.frames], 0, pyr.frames, 50)
 
 
+def test_growing_bucket_arrays(signals, monkeypatch):
+    monkeypatch.setattr(peaks, "INITIAL_BUCKETS", 3)
+    src, data = signals["noise"]
+    pyr = build_pyramid(src, block_frames=BASE * 5)
+    check(pyr, data, 0, len(data), 77)
+    check(pyr, data, 999, 999 + 20_000, 200)
+
+
+def test_flac_that_claims_more_than_it_holds(tmp_path):
+    """A FLAC header may claim far more samples than the file holds."""
+    rng = np.random.default_rng(9)
+    data = rng.integers(-20000, 20000, size=(30_000, 1), dtype=np.int16)
+    path = tmp_path / "liar.flac"
+    import soundfile as sf
+
+    sf.write(str(path), data, 48000)
+    b = bytearray(path.read_bytes())
+    v = int.from_bytes(b[18:26], "big") | (48000 * 3600 * 20)  # ~20 hours of samples
+    b[18:26] = v.to_bytes(8, "big")
+    path.write_bytes(bytes(b))
+    src = open_sound(path)
+    assert src.frames > 48000 * 3600
+    pyr = build_pyramid(src)
+    # libsndfile fails on the piece that runs past the real data: the pyramid
+    # holds every whole piece before it and says where the data stopped
+    assert len(data) - BASE * 16 < pyr.frames <= len(data)
+    assert f"the data stops at sample {pyr.frames}" in pyr.problem
+    check(pyr, data[: pyr.frames], 0, pyr.frames, 50)
+
+
 # -- the cache ---------------------------------------------------------------
 
 
