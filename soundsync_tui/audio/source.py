@@ -102,7 +102,8 @@ class SoundSource:
         -------
         numpy.ndarray
             Shape ``(n, channels)``; fewer rows than asked when the file's data
-            is shorter than its header claims (a truncated file).
+            is shorter than its header claims (a truncated file, or a decoder
+            that fails part way: what decoded before the failure is returned).
 
         Raises
         ------
@@ -114,10 +115,24 @@ class SoundSource:
         end = self.frames if end is None else min(int(end), self.frames)
         start = max(0, int(start))
         n = max(0, end - start)
-        out = np.zeros((n, self.channels), dtype=dtype)
+        out = np.zeros((n, self.channels), dtype=dtype)  # pages cost nothing until read
         if n == 0:
             return out
-        got = self.read_into(start, out)
+        try:
+            got = self.read_into(start, out)
+        except SoundError:
+            # a decoder that fails past its real data: keep what decodes, in pieces
+            got = 0
+            while got < n:
+                try:
+                    k = self.read_into(start + got, out[got : got + 16384])
+                except SoundError:
+                    if got == 0:
+                        raise
+                    break
+                got += k
+                if k == 0:
+                    break
         return out[:got]
 
     def read_into(self, start: int, out: np.ndarray) -> int:

@@ -216,6 +216,9 @@ def test_flac_that_claims_more_than_it_holds(tmp_path):
     assert len(data) - BASE * 16 < pyr.frames <= len(data)
     assert f"the data stops at sample {pyr.frames}" in pyr.problem
     check(pyr, data[: pyr.frames], 0, pyr.frames, 50)
+    got = src.read(0, None, dtype="int16")  # the editor reads the whole sound to play it
+    assert len(data) - 16384 < len(got) <= len(data)
+    np.testing.assert_array_equal(got, data[: len(got)])
 
 
 # -- the cache ---------------------------------------------------------------
