@@ -4,13 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import soundfile as sf
-
-
-def write_wav(path, data, rate=48000, subtype="PCM_16"):
-    """Write an int16 ``(n, ch)`` or ``(n,)`` array as a sound file and return its path."""
-    sf.write(str(path), data, rate, subtype=subtype)
-    return path
+from audio_testutil import write_wav
 
 
 @pytest.fixture

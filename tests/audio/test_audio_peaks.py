@@ -6,7 +6,7 @@ import threading
 
 import numpy as np
 import pytest
-from conftest import write_wav
+from audio_testutil import write_wav
 from hypothesis import given, settings
 from hypothesis import strategies as st
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from play_scenarios import signal
+from audio_play_scenarios import signal
 from scipy.signal import correlate
 
 from soundsync_tui.audio.capture import capture_env, make_capture_home, read_captures
@@ -28,7 +28,7 @@ def played(tmp_path_factory):
     home = make_capture_home(tmp_path_factory.mktemp("alsa-home"))
     out = home / "report.json"
     proc = subprocess.run(
-        [sys.executable, str(HERE / "play_scenarios.py"), str(out), "soundsync_capture"],
+        [sys.executable, str(HERE / "audio_play_scenarios.py"), str(out), "soundsync_capture"],
         env=capture_env(home),
         capture_output=True,
         text=True,
