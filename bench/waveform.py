@@ -40,7 +40,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from soundsync_tui.audio.capture import capture_env, make_capture_home  # noqa: E402
-from soundsync_tui.audio.peaks import build_pyramid  # noqa: E402
+from soundsync_tui.audio.peaks_build import build_pyramid  # noqa: E402
 from soundsync_tui.audio.peaks_cache import load_or_build_pyramid  # noqa: E402
 from soundsync_tui.audio.source import open_sound  # noqa: E402
 
@@ -90,7 +90,7 @@ RSS_CHILD = textwrap.dedent(
                 return int(line.split()[1]) / 1024
     sys.path.insert(0, sys.argv[2])
     from soundsync_tui.audio.source import open_sound
-    from soundsync_tui.audio.peaks import build_pyramid
+    from soundsync_tui.audio.peaks_build import build_pyramid
     before = hwm_mb()
     src = open_sound(sys.argv[1])
     pyr = build_pyramid(src)

@@ -9,7 +9,8 @@ PortAudio is missing.
 
 from __future__ import annotations
 
-from .peaks import Cancelled, Pyramid, build_pyramid
+from .peaks import Cancelled, Pyramid
+from .peaks_build import build_pyramid
 from .peaks_cache import load_or_build_pyramid
 from .player import Device, RealPlayer, list_devices, make_player
 from .silent import SilentPlayer

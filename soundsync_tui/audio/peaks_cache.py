@@ -20,7 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .peaks import BASE, FACTOR, Pyramid, _reader_for, build_pyramid, derive_levels
+from .peaks import BASE, FACTOR, Pyramid, derive_levels
+from .peaks_build import _reader_for, build_pyramid
 from .source import SoundSource, open_sound
 
 CACHE_VERSION = 1
@@ -103,7 +104,7 @@ def load_or_build_pyramid(
     path : str or PathLike
         The sound file.
     progress, cancel
-        As for :func:`~soundsync_tui.audio.peaks.build_pyramid` (not called on a cache hit,
+        As for :func:`~soundsync_tui.audio.peaks_build.build_pyramid` (not called on a cache hit,
         except ``progress(1.0)``).
     cache : bool
         Use (read and write) the on-disk cache.

@@ -10,8 +10,9 @@ from audio_testutil import write_wav
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from soundsync_tui.audio import peaks, peaks_cache
-from soundsync_tui.audio.peaks import BASE, FACTOR, Cancelled, Pyramid, build_pyramid
+from soundsync_tui.audio import peaks_build, peaks_cache
+from soundsync_tui.audio.peaks import BASE, FACTOR, Cancelled, Pyramid
+from soundsync_tui.audio.peaks_build import build_pyramid
 from soundsync_tui.audio.source import open_sound
 
 
@@ -189,7 +190,7 @@ def test_truncated_file_builds_from_the_data_there(tmp_path):
 
 
 def test_growing_bucket_arrays(signals, monkeypatch):
-    monkeypatch.setattr(peaks, "INITIAL_BUCKETS", 3)
+    monkeypatch.setattr(peaks_build, "INITIAL_BUCKETS", 3)
     src, data = signals["noise"]
     pyr = build_pyramid(src, block_frames=BASE * 5)
     check(pyr, data, 0, len(data), 77)
@@ -280,4 +281,4 @@ def test_default_cache_dir_is_the_user_cache(monkeypatch, tmp_path):
 
 def test_level_count(signals):
     src, data = signals["noise"]
-    assert peaks.level_count(len(data)) == len(_cached_pyr(src).levels)
+    assert peaks_build.level_count(len(data)) == len(_cached_pyr(src).levels)
