@@ -67,6 +67,10 @@ def _decoder(kind: str, options: tuple[tuple[str, object], ...]):
 
 
 PAD = 0.25  # seconds of quiet added before and after, so the decoder can open and close
+# Feature frame t is computed from a 25.6 ms window starting at t * 10 ms; a sound that
+# starts "at frame t" starts about the window's middle.  Reported times are shifted by
+# this, less the padding.
+SHIFT = 0.0128 - PAD
 
 
 def prepare(mono: np.ndarray, rate: int) -> bytes:
@@ -92,7 +96,7 @@ def recognise_phones(pcm: bytes, **options) -> list[PhoneSegment]:
     with _lock:
         _decode(decoder, pcm)
         segs = [(s.word, s.start_frame, s.end_frame) for s in decoder.seg()]
-    return [PhoneSegment(normalise_phone(w), a * FRAME - PAD, (b + 1) * FRAME - PAD)
+    return [PhoneSegment(normalise_phone(w), a * FRAME + SHIFT, (b + 1) * FRAME + SHIFT)
         for w, a, b in segs]
 
 
@@ -127,12 +131,12 @@ def align_words(pcm: bytes, words: list[str], **options) -> list[WordSegment]:
             phones = tuple(
                 PhoneSegment(
                     normalise_phone(p.name),
-                    p.start * FRAME - PAD,
-                    (p.start + p.duration) * FRAME - PAD,
+                    p.start * FRAME + SHIFT,
+                    (p.start + p.duration) * FRAME + SHIFT,
                 )
                 for p in w
             )
             name = w.name.split("(")[0]
-            start, end = w.start * FRAME - PAD, (w.start + w.duration) * FRAME - PAD
+            start, end = w.start * FRAME + SHIFT, (w.start + w.duration) * FRAME + SHIFT
             out.append(WordSegment(name, start, end, phones))
     return out

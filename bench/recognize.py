@@ -1,0 +1,111 @@
+"""Benchmark: recognizer speed and frame accuracy on espeak-ng speech.
+
+    python bench/recognize.py [--sentences N] [--fps 24]
+
+Synthesises Harvard sentences with espeak-ng (phoneme timings known exactly),
+runs the recognizers on one core, and prints:
+
+- ``phoneme_rtf``, ``dialog_rtf``, ``volume_rtf``: seconds of audio per second
+  of processing (one process, after a warm-up run);
+- ``phoneme_accuracy_24fps``, ``dialog_accuracy_24fps``: frames whose shape
+  matches the truth at that frame or a neighbouring one (exact figures too);
+- baselines measured in the same run: a plain PocketSphinx allphone pass with a
+  one-shape-per-phone table, and a loudness-only rule (volume: closed -> X,
+  half -> B, extreme -> C);
+- the confusion table of the dialog recognizer.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import time  # noqa: E402
+
+from soundsync_tui.recognizers import sphinx  # noqa: E402
+from soundsync_tui.recognizers.base import Match  # noqa: E402
+from soundsync_tui.recognizers.evaluation.corpus import HARVARD, VOICES  # noqa: E402
+from soundsync_tui.recognizers.evaluation.espeak import synthesize  # noqa: E402
+from soundsync_tui.recognizers.evaluation.scoring import Score, score_matches  # noqa: E402
+from soundsync_tui.recognizers.registry import Registry  # noqa: E402
+from soundsync_tui.recognizers.shapes import RHUBARB, phone_shapes  # noqa: E402
+
+LOUDNESS_SHAPES = {"closed": "X", "half": "B", "extreme": "C"}
+
+
+def plain_allphone(u, fps):
+    """Baseline: allphone with PocketSphinx's defaults, one shape per phone, no rules."""
+    segs = sphinx.recognise_phones(sphinx.prepare(u.samples, u.rate))
+    shapes = phone_shapes([s.phone for s in segs], RHUBARB, "X")
+    return [Match(max(0, int(round(s.start * fps))), sh) for s, sh in zip(segs, shapes, strict=True)]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sentences", type=int, default=len(HARVARD))
+    parser.add_argument("--fps", type=float, default=24.0)
+    args = parser.parse_args()
+    fps = args.fps
+    texts = HARVARD[: args.sentences]
+    t0 = time.perf_counter()
+    utts = [synthesize(t, voice=VOICES[i % len(VOICES)]) for i, t in enumerate(texts)]
+    synth = time.perf_counter() - t0
+    audio = sum(u.duration for u in utts)
+    print(f"corpus: {len(utts)} sentences, {audio:.1f} s of espeak-ng speech "
+          f"(voices {', '.join(VOICES)}), synthesised in {synth:.2f} s; {fps:g} fps")
+
+    registry = Registry()
+    runs = {
+        "phoneme": lambda u: registry.load("phoneme").recognize(u.samples, u.rate, fps),
+        "dialog": lambda u: registry.load("dialog").recognize(u.samples, u.rate, fps, text=u.text),
+        "volume": lambda u: [
+            Match(m.frame, LOUDNESS_SHAPES[m.target])
+            for m in registry.load("volume").recognize(u.samples, u.rate, fps)
+        ],
+        "baseline_allphone": lambda u: plain_allphone(u, fps),
+    }
+    figures = {}
+    scores = {}
+    for name, fn in runs.items():
+        fn(utts[0])  # warm-up: decoders are made once per process
+        score = Score()
+        spent = 0.0
+        for u in utts:
+            t = time.perf_counter()
+            matches = fn(u)
+            spent += time.perf_counter() - t
+            score.add(score_matches(u, matches, fps))
+        figures[name] = (audio / spent, score)
+        scores[name] = score
+
+    f = int(fps)
+    print()
+    for name in ("phoneme", "dialog", "volume"):
+        print(f"{name}_rtf {figures[name][0]:.1f}")
+    for name in ("phoneme", "dialog"):
+        s = scores[name]
+        print(f"{name}_accuracy_{f}fps {s.accuracy:.3f}")
+        print(f"{name}_exact_accuracy_{f}fps {s.exact_accuracy:.3f}")
+    print()
+    print("baselines (same run):")
+    b = scores["baseline_allphone"]
+    print(f"  plain allphone, one shape per phone: accuracy {b.accuracy:.3f} "
+          f"(exact {b.exact_accuracy:.3f}), rtf {figures['baseline_allphone'][0]:.1f}")
+    v = scores["volume"]
+    print(f"  loudness only (volume -> X/B/C): accuracy {v.accuracy:.3f} (exact {v.exact_accuracy:.3f})")
+    for name in ("phoneme", "dialog"):
+        gain = scores[name].accuracy - b.accuracy
+        print(f"  {name} vs plain allphone: {gain:+.3f}")
+    print()
+    print("dialog confusion (frames; rows truth, columns predicted):")
+    print(scores["dialog"].confusion_table())
+    print()
+    print("phoneme confusion:")
+    print(scores["phoneme"].confusion_table())
+
+
+if __name__ == "__main__":
+    main()
