@@ -1,0 +1,515 @@
+"""The recognizer screen (``R`` in the editor): choose a recognizer, edit its
+settings (widgets made from its declared settings), link its targets to keyshapes,
+and run it over the selection (else the whole sound) in a thread, with a progress
+bar and a Cancel that sets the recognizer's cancel flag.
+
+It dismisses with ``(edit, True)``: one Compound of the ``SetRecognizerConfig``
+that stores settings and links in the keyset file and the events the run
+proposes over the range, which the editor applies as one undoable edit; or with
+None.  Recognizer names are listed without importing plug-ins; a plug-in that
+fails to read or load is reported on the screen.  Text from files and plug-ins
+is shown as Rich ``Text`` with control characters replaced.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from dataclasses import dataclass, field
+
+from rich.text import Text
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.screen import ModalScreen
+from textual.widgets import Button, Input, Label, OptionList, ProgressBar, Select, Static
+from textual.widgets.option_list import Option
+from textual.worker import Worker, WorkerState
+
+from ..images.labels import printable
+from ..model.edits import Compound, SetRecognizerConfig
+from ..model.recognizer_links import Link
+from ..model.timing import frame_to_sample
+from ..recognizers.base import Cancelled, RecognizerError, Spec
+from ..recognizers.links import check_links, uninstalled
+from ..recognizers.registry import default_registry, run_isolated
+from .links import LinkDialog, target_image
+
+MODES = ("replace", "merge")
+
+
+class NumberInput(Input):
+    """The text of a float or integer setting; up and down step it within its range."""
+
+    BINDINGS = [Binding("up", "step(1)", "More", show=False),
+                Binding("down", "step(-1)", "Less", show=False)]
+
+    def __init__(self, setting, value: str):
+        super().__init__(value=value, restrict=r"[-+0-9.eE]*")
+        self.setting = setting
+
+    def action_step(self, direction: int) -> None:
+        s = self.setting
+        span = float(s.max) - float(s.min)
+        step = 1 if s.kind == "int" else 10 ** math.floor(math.log10(span / 50)) if span > 0 else 0
+        try:
+            now = s.parse(self.value)
+        except ValueError:
+            now = s.default
+        new = min(s.max, max(s.min, now + direction * step))
+        self.value = s.format(round(new, 6) if s.kind == "float" else int(new))
+
+
+@dataclass
+class _State:
+    """What the screen holds for one recognizer while it is open."""
+
+    spec: Spec | None
+    problem: str | None = None
+    values: dict[str, str] = field(default_factory=dict)  # text per setting, as typed
+    extra: dict[str, str] = field(default_factory=dict)  # unknown settings, kept in the file
+    links: list[Link] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+
+class RecognizeScreen(ModalScreen):
+    """Choose, configure, link and run a recognizer (see the module docstring)."""
+
+    BINDINGS = [Binding("escape", "close", "Close", id="recognize.close"),
+                Binding("ctrl+l", "links", "Links", id="recognize.links")]
+
+    DEFAULT_CSS = """
+    RecognizeScreen { align: center middle; }
+    RecognizeScreen > #box {
+        width: 96; height: auto; max-height: 100%;
+        border: thick $accent; background: $surface; padding: 0 1;
+    }
+    RecognizeScreen #main { height: auto; max-height: 16; }
+    RecognizeScreen #recognizers { width: 18; height: auto; max-height: 14; }
+    RecognizeScreen #right { width: 1fr; height: auto; padding: 0 0 0 1; }
+    RecognizeScreen #settings { height: auto; max-height: 11; }
+    RecognizeScreen .setting { height: 1; width: 100%; }
+    RecognizeScreen .setting > Label.name { width: 16; }
+    RecognizeScreen .setting > NumberInput { width: 12; height: 1; border: none; padding: 0; }
+    RecognizeScreen .setting > Select { width: 22; height: 1; }
+    RecognizeScreen .setting > Select > SelectCurrent { border: none; height: 1; padding: 0; }
+    RecognizeScreen .setting > Label.range { width: 14; color: $text-muted; padding: 0 1; }
+    RecognizeScreen .setting > Label.problem { width: 1fr; color: $error; }
+    RecognizeScreen #description, RecognizeScreen #help { color: $text-muted; }
+    RecognizeScreen #options { height: 1; }
+    RecognizeScreen #options > Label { padding: 0 1 0 0; }
+    RecognizeScreen #options > Select { width: 16; height: 1; }
+    RecognizeScreen #options > Select > SelectCurrent { border: none; height: 1; padding: 0; }
+    RecognizeScreen #options > Input { width: 1fr; height: 1; border: none; padding: 0; }
+    RecognizeScreen #message { color: $warning; height: auto; }
+    RecognizeScreen #buttons { height: 3; width: auto; }
+    RecognizeScreen Button { margin: 0 1 0 0; min-width: 8; }
+    """
+
+    def __init__(self, services, registry=None):
+        super().__init__()
+        self.services = services
+        self.session = services.session
+        self.registry = registry if registry is not None else default_registry()
+        self.states: dict[str, _State] = {}
+        self.name_chosen: str | None = None
+        self.widgets: list[tuple[object, Input | Select, Label]] = []
+        self.worker: Worker | None = None
+        self.cancel_event = threading.Event()
+        self.fraction = 0.0
+        self.message_text = Text()
+        keysets = self.session.keysets
+        configs = keysets.recognizers if keysets is not None else []
+        path = keysets.path if keysets is not None else ""
+        self.not_installed = uninstalled(configs, self.registry, path)
+        self.sound_frames = self.session.sound_frames or self._sound_frames() or \
+            self.session.length
+
+    def _sound_frames(self) -> int:
+        from ..audio.source import SoundError, open_sound
+
+        if self.services.sound_path is None:
+            return 0
+        try:
+            with open_sound(self.services.sound_path) as src:
+                return src.frames_at(self.session.fps)
+        except (SoundError, OSError, ValueError):
+            return 0
+
+    # -- layout -----------------------------------------------------------------------
+    def compose(self) -> ComposeResult:
+        names = self.registry.names()
+        with Vertical(id="box"):
+            yield Label(Text(f"Recognize {self.range_text()}", style="bold"), id="title")
+            with Horizontal(id="main"):
+                yield OptionList(*[Option(Text(printable(n, 16)), id=f"r{i}")
+                                   for i, n in enumerate(names)], id="recognizers")
+                with Vertical(id="right"):
+                    yield Static("", id="description")
+                    yield VerticalScroll(id="settings")
+                    yield Static("", id="help")
+            yield Static("", id="links")
+            with Horizontal(id="options"):
+                yield Label("mode")
+                yield Select([(m, m) for m in MODES], value="replace", allow_blank=False,
+                             id="mode")
+                yield Label(" spoken text")
+                yield Input(self._default_text(), placeholder="(for recognizers that align text)",
+                            id="text")
+            yield Static(self._notes_text(), id="message")
+            yield ProgressBar(total=1.0, show_eta=False, id="progress")
+            with Horizontal(id="buttons"):
+                yield Button("Links…", id="links-button")
+                yield Button("Run", id="run", variant="primary")
+                yield Button("Cancel run", id="stop", disabled=True)
+                yield Button("Close", id="close")
+
+    def on_mount(self) -> None:
+        names = self.registry.names()
+        keysets = self.session.keysets
+        stored = [r.name for r in keysets.recognizers] if keysets is not None else []
+        first = next((n for n in stored if n in names), names[0] if names else None)
+        olist = self.query_one("#recognizers", OptionList)
+        if first is None:
+            self.say("no recognizers are installed")
+            return
+        olist.highlighted = names.index(first)
+        olist.focus()
+        self.set_interval(0.1, self._show_progress)
+
+    def range_text(self) -> str:
+        start, end = self.frame_range()
+        which = "the selection" if self.session.selection is not None else "the whole sound"
+        return f"frames {start}..{end} ({which})"
+
+    def frame_range(self) -> tuple[int, int]:
+        """The selection, else every frame of the sound (else of the track)."""
+        if self.session.selection is not None:
+            return self.session.selection.normalized()
+        return 0, max(self.sound_frames - 1, 0)
+
+    def _default_text(self) -> str:
+        """The transcript beside the sound (SOUND-STEM.txt), when there is one."""
+        path = self.services.sound_path
+        if path is None:
+            return ""
+        candidate = path.with_suffix(".txt")
+        try:
+            return printable(" ".join(candidate.read_text(encoding="utf-8", errors="replace")
+                                      .split()))
+        except OSError:
+            return ""
+
+    def _notes_text(self) -> Text:
+        return Text("\n".join(printable(n) for n in self.not_installed))
+
+    def say(self, *lines: str) -> None:
+        """Show ``lines`` (untrusted text) under the options, after the file notes."""
+        text = [*(printable(n) for n in self.not_installed), *(printable(x) for x in lines)]
+        self.message_text = Text("\n".join(text))
+        self.query_one("#message", Static).update(self.message_text)
+
+    # -- choosing a recognizer --------------------------------------------------------
+    def state(self, name: str) -> _State:
+        if name not in self.states:
+            self.states[name] = self._load_state(name)
+        return self.states[name]
+
+    def _load_state(self, name: str) -> _State:
+        try:
+            spec = self.registry.spec(name)
+        except RecognizerError as exc:
+            return _State(None, problem=str(exc))
+        state = _State(spec, values={s.name: s.format(s.default) for s in spec.settings})
+        keysets = self.session.keysets
+        stored = keysets.recognizer(name) if keysets is not None else None
+        if stored is not None:
+            where = f"{keysets.path}:{stored.block.begin.lineno if stored.block else 0}"
+            for key, text in stored.settings.items():
+                setting = spec.setting(key)
+                if setting is None:
+                    state.extra[key] = text
+                    state.notes.append(f"{where}: recognizer {name!r} has no setting {key!r}; "
+                                       "it is kept in the file")
+                    continue
+                state.values[key] = text
+                try:
+                    setting.parse(text)
+                except ValueError as exc:
+                    state.notes.append(f"{where}: {exc}")
+            state.links = list(stored.links)
+        return state
+
+    async def on_option_list_option_highlighted(self, event: OptionList.OptionHighlighted) -> None:
+        names = self.registry.names()
+        index = event.option_index
+        if 0 <= index < len(names) and names[index] != self.name_chosen:
+            await self.choose(names[index])
+
+    async def choose(self, name: str) -> None:
+        """Show recognizer ``name``'s settings (the current one's text is kept)."""
+        if self.running:
+            return
+        self._keep_values()
+        self.name_chosen = name
+        state = self.state(name)
+        pane = self.query_one("#settings", VerticalScroll)
+        await pane.remove_children()
+        self.widgets = []
+        description = self.query_one("#description", Static)
+        if state.spec is None:
+            description.update(Text(printable(state.problem or ""), style="red"))
+            self.query_one("#links", Static).update("")
+            self.say()
+            return
+        description.update(Text(printable(state.spec.description)))
+        rows = []
+        for setting in state.spec.settings:
+            text = state.values.get(setting.name, setting.format(setting.default))
+            if setting.kind == "option":
+                options = [(Text(printable(o)), o) for o in setting.options]
+                value = text if text in setting.options else setting.default
+                widget = Select(options, value=value, allow_blank=False)
+                hint = ""
+            else:
+                widget = NumberInput(setting, text)
+                hint = f"{setting.min:g}..{setting.max:g} ↑↓"
+            error = Label("", classes="problem")
+            widget.tooltip = Text(printable(setting.help)) if setting.help else None
+            self.widgets.append((setting, widget, error))
+            rows.append(Horizontal(Label(Text(printable(setting.name, 15)), classes="name"),
+                                   widget, Label(hint, classes="range"), error,
+                                   classes="setting"))
+        await pane.mount_all(rows)
+        for setting, widget, error in self.widgets:
+            if isinstance(widget, Input):
+                self._validate(setting, widget, error)
+        self.show_links()
+        self.say(*state.notes)
+
+    def _keep_values(self) -> None:
+        if self.name_chosen is None or self.name_chosen not in self.states:
+            return
+        state = self.states[self.name_chosen]
+        for setting, widget, _ in self.widgets:
+            state.values[setting.name] = str(widget.value)
+
+    def _validate(self, setting, widget: Input, error: Label) -> bool:
+        try:
+            setting.parse(widget.value)
+        except ValueError as exc:
+            error.update(Text(printable(str(exc))))
+            return False
+        error.update("")
+        return True
+
+    def on_input_changed(self, event: Input.Changed) -> None:
+        for setting, widget, error in self.widgets:
+            if widget is event.input:
+                self._validate(setting, widget, error)
+
+    def on_select_changed(self, event: Select.Changed) -> None:
+        if any(widget is event.select for _, widget, _ in self.widgets):
+            self._keep_values()
+            self.show_links()  # an option may change which targets apply
+
+    def on_descendant_focus(self, event) -> None:
+        for setting, widget, _ in self.widgets:
+            if widget is event.widget or event.widget in widget.walk_children():
+                self.query_one("#help", Static).update(Text(printable(setting.help)))
+                return
+
+    # -- settings and links -------------------------------------------------------------
+    def settings(self) -> tuple[dict[str, object], dict[str, str], list[str]]:
+        """The chosen recognizer's settings: (values, texts to store, problems)."""
+        values, texts, problems = {}, {}, []
+        for setting, widget, _ in self.widgets:
+            try:
+                values[setting.name] = setting.parse(widget.value)
+                texts[setting.name] = setting.format(values[setting.name])
+            except ValueError as exc:
+                problems.append(str(exc))
+        if self.name_chosen in self.states:
+            texts.update(self.states[self.name_chosen].extra)
+        return values, texts, problems
+
+    def active_targets(self) -> list:
+        state = self.states.get(self.name_chosen)
+        if state is None or state.spec is None:
+            return []
+        values, _, problems = self.settings()
+        if problems:
+            values = {k: v for k, v in values.items()
+                      if getattr(state.spec.setting(k), "kind", "") == "option"}
+        return state.spec.active_targets(values)
+
+    def show_links(self) -> None:
+        state = self.states.get(self.name_chosen)
+        if state is None or state.spec is None:
+            return
+        by_target = {lk.target: lk for lk in state.links}
+        text = Text("links: ", style="bold")
+        for i, target in enumerate(self.active_targets()):
+            if i:
+                text.append(", ")
+            text.append(printable(target.name))
+            lk = by_target.get(target.name)
+            if lk is None:
+                text.append(" → (not linked)", style="red")
+            else:
+                text.append(" → " + printable(f"{lk.keyset}.{lk.key}"), style="green")
+        self.query_one("#links", Static).update(text)
+
+    def action_links(self) -> None:
+        state = self.states.get(self.name_chosen)
+        if state is None or state.spec is None or self.running:
+            return
+        if self.session.keysets is None:
+            self.say("there is no keyset file to link to: open the track with its keyset")
+            return
+        targets = [(t.name, target_image(self.registry, state.spec.name, t))
+                   for t in self.active_targets()]
+        mode = "ascii" if self.services.ascii_only else "truecolor"
+
+        def done(links):
+            if links is None:
+                return
+            shown = {t for t, _ in targets}
+            state.links = [lk for lk in state.links if lk.target not in shown] + links
+            self.show_links()
+            self.say("links changed: they are saved in the keyset file when the run is applied")
+
+        self.app.push_screen(LinkDialog(state.spec.name, targets, state.links,
+                                        self.session.keysets, self.session.project,
+                                        mode=mode), done)
+
+    # -- running ------------------------------------------------------------------------
+    @property
+    def running(self) -> bool:
+        return self.worker is not None and self.worker.state in (WorkerState.PENDING,
+                                                                 WorkerState.RUNNING)
+
+    def refusal(self) -> list[str]:
+        """Why Run cannot start now (empty when it can)."""
+        state = self.states.get(self.name_chosen)
+        if state is None:
+            return ["choose a recognizer first"]
+        if state.spec is None:
+            return [state.problem or "this recognizer cannot be used"]
+        _, _, problems = self.settings()
+        if problems:
+            return problems
+        keysets = self.session.keysets
+        if keysets is None:
+            return ["there is no keyset file: the targets cannot be linked"]
+        values, _, _ = self.settings()
+        check = check_links(state.spec, state.links, keysets.sets, values)
+        if not check.ok:
+            return ["Recognize refused: " + "; ".join(check.errors)]
+        if self.services.sound_path is None:
+            return [self.services.sound_problem or "this track has no sound to recognize"]
+        return []
+
+    def action_run(self) -> None:
+        if self.running:
+            return
+        problems = self.refusal()
+        if problems:
+            self.say(*problems)
+            return
+        state = self.states[self.name_chosen]
+        values, texts, _ = self.settings()
+        start, end = self.frame_range()
+        text = self.query_one("#text", Input).value or None
+        self.cancel_event = threading.Event()
+        self.fraction = 0.0
+        self.query_one("#progress", ProgressBar).update(progress=0.0)
+        self._set_running(True)
+        self.say(f"running {state.spec.name} over frames {start}..{end}…")
+        job = (state.spec.name, values, texts, list(state.links), start, end, text,
+               self.services.sound_path, self.session.fps, self.cancel_event)
+        self.worker = self.run_worker(lambda: self._work(*job), thread=True, exclusive=True,
+                                      group="recognize", exit_on_error=False)
+        self.job = job
+
+    def _work(self, name, values, texts, links, start, end, text, path, fps, cancel):
+        """In the worker thread: read the range of the sound and run the recognizer."""
+        from ..audio.source import open_sound
+
+        recognizer = self.registry.load(name)
+        with open_sound(path) as src:
+            rate = src.rate
+            samples = src.read(frame_to_sample(start, fps, rate),
+                               frame_to_sample(end + 1, fps, rate))
+        if cancel.is_set():
+            raise Cancelled("recognition cancelled")
+
+        def progress(fraction: float) -> None:
+            self.fraction = fraction if math.isfinite(fraction) else 0.0
+
+        return run_isolated(recognizer, samples, rate, fps, values, progress, cancel.is_set,
+                            text=text)
+
+    def _show_progress(self) -> None:
+        if self.running:
+            self.query_one("#progress", ProgressBar).update(progress=self.fraction)
+
+    def _set_running(self, on: bool) -> None:
+        for ident in ("#run", "#links-button", "#recognizers", "#settings", "#mode", "#text"):
+            self.query_one(ident).disabled = on
+        self.query_one("#stop", Button).disabled = not on
+        if on:
+            self.query_one("#stop", Button).focus()
+
+    def on_worker_state_changed(self, event: Worker.StateChanged) -> None:
+        if event.worker is not self.worker or event.state in (WorkerState.PENDING,
+                                                              WorkerState.RUNNING):
+            return
+        self._set_running(False)
+        self.query_one("#run", Button).focus()
+        if self.cancel_event.is_set() or event.state == WorkerState.CANCELLED:
+            self.say("cancelled: nothing was changed")
+            return
+        if event.state == WorkerState.ERROR:
+            error = event.worker.error
+            self.say(str(error) if isinstance(error, RecognizerError | OSError)
+                     else f"the recognizer failed: {error!r}")
+            return
+        self.query_one("#progress", ProgressBar).update(progress=1.0)
+        self._finish(event.worker.result)
+
+    def _finish(self, result) -> None:
+        from ..recognizers.apply import options_from, result_edit
+
+        name, values, texts, links, start, end, _, _, _, _ = self.job
+        mode = str(self.query_one("#mode", Select).value)
+        label = f"recognize {name} {start}..{end}: {len(result.matches)} matches"
+        if result.notes:
+            label += "; " + "; ".join(printable(n) for n in result.notes)
+        try:
+            events = result_edit(self.session.track, result, links, start, end, mode=mode,
+                                 offset=start, label=label, **options_from(values))
+            config = SetRecognizerConfig(self.session.keysets, name, texts, links)
+        except (RecognizerError, ValueError) as exc:
+            self.say(str(exc))
+            return
+        self.dismiss((Compound([config, events], label=label), True))
+
+    def action_cancel_run(self) -> None:
+        if self.running:
+            self.cancel_event.set()
+            self.say("cancelling…")
+
+    def action_close(self) -> None:
+        if self.running:
+            self.action_cancel_run()
+            return
+        self.dismiss(None)
+
+    def on_button_pressed(self, event: Button.Pressed) -> None:
+        actions = {"run": self.action_run, "stop": self.action_cancel_run,
+                   "links-button": self.action_links, "close": self.action_close}
+        action = actions.get(event.button.id or "")
+        if action is not None:
+            event.stop()
+            action()
