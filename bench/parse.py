@@ -1,7 +1,9 @@
 """Benchmark: parse + validate a 100,000-event track, and save one edit.
 
 Prints parse_lines_per_s, parse_vs_floor_ratio (goal <= 3: the floor is read +
-splitlines + split per line, measured in the same run), save_one_edit_ms and
+splitlines + split per line, measured in the same run, alternating with the
+parse so both meet the same load), first_edit_and_save_ms (includes making the
+edited keytrack's events, which are made on first use), save_one_edit_ms and
 changed_lines_after_one_edit (must be 1).
 
     python bench/parse.py
@@ -63,13 +65,16 @@ def parse_validate(path: Path, keysets) -> None:
     return track
 
 
-def best(fn, repeat: int = 7) -> float:
-    times = []
+def best_pair(fa, fb, repeat: int = 15):
+    """Run ``fa`` and ``fb`` alternately (so both meet the same load on a shared
+    machine); the best and median time of each."""
+    ta, tb = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), statistics.median(times)
+        for fn, times in ((fa, ta), (fb, tb)):
+            t0 = time.perf_counter()
+            fn()
+            times.append(time.perf_counter() - t0)
+    return (min(ta), statistics.median(ta)), (min(tb), statistics.median(tb))
 
 
 def main() -> int:
@@ -80,18 +85,31 @@ def main() -> int:
         keysets = parse_keyset(keyset_text(4))
         size = path.stat().st_size
         lines = path.read_text().count("\n")
-        floor_s, floor_med = best(lambda: floor(path))
-        parse_s, parse_med = best(lambda: parse_validate(path, keysets))
+        (floor_s, floor_med), (parse_s, parse_med) = best_pair(
+            lambda: floor(path), lambda: parse_validate(path, keysets))
         track = parse_validate(path, keysets)
+        assert not [d for d in track.diagnostics if d.severity == "error"]
         before = path.read_text().splitlines()
         kt = track.keytracks[2]
-        ev = kt.events[len(kt.events) // 2]
+        state = {"value": 0.25}
 
         def edit_and_save():
-            SetEvents(track, kt.name, [ev], value=0.25 if ev.value != 0.25 else 0.75).apply()
+            ev = kt.events[len(kt.frames) // 2]
+            state["value"] = 0.75 if state["value"] == 0.25 else 0.25
+            SetEvents(track, kt.name, [ev], value=state["value"]).apply()
             save(track)
 
-        save_s, _ = best(edit_and_save, repeat=5)
+        # the first edit also makes that keytrack's lines and events (they are
+        # made on first use); later edits and saves are what the editor repeats
+        t0 = time.perf_counter()
+        edit_and_save()
+        first_s = time.perf_counter() - t0
+        times = []
+        for _ in range(6):  # an even count: the file ends with the first edit's value
+            t0 = time.perf_counter()
+            edit_and_save()
+            times.append(time.perf_counter() - t0)
+        save_s = min(times)
         after = path.read_text().splitlines()
         diff = [d for d in difflib.unified_diff(before, after, lineterm="", n=0)
                 if d[:1] in "+-" and not d.startswith(("+++", "---"))]
@@ -101,7 +119,9 @@ def main() -> int:
     print(f"floor_s {floor_s:.4f} (median {floor_med:.4f})")
     print(f"parse_validate_s {parse_s:.4f} (median {parse_med:.4f})")
     print(f"parse_lines_per_s {lines / parse_s:,.0f}")
-    print(f"parse_vs_floor_ratio {parse_s / floor_s:.2f}  (goal <= 3)")
+    print(f"parse_vs_floor_ratio {parse_s / floor_s:.2f}  (goal <= 3; medians "
+          f"{parse_med / floor_med:.2f})")
+    print(f"first_edit_and_save_ms {first_s * 1000:.1f}  (makes the keytrack's events)")
     print(f"save_one_edit_ms {save_s * 1000:.1f}")
     print(f"changed_lines_after_one_edit {changed}  (must be 1)")
     return 0 if changed == 1 else 1

@@ -14,11 +14,10 @@ import re
 from collections import Counter
 from itertools import chain
 
-from .diagnostics import Diagnostic, Reporter
+from .diagnostics import Diagnostic
 
 BLANK, COMMENT, STATEMENT, BEGIN, END = range(5)
 MAX_DEPTH = 64
-_KINDS = {"begin": BEGIN, "end": END}
 
 _SEP_RE = re.compile(r"([ \t]+)")
 _TOKEN_RE = re.compile(r"[^ \t]+")
@@ -97,14 +96,51 @@ class Line:
 
 class Block:
     """``begin`` line, children (lines and blocks) and ``end`` line (``None``
-    when the file never closes it)."""
+    when the file never closes it).
 
-    __slots__ = ("begin", "children", "end")
+    A block read from plain text without nested blocks keeps its content as
+    text (``_lazy``: the text, its first line number and its number of lines)
+    until ``children`` is
+    first read; :func:`dump` writes that text back as it is.
+    """
+
+    __slots__ = ("begin", "_children", "end", "_lazy")
 
     def __init__(self, begin: Line, children=None, end: Line | None = None):
         self.begin = begin
-        self.children = [] if children is None else children
+        self._children = [] if children is None else children
         self.end = end
+        self._lazy = None
+
+    @property
+    def children(self) -> list:
+        c = self._children
+        if c is None:
+            from .blockparse import materialize
+
+            c = self._children = materialize(*self._lazy[:2])
+            self._lazy = None
+        return c
+
+    @children.setter
+    def children(self, value: list) -> None:
+        self._children = value
+        self._lazy = None
+
+    def peek(self, n: int = 50) -> list:
+        """Up to ``n`` first children, without turning kept text into lines."""
+        if self._children is not None:
+            return self._children[:n]
+        from .blockparse import materialize
+
+        text, first, _ = self._lazy
+        cut = 0
+        for _ in range(n):
+            cut = text.find("\n", cut) + 1
+            if cut == 0:
+                cut = len(text)
+                break
+        return materialize(text[:cut], first)
 
     @property
     def words(self) -> list[str]:
@@ -115,17 +151,19 @@ class Block:
         return self.begin.tokens[1] if len(self.begin.tokens) > 1 else ""
 
     def __repr__(self) -> str:
-        return f"Block({' '.join(self.words)!r}, {len(self.children)} children)"
+        return f"Block({' '.join(self.words)!r})"
 
 
 class Document:
     """A whole file: top-level nodes plus what the parse learnt about it."""
 
-    def __init__(self, children, path: str, diagnostics: list[Diagnostic], bom: str = ""):
+    def __init__(self, children, path: str, diagnostics: list[Diagnostic], bom: str = "",
+                 *, eol: str | None = None):
         self.children = children
         self.path = path
         self.diagnostics = diagnostics
         self.bom = bom
+        self._eol = eol  # the file's line ending, when the parse counted it
 
     # -- reading ---------------------------------------------------------
     def lines(self):
@@ -140,8 +178,11 @@ class Document:
 
     # -- style of the file ---------------------------------------------------
     def eol(self) -> str:
+        """The file's line ending (the more frequent of LF and CRLF)."""
+        if self._eol is not None:
+            return self._eol
         counts = Counter()
-        for i, line in enumerate(self.lines()):
+        for i, line in enumerate(self.sample_lines()):
             if line.eol:
                 counts[line.eol] += 1
             if i > 200:
@@ -150,11 +191,26 @@ class Document:
             return "\n"
         return "\r\n" if counts["\r\n"] > counts["\n"] else "\n"
 
+    def sample_lines(self, per_block: int = 50):
+        """Lines in file order, at most ``per_block`` children of each block,
+        without turning blocks kept as text into lines (for style guesses)."""
+        stack = [iter(self.children)]
+        while stack:
+            node = next(stack[-1], None)
+            if node is None:
+                stack.pop()
+            elif node.__class__ is Line:
+                yield node
+            else:
+                yield node.begin
+                tail = (node.end,) if node.end is not None else ()
+                stack.append(chain(node.peek(per_block), tail))
+
     def indent_unit(self) -> str:
         for node in self.children:
             if isinstance(node, Block):
                 base = node.begin.indent
-                for child in node.children:
+                for child in node.peek():
                     line = child.begin if isinstance(child, Block) else child
                     if line.kind in (STATEMENT, BEGIN):
                         ind = line.indent
@@ -220,13 +276,34 @@ def dump(doc: Document) -> str:
     parts = [doc.bom]
     append = parts.append
     open_end = False
-    for line in iter_lines(doc.children):
-        if open_end:
-            parts[-1] = doc.eol()
-        append(line.raw)
-        eol = line.eol
-        append(eol)
-        open_end = eol == "" or eol == "\r"
+    stack = [iter(doc.children)]
+    while stack:
+        node = next(stack[-1], None)
+        if node is None:
+            stack.pop()
+            continue
+        if node.__class__ is Line:
+            lines = (node,)
+        else:
+            lines = (node.begin,)
+            if node._children is None:  # content kept as text: write it as it is
+                if open_end:
+                    parts[-1] = doc.eol()
+                append(node.begin.raw)
+                append(node.begin.eol)
+                append(node._lazy[0])
+                open_end = False
+                lines = (node.end,) if node.end is not None else ()
+            else:
+                tail = (node.end,) if node.end is not None else ()
+                stack.append(chain(node._children, tail))
+        for line in lines:
+            if open_end:
+                parts[-1] = doc.eol()
+            append(line.raw)
+            eol = line.eol
+            append(eol)
+            open_end = eol == "" or eol == "\r"
     return "".join(parts)
 
 
@@ -245,161 +322,11 @@ def decode(data: bytes | str) -> tuple[str, bool]:
 
 
 def parse(data: bytes | str, path: str = "<text>") -> Document:
-    """Parse ``data`` into a lossless :class:`Document`.  Never raises on content:
-    problems become the document's diagnostics."""
-    text, bad_utf8 = decode(data)
-    rep = Reporter(path)
-    bom = ""
-    if text.startswith("\ufeff"):
-        bom, text = "\ufeff", text[1:]
-    raws = text.split("\n")
-    last = raws.pop()
-    if last:
-        raws.append(last)
-    builder = _Builder(rep)
-    place = builder.place
-    kinds = _KINDS
-    crlf = "\r" in text
-    new = Line.__new__
-    slow: list[Line] = []
-    lineno = 0
-    children = builder.children
-    for raw in raws:
-        lineno += 1
-        line = new(Line)
-        if crlf and raw[-1:] == "\r":
-            raw = raw[:-1]
-            line.eol = "\r\n"
-        else:
-            line.eol = "\n"
-        line.raw = raw
-        line.lineno = lineno
-        body = raw.lstrip("\t")
-        if body.isprintable():
-            tokens = body.split()
-        else:
-            tokens = _TOKEN_RE.findall(raw)
-            slow.append(line)
-        line.tokens = tokens
-        if tokens:
-            first = tokens[0]
-            kind = kinds.get(first, STATEMENT)
-            if kind == STATEMENT:
-                if first[0] == "#":
-                    line.kind = COMMENT
-                else:
-                    line.kind = STATEMENT
-                children.append(line)
-                continue
-            line.kind = kind
-            if kind == COMMENT:
-                children.append(line)
-                continue
-            place(line)
-            children = builder.children
-        else:
-            line.kind = BLANK
-            children.append(line)
-    if last:
-        if line.raw != last:
-            # a last line ending in a lone "\r" (a CRLF file cut short): the
-            # "\r" is its line ending, kept on save, and worth a warning
-            line.eol = "\r"
-            rep.warning(lineno, len(line.raw) + 1, "lone-carriage-return",
-                        "the last line ends with a carriage return without a line feed; "
-                        "it is kept as it is")
-        else:
-            line.eol = ""
-    for block, _ in builder.stack[1:]:
-        rep.error(
-            block.begin.lineno, 1, "unclosed-block",
-            f"'begin {' '.join(block.words)}' (line {block.begin.lineno}) has no end "
-            f"before the end of the file (line {max(lineno, 1)})",
-        )
-    root = builder.root
-    _scan_lines(slow, rep, bad_utf8)
-    return Document(root, path, rep.finish(), bom)
+    """Parse ``data`` into a lossless :class:`Document` (see :mod:`.blockparse`).
+    Never raises on content: problems become the document's diagnostics."""
+    from .blockparse import parse as _parse
 
-
-class _Builder:
-    """Places begin and end lines; other lines go to ``children`` directly."""
-
-    def __init__(self, rep: Reporter):
-        self.rep = rep
-        self.root: list = []
-        self.stack: list[tuple[Block | None, list]] = [(None, self.root)]
-        self.children = self.root
-        self.overflow = 0  # begins nested past MAX_DEPTH, kept as plain lines
-
-    def place(self, line: Line) -> None:
-        rep, stack = self.rep, self.stack
-        if line.kind == BEGIN:
-            if self.overflow or len(stack) > MAX_DEPTH:
-                if self.overflow == 0:
-                    rep.error(
-                        line.lineno, 1, "nesting-too-deep",
-                        f"blocks are nested deeper than {MAX_DEPTH} levels; "
-                        "the inner blocks are kept as they are but not read",
-                    )
-                self.overflow += 1
-                self.children.append(line)
-                return
-            if len(line.tokens) < 2:
-                rep.error(line.lineno, 1, "block-without-name", "'begin' without a block name")
-            block = Block(line)
-            self.children.append(block)
-            stack.append((block, block.children))
-            self.children = block.children
-            return
-        # END
-        if self.overflow:
-            self.overflow -= 1
-            self.children.append(line)
-            return
-        if len(stack) == 1:
-            rep.error(line.lineno, 1, "unmatched-end", "'end' without a 'begin' before it")
-            self.children.append(line)
-            return
-        words = line.tokens[1:]
-        block = stack[-1][0]
-        if words and words != block.words:
-            # does it close an outer block?  Then the inner ones were never closed.
-            for depth in range(len(stack) - 2, 0, -1):
-                outer = stack[depth][0]
-                if words == outer.words:
-                    while len(stack) - 1 > depth:
-                        inner = stack.pop()[0]
-                        rep.error(
-                            inner.begin.lineno, 1, "unclosed-block",
-                            f"'begin {' '.join(inner.words)}' (line {inner.begin.lineno}) has "
-                            f"no end before 'end {' '.join(words)}' (line {line.lineno})",
-                        )
-                    block = outer
-                    break
-            else:
-                rep.error(
-                    line.lineno, line.column(1), "end-mismatch",
-                    f"'end {' '.join(words)}' (line {line.lineno}) does not match "
-                    f"'begin {' '.join(block.words)}' (line {block.begin.lineno})",
-                )
-        block.end = line
-        stack.pop()
-        self.children = stack[-1][1]
-
-
-def _scan_lines(lines: list[Line], rep: Reporter, bad_utf8: bool) -> None:
-    """Report control characters and invalid bytes in the lines that are not
-    plainly printable, with their line and column."""
-    for line in lines:
-        raw = line.raw
-        for m in _CONTROL_RE.finditer(raw):
-            rep.error(line.lineno, m.start() + 1, "control-character",
-                      f"control character U+{ord(m.group()):04X} in the text")
-        if bad_utf8:
-            for m in _BAD_BYTE_RE.finditer(raw):
-                shown = " ".join(f"{ord(c) - 0xDC00:02x}" for c in m.group()[:8])
-                rep.warning(line.lineno, m.start() + 1, "invalid-utf8",
-                            f"bytes that are not UTF-8 ({shown}); they are kept as they are")
+    return _parse(data, path)
 
 
 def new_line(tokens: list[str], *, indent: str = "", sep: str = " ", eol: str = "\n") -> Line:
@@ -416,7 +343,7 @@ def block_style(doc: Document, children: list, parent: Block | None) -> tuple[st
     base = parent.begin.indent if parent is not None else ""
     indent = base + doc.indent_unit() if parent is not None else ""
     sep = " "
-    for line in doc.lines():
+    for line in doc.sample_lines():
         if line.kind == STATEMENT and len(line.tokens) > 1:
             sep = line.separator() or " "
             break

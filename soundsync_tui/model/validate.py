@@ -33,8 +33,11 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
             rep.error(begin.lineno, begin.column(2), "unknown-keyset", why)
             continue
         names = set(ks.key_names)
+        unknown = kt.key_set() - names
+        if not unknown:
+            continue
         for ev in kt.events:
-            if ev.key not in names:
+            if ev.key in unknown:
                 rep.error(ev.line.lineno, ev.line.column(2), "unknown-key",
                           f"key '{ev.key}' is not in {ks.kind} '{ks.name}' "
                           f"(its keys: {', '.join(ks.key_names)})")

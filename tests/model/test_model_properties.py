@@ -22,6 +22,7 @@ from soundsync_tui.model import (
     parse,
     parse_keyset,
     parse_track,
+    read_track,
 )
 from soundsync_tui.model.diagnostics import Diagnostic
 from soundsync_tui.model.fmt import format_text
@@ -191,3 +192,95 @@ def test_edits_then_undos_restore_the_bytes_and_redos_replay_them(actions):
     for expected in states[1:]:
         history.redo()
         assert _state(tf) == expected
+
+
+# -- the two parse paths agree ---------------------------------------------------
+def _shape(children, out=None, depth=0):
+    """Every node as (depth, kind, raw, eol, tokens, lineno), materializing blocks."""
+    out = [] if out is None else out
+    for node in children:
+        if node.__class__.__name__ == "Block":
+            b = node.begin
+            out.append((depth, "begin", b.raw, b.eol, b.tokens, b.kind, b.lineno))
+            _shape(node.children, out, depth + 1)
+            if node.end is not None:
+                e = node.end
+                out.append((depth, "end", e.raw, e.eol, e.tokens, e.kind, e.lineno))
+        else:
+            out.append((depth, "line", node.raw, node.eol, node.tokens, node.kind, node.lineno))
+    return out
+
+
+plain_word = st.sampled_from(["event", "mark", "key", "fps", "head", "open", "flat", "linear",
+                              "12", "0.5", "1.0", "x", "#c", "end", "begin", "bend", "endx"])
+
+
+@st.composite
+def plain_document(draw):
+    rows = []
+    for _ in range(draw(st.integers(0, 25))):
+        kind = draw(st.sampled_from(["stmt", "begin", "end", "blank", "event"]))
+        ind = draw(st.sampled_from(["", "\t", "  "]))
+        if kind == "blank":
+            rows.append(draw(st.sampled_from(["", " ", "\t"])))
+        elif kind == "begin":
+            rows.append(ind + "begin " + draw(st.sampled_from(["keytrack a", "marktrack", "x y"])))
+        elif kind == "end":
+            rows.append(ind + draw(st.sampled_from(["end", "end keytrack a", "end x y", "end q"])))
+        elif kind == "event":
+            rows.append(ind + "event " + " ".join(draw(st.lists(plain_word, min_size=0, max_size=5))))
+        else:
+            rows.append(ind + " ".join(draw(st.lists(plain_word, min_size=1, max_size=4))))
+    end = draw(eol)
+    return end.join(rows) + draw(st.sampled_from(["", end]))
+
+
+@FAST
+@given(plain_document())
+def test_plain_and_line_by_line_parses_give_the_same_tree(text):
+    from soundsync_tui.model.blockparse import _parse_lines, _parse_plain, is_plain
+    from soundsync_tui.model.diagnostics import Reporter
+
+    assert is_plain(text)
+    r1, r2 = Reporter("x"), Reporter("x")
+    lazy, eager = _parse_plain(text, r1), _parse_lines(text, r2, False)
+    assert dump(parse(text)) == text
+    assert _shape(lazy) == _shape(eager)
+    assert r1.finish() == r2.finish()
+
+
+@st.composite
+def keytrack_text(draw):
+    rows = []
+    frame = draw(st.integers(0, 3))
+    for _ in range(draw(st.integers(0, 12))):
+        frame += draw(st.sampled_from([0, 1, 1, 2, 5, -1]))
+        ftext = draw(st.sampled_from([str(frame), f"{frame}.5", f"0{frame}", "x", "1e400", "-1"]))
+        key = draw(st.sampled_from(["open", "closed", "event", "wide"]))
+        smooth = draw(st.sampled_from(["flat", "linear", "smooth", "bouncy"]))
+        value = draw(st.sampled_from(["1.0", "0.5", "1", "nan", "-0.25"]))
+        parts = ["event", ftext, key, smooth, value, "extra"]
+        parts = parts[:draw(st.sampled_from([5, 5, 5, 5, 3, 4, 6]))]
+        sep = draw(st.sampled_from([" ", "\t", "  "]))
+        rows.append(draw(st.sampled_from(["\t", "\t", "  "])) + sep.join(parts))
+        if draw(st.integers(0, 20)) == 0:
+            rows.append(draw(st.sampled_from(["", "\t# note", "\tmark 1 a"])))
+    return "fps 24\nbegin keytrack head\n" + "".join(r + "\n" for r in rows) + "end\n"
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(keytrack_text())
+def test_bulk_keytrack_reading_agrees_with_line_by_line(text):
+    fast = parse_track(text)
+    doc = parse(text)
+    for node in doc.children:
+        if node.__class__.__name__ == "Block":
+            assert node.children is not None  # made now: read_track goes line by line
+    slow = read_track(doc)
+    assert [str(d) for d in fast.diagnostics] == [str(d) for d in slow.diagnostics]
+    kf, ks = fast.keytrack("head"), slow.keytrack("head")
+    assert kf.frames == ks.frames
+    assert kf.key_set() == ks.key_set()
+    assert [e.as_tuple() for e in kf.events] == [e.as_tuple() for e in ks.events]
+    assert [e.line.lineno for e in kf.events] == [e.line.lineno for e in ks.events]
+    assert all(e.line.tokens[0] == "event" for e in kf.events)

@@ -60,6 +60,23 @@ def test_demo_track_view_and_lookups():
     assert [m.char for m in tf.marks_between(0, 14)] == ["R", "I"]
 
 
+def test_large_clean_keytracks_are_read_in_bulk_and_events_made_on_use():
+    rows = "".join(f"\tevent {i * 2} {'open' if i % 3 else 'closed'} flat 0.5\n" for i in range(500))
+    text = "fps 24\nbegin keytrack head\n" + rows + "end\n"
+    tf = parse_track(text)
+    kt = tf.keytrack("head")
+    assert kt.block._children is None and kt._columns is not None  # nothing made yet
+    assert kt.frames[:3] == [0, 2, 4] and kt.key_set() == {"open", "closed"}
+    assert tf.diagnostics == []
+    from soundsync_tui.model import dump
+
+    assert dump(tf.doc) == text and kt.block._children is None
+    ev = kt.event_at(20)
+    assert (ev.key, ev.smooth, ev.value, ev.line.lineno) == ("open", "flat", 0.5, 13)
+    assert ev.line is kt.block.children[10] and len(kt.events) == 500
+    assert dump(tf.doc) == text
+
+
 def test_fractional_frames_keep_their_spelling():
     text = "fps 24\nbegin keytrack a\n\tevent 1.50 k flat 1.0\nend\n"
     tf = parse_track(text)
