@@ -92,8 +92,7 @@ class Services:
             self.session.message = "save first: there are unsaved changes"
             screen.changed(follow=False)
             return
-        screen.playback.close()
-        screen.app.switch_screen(EditorScreen(services))
+        screen.app.replace_editor(services)
 
     def jump_to(self, screen, diagnostic) -> None:
         s = self.session
@@ -135,6 +134,44 @@ class SoundSyncApp(App):
             self.services.session.message = "; ".join(problems)[:200]
         if self.services.fps_question is not None:
             self.call_after_refresh(self._ask_fps)
+        recovery = self.services.recovery
+        if recovery is not None and recovery.pending() is not None:
+            self.call_after_refresh(self._ask_restore)
+
+    def _ask_restore(self) -> None:
+        from .model.blockfile import dump_bytes
+        from .model.track import parse_track
+        from .screens.dialogs import Choice
+
+        recovery, session = self.services.recovery, self.services.session
+        data = recovery.pending()
+        if data is None or data == dump_bytes(session.track.doc):
+            recovery.discard()
+            return
+
+        def done(choice):
+            if choice == "restore":
+                session.replace_track(parse_track(data, session.track.path))
+                session.message = "restored the recovery copy (not saved yet)"
+                self.replace_editor(self.services)
+            elif choice == "discard":
+                recovery.discard()
+
+        when = recovery.when()
+        self.push_screen(Choice(
+            f"A recovery copy of this track with unsaved edits was written {when} when an "
+            "earlier session ended. Restore it?",
+            [("restore", "Restore"), ("discard", "Discard it"), ("later", "Not now")]), done)
+
+    def replace_editor(self, services: Services) -> None:
+        """A new editor screen (another file, a restored copy), once the dialog
+        that asked for it is gone."""
+        async def swap() -> None:
+            self.services = services
+            editor = next(s for s in self.screen_stack if isinstance(s, EditorScreen))
+            await editor.reload(services)
+
+        self.call_after_refresh(swap)
 
     def _ask_fps(self) -> None:
         from .screens.dialogs import Choice

@@ -40,6 +40,14 @@ class Recovery:
         except OSError:
             return None
 
+    def when(self) -> str:
+        import time
+
+        try:
+            return time.strftime("%Y-%m-%d %H:%M", time.localtime(self.path.stat().st_mtime))
+        except OSError:
+            return "earlier"
+
     def write(self, session) -> Path | None:
         if not session.dirty:
             return None

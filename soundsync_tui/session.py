@@ -352,6 +352,16 @@ class Session:
         self.message = f"redo {edit.label}"
         return True
 
+    def replace_track(self, track: TrackFile) -> None:
+        """Edit another version of the track (a restored recovery copy): a new
+        history, and unsaved until saved."""
+        self.track = track
+        self.history = E.History()
+        self.track_is_new = True
+        self.clear_selection()
+        self.version += 1
+        self._ensure_lanes()
+
     @property
     def dirty(self) -> bool:
         return self.history.dirty or self.track_is_new

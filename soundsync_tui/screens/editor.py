@@ -75,6 +75,16 @@ class EditorScreen(Screen):
             text.append(printable(key.name) + "\n")
         return text
 
+    async def reload(self, services) -> None:
+        """Edit another session (an opened file, a restored copy) in this screen."""
+        self.playback.close()
+        self.services = services
+        self.session = services.session
+        self.view = services.viewport
+        self.playback = Playback(services, self)
+        await self.recompose()
+        self.on_mount()
+
     def on_mount(self) -> None:
         self.timeline.focus()
         self.refresh_diagnostics()
@@ -378,6 +388,11 @@ class EditorScreen(Screen):
             s.select(msg.start, msg.end, all_lanes=msg.ruler)
             s.move_to(msg.end)
         self.changed(follow=False)
+
+    @on(Timeline.Resized)
+    def _resized(self, msg: Timeline.Resized) -> None:
+        self.playback.view_changed()
+        self.timeline.refresh()
 
     @on(Timeline.Wheel)
     def _wheel(self, msg: Timeline.Wheel) -> None:

@@ -33,14 +33,20 @@ class Playback:
     def start(self) -> None:
         info = self.screen.query_one("#info")
         info.audio = "audio: starting…" if self.player is None else self._audio_text()
-        if self.player is None and self.services.player_factory is not None:
-            self.screen.run_worker(self._open_player, thread=True, group="player")
         tl = self.screen.timeline
         if self.services.sound_path is None:
             tl.wave_status = self.services.sound_problem or "no sound"
-            return
-        tl.wave_status = "reading the sound…"
-        self.screen.run_worker(self._load, thread=True, exclusive=True, group="sound")
+        else:
+            tl.wave_status = "reading the sound…"
+        # one worker, in order: the sound and its waveform first, then PortAudio
+        # (two threads importing the audio modules at once can deadlock)
+        self.screen.run_worker(self._startup, thread=True, exclusive=True, group="sound")
+
+    def _startup(self) -> None:
+        if self.services.sound_path is not None:
+            self._load()
+        if self.player is None and self.services.player_factory is not None:
+            self._open_player()
 
     def _open_player(self) -> None:
         try:

@@ -65,6 +65,9 @@ class Timeline(Widget, can_focus=True):
             super().__init__()
             self.start, self.end, self.lane, self.ruler, self.scrub = start, end, lane, ruler, scrub
 
+    class Resized(Message):
+        """The time area changed width: the waveform columns must be fetched again."""
+
     class Wheel(Message):
         def __init__(self, direction: int, zoom: bool, frame: int):
             super().__init__()
@@ -219,6 +222,11 @@ class Timeline(Widget, can_focus=True):
         if run_text:
             segments.append(Segment("".join(run_text), run_style))
         return Strip(segments, width).adjust_cell_length(width)
+
+    def on_resize(self, event: events.Resize) -> None:
+        if self.view.width != self.time_width():
+            self.view.resize(self.time_width(), self.session.length)
+            self.post_message(self.Resized())
 
     # -- mouse ------------------------------------------------------------------
     def _hit(self, x: int, y: int) -> tuple[int, int | None, bool, bool]:

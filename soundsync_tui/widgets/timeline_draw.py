@@ -117,6 +117,8 @@ def wave_rows(view, columns, height: int, g: dict, status: str | None, sound_fra
     replaces the drawing (computing, no sound)."""
     w = view.width
     rows = [Row(w) for _ in range(height)]
+    if columns is not None and len(columns[0]) != w:
+        columns, status = None, status or "…"  # computed for another width; a redraw follows
     if columns is None:
         mid = rows[height // 2]
         for col in range(w):

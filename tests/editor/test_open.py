@@ -1,0 +1,109 @@
+"""Opening what the command line names: a track, a keyset alone (a new track),
+a sound alone (marks only); -fps against a track's own rate; ctrl+o; small and
+resized terminals; text from files shown literally."""
+
+from soundsync_tui.app import make_app
+from soundsync_tui.loading import load_session
+
+
+async def _ready(pilot):
+    await pilot.pause()
+    await pilot.app.workers.wait_for_complete()
+    await pilot.pause()
+
+
+async def test_keyset_alone_starts_a_new_track(demo):
+    ks = demo.parent / "frog.keyset"
+    services = load_session([str(ks), "--no-audio", "-fps", "24"])
+    s = services.session
+    assert s.lane_names == ["head", "foot"] and s.track.keytracks == []
+    assert s.fps == 24 and s.dirty
+    app = make_app(services)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await _ready(pilot)
+        await pilot.press("2", "ctrl+s")
+        await pilot.pause()
+    saved = (demo.parent / "frog-2.track").read_text()  # frog.track exists already
+    assert saved.splitlines() == ["fps 24", "", "begin keytrack head", "\tevent 0 closed flat 1.0",
+                                  "end"]
+
+
+async def test_sound_alone_starts_with_marks(demo):
+    wav = demo.parent / "sound" / "frog.wav"
+    services = load_session([str(wav), "--no-audio"])
+    s = services.session
+    assert s.lane_names == [] and s.lane == -1 and s.fps == 30
+    app = make_app(services)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await _ready(pilot)
+        assert s.sound_frames > 60  # the sound was read
+        await pilot.press("L", "m", "a", "ctrl+s")
+        await pilot.pause()
+    text = (wav.parent / "frog.track").read_text()
+    assert text.splitlines() == ["sound frog.wav", "fps 30", "", "begin marktrack", "\tmark 10 a",
+                                 "end"]
+
+
+async def test_fps_differs_asks_and_retimes(demo):
+    services = load_session([str(demo), "--no-audio", "-fps", "30"])
+    app = make_app(services)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        assert app.screen.__class__.__name__ == "Choice"
+        await pilot.click("#time")
+        await pilot.pause()
+        s = services.session
+        assert s.fps == 30
+        assert s.track.keytrack("head").frames[:3] == [0.0, 5.0, 11.0]  # 4 and 9 at 24 fps
+
+
+async def test_ctrl_o_opens_another_file(demo, tmp_path):
+    other = tmp_path / "other.track"
+    other.write_text("fps 24\nbegin keytrack head\n\tevent 7 wide flat 1.0\nend\n")
+    services = load_session([str(demo), "--no-audio"])
+    app = make_app(services)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        await pilot.press("ctrl+o")
+        await pilot.pause()
+        for ch in str(other):
+            await pilot.press(ch if ch != "/" else "slash")
+        await pilot.press("enter")
+        await _ready(pilot)
+        s = app.services.session
+        assert s.track.path == str(other)
+        assert s.track.keytrack("head").frames == [7.0]
+
+
+async def test_tiny_and_resized_terminal(demo):
+    services = load_session([str(demo), "--no-audio"])
+    app = make_app(services)
+    async with app.run_test(size=(20, 6)) as pilot:
+        await _ready(pilot)
+        await pilot.press("l", "3", "plus", "minus", "j")
+        await pilot.resize_terminal(15, 4)
+        await pilot.pause()
+        await pilot.resize_terminal(200, 50)
+        await pilot.pause()
+        await pilot.press("x")
+        assert services.session.track.keytrack("foot") is not None
+
+
+async def test_hostile_names_are_shown_literally(demo):
+    track = demo
+    text = track.read_text().replace("begin keytrack foot", "begin keytrack [b]x[/b]\x1b[31m")
+    track.write_text(text)
+    ks = demo.parent / "frog.keyset"
+    ks.write_text(ks.read_text().replace("begin keyset foot", "begin keyset [b]x[/b]\x1b[31m")
+                  .replace("end keyset foot", "end"))
+    services = load_session([str(track), "--no-audio"])
+    app = make_app(services)
+    async with app.run_test(size=(160, 40)) as pilot:
+        await _ready(pilot)
+        tl = app.screen.timeline
+        rows = "".join(tl.render_line(y).text for y in range(len(tl.rows())))
+        assert "[b]x[/b]" in rows  # markup shown as text, not interpreted
+        assert "\x1b" not in rows
+        for y in range(len(tl.rows())):
+            for seg in tl.render_line(y):
+                assert "\x1b" not in seg.text

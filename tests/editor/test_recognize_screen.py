@@ -1,0 +1,463 @@
+"""The recognizer screen (R): choose, configure, link, run over a range, undo, save.
+
+The runs use the real volume recognizer on the demo's espeak-ng sound; the
+cancel test uses a slow third-party plug-in installed through a registry entry
+point (written to a temporary package), since it must still be running when
+Cancel is pressed.
+"""
+
+from __future__ import annotations
+
+import shutil
+import sys
+from importlib.metadata import EntryPoint
+from pathlib import Path
+
+import numpy as np
+import pytest
+import soundfile as sf
+from pytest_textual_snapshot import SVGImageExtension
+from textual.widgets import OptionList, Select
+
+from soundsync_tui.model import Link
+from soundsync_tui.model.timing import frame_to_sample
+from soundsync_tui.recognizers.registry import GROUP, Registry
+from tests.editor.conftest import DEMO, make
+
+VOLUME_LINKS = [("head", "closed"), ("head", "open"), ("head", "wide")]  # closed, half, extreme
+
+
+def events(track, name="head"):
+    kt = track.keytrack(name)
+    return [(e.frame, e.key, e.smooth, e.value) for e in kt.events] if kt else []
+
+
+async def open_screen(pilot, name="volume"):
+    """R, then highlight ``name`` in the recognizer list with the arrow keys."""
+    await pilot.press("R")
+    await pilot.pause()
+    screen = pilot.app.screen
+    assert type(screen).__name__ == "RecognizeScreen"
+    names = screen.registry.names()
+    olist = screen.query_one("#recognizers", OptionList)
+    olist.focus()
+    await pilot.press("home", *["down"] * names.index(name))
+    await pilot.pause()
+    assert screen.name_chosen == name
+    return screen
+
+
+async def link(pilot, screen, choices):
+    """Open the link dialog (ctrl+l) and choose ``choices`` row by row; the first
+    with the keyboard, the others by setting the Select; then OK."""
+    await pilot.press("ctrl+l")
+    await pilot.pause()
+    dialog = pilot.app.screen
+    assert type(dialog).__name__ == "LinkDialog"
+    first = dialog.query_one("#link-0", Select)
+    first.focus()
+    options = [v for _, v in first._options]
+    await pilot.press("enter", *["down"] * options.index(choices[0]), "enter")
+    await pilot.pause()
+    assert first.value == choices[0]
+    for i, value in enumerate(choices[1:], 1):
+        dialog.query_one(f"#link-{i}", Select).value = value
+    await pilot.pause()
+    await pilot.click("#ok")
+    await pilot.pause()
+    assert pilot.app.screen is screen
+
+
+async def run(pilot, screen):
+    await pilot.click("#run")
+    await pilot.pause()
+    await pilot.app.workers.wait_for_complete()
+    await pilot.pause()
+    await pilot.pause()
+
+
+def expected_volume(sound, start, end, fps=24.0):
+    """What the volume recognizer proposes for frames start..end of ``sound``,
+    read here with soundfile (not through the screen's reading code)."""
+    from soundsync_tui.recognizers.registry import default_registry
+
+    data, rate = sf.read(sound, dtype="float32", always_2d=True)
+    a, b = frame_to_sample(start, fps, rate), frame_to_sample(end + 1, fps, rate)
+    result = default_registry().load("volume").analyse(data[a:b], rate, fps)
+    keys = dict(zip(("closed", "half", "extreme"), ("closed", "open", "wide"), strict=True))
+    out = []
+    for m in result.matches:
+        if m.frame + start <= end:
+            out.append((float(m.frame + start), keys[m.target], "linear", round(m.strength, 4)))
+    return out
+
+
+async def test_volume_over_selection_one_undo(demo):
+    sound = demo.parent / "sound" / "frog.wav"
+    app, services = make(demo)
+    s = services.session
+    keyset_before = (demo.parent / "frog.keyset").read_bytes()
+    async with app.run_test(size=(120, 40)) as pilot:
+        head_before, foot_before = events(s.track), events(s.track, "foot")
+        marks_before = [(m.frame, m.char) for m in s.track.marks]
+        await pilot.press("w", "w", "v", *["l"] * 26, "v")  # frames 9..35
+        assert s.selection.normalized() == (9, 35)
+        screen = await open_screen(pilot)
+        assert "frames 9..35 (the selection)" in str(screen.query_one("#title").render())
+        await link(pilot, screen, VOLUME_LINKS)
+        await run(pilot, screen)
+        assert type(app.screen).__name__ == "EditorScreen"
+        got = events(s.track)
+        inside = [e for e in got if 9 <= e[0] <= 35]
+        assert inside == expected_volume(sound, 9, 35)
+        # the demo line has pauses and loud syllables: every level is used
+        assert {e[1] for e in inside} == {"closed", "open", "wide"}
+        assert inside[0][0] == 9  # the range starts recognized
+        assert [e for e in got if not 9 <= e[0] <= 35] == [e for e in head_before
+                                                            if not 9 <= e[0] <= 35]
+        assert events(s.track, "foot") == foot_before
+        assert [(m.frame, m.char) for m in s.track.marks] == marks_before  # volume has no marks
+        assert s.keysets.recognizer("volume").links == [
+            Link(t, ks, k) for t, (ks, k) in zip(("closed", "half", "extreme"), VOLUME_LINKS,
+                                                 strict=True)]
+        assert "recognize volume 9..35" in s.message
+        await pilot.press("u")  # one undo takes back the events and the recognizer block
+        assert events(s.track) == head_before
+        assert s.keysets.recognizer("volume") is None
+        await pilot.press("ctrl+s")
+        await pilot.pause()
+        assert (demo.parent / "frog.keyset").read_bytes() == keyset_before
+
+
+async def test_whole_sound_saves_recognizer_block_and_reopens_with_it(demo):
+    app, services = make(demo)
+    s = services.session
+    async with app.run_test(size=(120, 40)) as pilot:
+        screen = await open_screen(pilot)
+        assert "frames 0..91 (the whole sound)" in str(screen.query_one("#title").render())
+        hold = next(w for st, w, _ in screen.widgets if st.name == "min_hold")
+        hold.focus()
+        await pilot.press("up", "up")  # 2 -> 4
+        assert hold.value == "4"
+        smooth = next(w for st, w, _ in screen.widgets if st.name == "smooth")
+        smooth.value = "smooth"
+        await pilot.pause()
+        await link(pilot, screen, VOLUME_LINKS)
+        await run(pilot, screen)
+        head = events(s.track)
+        assert head and {e[2] for e in head} == {"smooth"}
+        assert head[0][0] == 0 and head[-1][0] <= 91
+        await pilot.press("ctrl+s")
+        await pilot.pause()
+    text = (demo.parent / "frog.keyset").read_text()
+    block = text[text.index("begin recognizer volume"):].splitlines()
+    assert [line.strip() for line in block] == [
+        "begin recognizer volume",
+        "set half_db -26",
+        "set extreme_db -9",
+        "set hysteresis_db 3",
+        "set min_hold 4",
+        "set min_value 0.3",
+        "set smooth smooth",
+        "set value 1",
+        "link closed head closed",
+        "link half head open",
+        "link extreme head wide",
+        "end recognizer volume",
+    ]
+    saved_track = demo.read_text()
+    assert f"event {head[1][0]:g} {head[1][1]} smooth" in saved_track
+
+    app, services = make(demo)  # opened again: the block gives settings and links
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("R")
+        await pilot.pause()
+        screen = app.screen
+        assert screen.name_chosen == "volume"  # the recognizer the file has a block for
+        values = {st.name: str(w.value) for st, w, _ in screen.widgets}
+        assert values["min_hold"] == "4" and values["smooth"] == "smooth"
+        shown = str(screen.query_one("#links").render())
+        assert "extreme → head.wide" in shown and "not linked" not in shown
+
+
+async def test_run_refused_naming_unlinked_targets(demo):
+    app, services = make(demo)
+    s = services.session
+    async with app.run_test(size=(120, 40)) as pilot:
+        before = events(s.track)
+        screen = await open_screen(pilot)
+        await pilot.click("#run")
+        await pilot.pause()
+        assert "not linked: closed, half, extreme" in screen.message_text.plain
+        await link(pilot, screen, VOLUME_LINKS[:2])  # extreme stays unlinked
+        assert "extreme → (not linked)" in str(screen.query_one("#links").render())
+        await run(pilot, screen)
+        assert app.screen is screen and not screen.running
+        assert "Recognize refused" in screen.message_text.plain
+        assert "not linked: extreme" in screen.message_text.plain
+        assert events(s.track) == before
+        await pilot.press("escape")
+        await pilot.pause()
+        assert type(app.screen).__name__ == "EditorScreen"
+        assert events(s.track) == before and not s.dirty
+
+
+async def test_bad_setting_refuses_run_and_up_down_stay_in_range(demo):
+    app, services = make(demo)
+    async with app.run_test(size=(120, 40)) as pilot:
+        screen = await open_screen(pilot)
+        await link(pilot, screen, VOLUME_LINKS)
+        hold, error = next((w, e) for st, w, e in screen.widgets if st.name == "min_hold")
+        hold.focus()
+        await pilot.press("end", "backspace", "9", "9")
+        await pilot.pause()
+        assert "between 1 and 48, not 99" in str(error.render())
+        await run(pilot, screen)
+        assert app.screen is screen
+        assert "min_hold must be between 1 and 48, not 99" in screen.message_text.plain
+        await pilot.press("down")  # from a bad value: the default less one
+        assert hold.value == "1"
+        await pilot.press("down")
+        assert hold.value == "1"  # never below the minimum
+        assert str(error.render()) == ""
+        value = next(w for st, w, _ in screen.widgets if st.name == "min_value")
+        value.focus()
+        await pilot.press("up")
+        assert value.value == "0.31"
+
+
+async def test_merge_keeps_old_events_in_range(demo):
+    app, services = make(demo)
+    s = services.session
+    async with app.run_test(size=(120, 40)) as pilot:
+        before = events(s.track)
+        await pilot.press("v", *["l"] * 40, "v")  # 0..40
+        screen = await open_screen(pilot)
+        screen.query_one("#mode", Select).value = "merge"
+        await link(pilot, screen, VOLUME_LINKS)
+        await run(pilot, screen)
+        got = events(s.track)
+        new_frames = {e[0] for e in expected_volume(demo.parent / "sound" / "frog.wav", 0, 40)}
+        kept = [e for e in before if e[0] not in new_frames]
+        assert kept and all(e in got for e in kept)
+        await pilot.press("u")
+        assert events(s.track) == before
+
+
+KEYSET_EXTRA = """
+begin recognizer volume
+    set min_hold 99
+    set wobble 3
+    link closed head closed
+end
+
+begin recognizer lipreader
+    set depth 7
+    link A head open
+end
+"""
+
+
+async def test_stored_block_problems_are_shown_and_uninstalled_block_kept(demo):
+    keyset = demo.parent / "frog.keyset"
+    keyset.write_text(keyset.read_text() + KEYSET_EXTRA)
+    app, services = make(demo)
+    s = services.session
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("R")
+        await pilot.pause()
+        screen = app.screen
+        message = screen.message_text.plain
+        assert "recognizer 'lipreader' is not installed" in message and "its block is kept" in message
+        assert f"{keyset}:" in message
+        assert "min_hold must be between 1 and 48, not 99" in message
+        assert "has no setting 'wobble'; it is kept in the file" in message
+        assert "closed → head.closed" in str(screen.query_one("#links").render())
+        hold = next(w for st, w, _ in screen.widgets if st.name == "min_hold")
+        hold.value = "3"
+        await link(pilot, screen, VOLUME_LINKS)
+        await run(pilot, screen)
+        assert type(app.screen).__name__ == "EditorScreen"
+        await pilot.press("ctrl+s")
+        await pilot.pause()
+    text = keyset.read_text()
+    assert "begin recognizer lipreader\n    set depth 7\n    link A head open\nend\n" in text
+    volume = text[text.index("begin recognizer volume"):text.index("begin recognizer lipreader")]
+    assert "set min_hold 3" in volume and "set wobble 3" in volume
+    assert volume.count("link ") == 3
+
+
+# -- plug-ins: a slow one (for Cancel) and broken ones -----------------------------------
+SLOW = '''
+import time
+from soundsync_tui.recognizers.base import Match, Recognizer, Result
+
+STATE = {"steps": 0, "finished": False, "seen": None}
+
+
+class SlowRecognizer(Recognizer):
+    name = "slow"
+
+    def run(self, mono, rate, fps, settings, job, *, text=None):
+        STATE["seen"] = (len(mono), rate, fps)
+        for i in range(2000):
+            job.step(i / 2000)
+            STATE["steps"] = i
+            time.sleep(0.005)
+        STATE["finished"] = True
+        return Result([Match(0, "tick")])
+'''
+
+SLOW_CONFIG = """begin recognizer slow
+    description Ten seconds of work, checking for cancel at every step
+    setting value float 0 2 1
+    target tick
+end
+"""
+
+
+@pytest.fixture
+def plugins(tmp_path, monkeypatch):
+    """A registry with the volume recognizer, a slow plug-in, one that does not import
+    and one whose config is missing; the screen is made to use it."""
+    package = tmp_path / "plugs" / "soundsync_test_plugs"
+    package.mkdir(parents=True)
+    (package / "__init__.py").write_text("")
+    (package / "slow.py").write_text(SLOW)
+    (package / "slow.config").write_text(SLOW_CONFIG)
+    (package / "broken.config").write_text(SLOW_CONFIG.replace("slow", "broken"))
+    monkeypatch.syspath_prepend(str(tmp_path / "plugs"))
+    eps = [
+        EntryPoint("volume", "soundsync_tui.recognizers.volume:VolumeRecognizer", GROUP),
+        EntryPoint("slow", "soundsync_test_plugs.slow:SlowRecognizer", GROUP),
+        EntryPoint("broken", "soundsync_test_plugs.nowhere:Broken", GROUP),
+        EntryPoint("noconfig", "soundsync_test_plugs.slow:SlowRecognizer", GROUP),
+    ]
+    registry = Registry(eps)
+    monkeypatch.setattr("soundsync_tui.screens.recognize.default_registry", lambda: registry)
+    yield registry
+    sys.modules.pop("soundsync_test_plugs.slow", None)
+    sys.modules.pop("soundsync_test_plugs", None)
+
+
+async def test_cancel_stops_a_running_recognizer(demo, plugins):
+    app, services = make(demo)
+    s = services.session
+    async with app.run_test(size=(120, 40)) as pilot:
+        before = events(s.track)
+        screen = await open_screen(pilot, "slow")
+        await link(pilot, screen, [("head", "croak")])
+        await pilot.click("#run")
+        for _ in range(200):  # until the progress bar has moved
+            await pilot.pause(0.02)
+            if screen.query_one("#progress").progress > 0:
+                break
+        assert screen.running and screen.query_one("#progress").progress > 0
+        assert screen.query_one("#run").disabled
+        await pilot.click("#stop")
+        await app.workers.wait_for_complete()
+        await pilot.pause()
+        state = sys.modules["soundsync_test_plugs.slow"].STATE
+        assert state["seen"] == (84279, 22050, 24.0)  # the whole demo sound
+        assert not state["finished"] and state["steps"] < 1999
+        assert app.screen is screen and not screen.running
+        assert "cancelled: nothing was changed" in screen.message_text.plain
+        assert events(s.track) == before and not s.dirty
+        assert s.keysets.recognizer("slow") is None
+        assert not screen.query_one("#run").disabled
+
+
+async def test_broken_plugins_are_reported_not_fatal(demo, plugins):
+    app, services = make(demo)
+    async with app.run_test(size=(120, 40)) as pilot:
+        screen = await open_screen(pilot, "noconfig")
+        assert "cannot read noconfig.config" in str(screen.query_one("#description").render())
+        await pilot.click("#run")
+        await pilot.pause()
+        assert "cannot read noconfig.config" in screen.message_text.plain
+        olist = screen.query_one("#recognizers", OptionList)
+        olist.focus()
+        await pilot.press("home")  # broken: its config reads, its module does not import
+        await pilot.pause()
+        assert screen.name_chosen == "broken"
+        await link(pilot, screen, [("head", "open")])
+        await run(pilot, screen)
+        assert app.screen is screen
+        assert "recognizer 'broken' failed to import" in screen.message_text.plain
+
+
+# -- snapshots ----------------------------------------------------------------------------
+SNAPSHOTS = Path(__file__).resolve().parents[1] / "snapshots" / "editor"
+
+
+class _SVG(SVGImageExtension):
+    @classmethod
+    def dirname(cls, *, test_location) -> str:
+        return str(SNAPSHOTS)
+
+
+@pytest.fixture
+def snapshot(snapshot):
+    original = type(snapshot).use_extension
+    snapshot.use_extension = lambda extension_class=None: original(snapshot, _SVG)
+    return snapshot
+
+
+@pytest.fixture
+def tones(tmp_path, monkeypatch):
+    """The demo with a synthetic sound (the same on every machine)."""
+    target = tmp_path / "frog"
+    shutil.copytree(DEMO, target)
+    rate = 16000
+    t = np.arange(int(rate * 2.2)) / rate
+    tone = 0.8 * np.clip(np.sin(2 * np.pi * 1.3 * t), 0, None) ** 2 * np.sin(2 * np.pi * 220 * t)
+    sf.write(target / "sound" / "frog.wav", tone.astype(np.float32), rate, subtype="PCM_16")
+    monkeypatch.setenv("SOUNDSYNC_TUI_STATE", str(tmp_path / "state"))
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    return target / "frog.track"
+
+
+async def _settle(pilot):
+    await pilot.pause()
+    await pilot.app.workers.wait_for_complete()
+    await pilot.pause()
+
+
+class TestRecognizeScreen:
+    def test_volume_settings(self, tones, snap_compare):
+        """The volume recognizer chosen over the selection 4..30: its description, one
+        row per declared setting (number fields with their range, an option list for
+        smooth), the links line with closed linked and half/extreme not, the mode
+        and spoken-text row, the progress bar, and Links…/Run/Cancel run/Close."""
+
+        async def run_before(pilot):
+            await _settle(pilot)
+            await pilot.press("w", "v", *["l"] * 26, "v")
+            screen = await open_screen(pilot)
+            screen.states["volume"].links = [Link("closed", "head", "closed")]
+            screen.show_links()
+            await _settle(pilot)
+
+        app, _ = make(tones, "--no-images")
+        assert snap_compare(app, terminal_size=(100, 34), run_before=run_before)
+
+
+class TestRecognizeLinks:
+    def test_link_dialog(self, tones, snap_compare):
+        """The link dialog of the volume recognizer: closed → head.closed and
+        half → head.open with the frog's closed and open mouths beside them,
+        extreme not linked."""
+
+        async def run_before(pilot):
+            await _settle(pilot)
+            screen = await open_screen(pilot)
+            screen.states["volume"].links = [Link("closed", "head", "closed"),
+                                             Link("half", "head", "open")]
+            await pilot.press("ctrl+l")
+            await _settle(pilot)
+            await pilot.pause(0.2)
+            await _settle(pilot)
+
+        app, _ = make(tones)
+        assert snap_compare(app, terminal_size=(100, 30), run_before=run_before)
