@@ -35,7 +35,11 @@ class HelpScreen(ModalScreen):
         table = Table(title="soundsync-tui keys", expand=True, show_edge=False)
         table.add_column("keys", style="bold", no_wrap=True)
         table.add_column("action")
-        for keys, _action, desc, _show, _ in KEYMAP:
+        for keys, _action, desc, _show, ident in KEYMAP:
+            if ident.startswith("insert.") and ident[-1].isdigit():
+                if ident == "insert.1":
+                    table.add_row(Text("1 … 9"), Text("Insert the n-th key of the lane's keyset"))
+                continue
             table.add_row(Text(key_text(keys)), Text(desc))
         table.add_row(Text("m then a character"), Text("insert that mark at the playhead"))
         table.add_row(Text("click / drag"), Text("set the playhead and lane / select"))
