@@ -1,8 +1,9 @@
 """``soundsync-tui info FILE``: what a keyset or track file holds.
 
 A keyset file: its wire line, every keyset and shapeset with its keys.  A
-track file: sound, fps, length in frames and timecode, marks, and the events
-of each keytrack.  Exit 1 when the file has errors (``check`` lists them).
+track file: its keyset file (``--keyset``, else found beside it or in its
+project), sound, fps, length in frames and timecode, marks, and the events of
+each keytrack with the keys of its keyset it does not use.  Exit 1 when the file has errors (``check`` lists them).
 """
 
 from __future__ import annotations
@@ -12,12 +13,14 @@ from soundsync_tui.model.diagnostics import ERROR
 from soundsync_tui.model.keyset import KeysetFile
 from soundsync_tui.model.track import TrackFile
 
-from ._files import FileProblem, fail, read_any, say
+from ._files import FileProblem, fail, keyset_for, read_any, say
 
 
 def add_arguments(parser) -> None:
     """Declare the command's options."""
     parser.add_argument("file", metavar="FILE", help="a keyset or track file")
+    parser.add_argument("--keyset", metavar="F", help="a track's keyset file (default: found "
+                        "beside it or in its project)")
 
 
 def keyset_summary(ks: KeysetFile) -> list[str]:
@@ -45,11 +48,13 @@ def keyset_summary(ks: KeysetFile) -> list[str]:
     return out
 
 
-def track_summary(tf: TrackFile) -> list[str]:
-    """The lines ``info`` prints for a track file."""
+def track_summary(tf: TrackFile, keysets: KeysetFile | None = None) -> list[str]:
+    """The lines ``info`` prints for a track file (``keysets``: its keyset file)."""
     fps = tf.fps
     last = tf.last_frame()
     out = [f"{tf.path}: track file"]
+    if keysets is not None:
+        out.append(f"keyset file {keysets.path}")
     out.append(f"sound {tf.sound}" if tf.sound else "no sound")
     out.append(f"fps {timing.format_frame(fps)}" + ("" if tf.fps_line else " (no fps line: default)"))
     out.append(f"length {last + 1} frames ({timing.timecode(last, fps)} at the last event or mark, "
@@ -69,13 +74,22 @@ def track_summary(tf: TrackFile) -> list[str]:
                      f"({timing.timecode(a, fps)}-{timing.timecode(b, fps)}), "
                      f"keys {', '.join(keys)}")
         out.append(line)
+        ks = keysets.sets.get(kt.name) if keysets is not None else None
+        if ks is not None:
+            unused = [k for k in ks.key_names if k not in kt.key_set()]
+            out.append(f"  {ks.kind} {ks.name}: {len(ks.keys)} keys"
+                       + (f", unused {', '.join(unused)}" if unused else ""))
     for r in tf.recognizers:
         out.append(f"recognizer {r.name}: {len(r.settings)} settings, {len(r.links)} links")
     return out
 
 
-def summary(file) -> list[str]:
-    lines = keyset_summary(file) if isinstance(file, KeysetFile) else track_summary(file)
+def summary(file, keysets: KeysetFile | None = None) -> list[str]:
+    """Every line ``info`` prints for ``file``."""
+    if isinstance(file, KeysetFile):
+        lines = keyset_summary(file)
+    else:
+        lines = track_summary(file, keysets)
     errors = sum(d.severity == ERROR for d in file.diagnostics)
     warnings = len(file.diagnostics) - errors
     if errors or warnings:
@@ -90,5 +104,11 @@ def run(args) -> int:
         file = read_any(args.file)
     except FileProblem as exc:
         return fail("info", str(exc))
-    say("\n".join(summary(file)))
+    keysets = None
+    if isinstance(file, TrackFile):
+        try:
+            keysets = keyset_for(file, args.keyset)
+        except FileProblem as exc:
+            return fail("info", str(exc))
+    say("\n".join(summary(file, keysets)))
     return 1 if any(d.severity == ERROR for d in file.diagnostics) else 0

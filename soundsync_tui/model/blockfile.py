@@ -11,6 +11,7 @@ neighbours.  Nothing here recurses, so any nesting depth is safe.
 from __future__ import annotations
 
 import re
+import threading
 from collections import Counter
 from itertools import chain
 
@@ -18,6 +19,7 @@ from .diagnostics import Diagnostic
 
 BLANK, COMMENT, STATEMENT, BEGIN, END = range(5)
 MAX_DEPTH = 64
+_MAKING = threading.Lock()
 
 _SEP_RE = re.compile(r"([ \t]+)")
 _TOKEN_RE = re.compile(r"[^ \t]+")
@@ -118,8 +120,11 @@ class Block:
         if c is None:
             from .blockparse import materialize
 
-            c = self._children = materialize(*self._lazy[:2])
-            self._lazy = None
+            with _MAKING:  # two threads reading at once make the lines once
+                c = self._children
+                if c is None:
+                    c = self._children = materialize(*self._lazy[:2])
+                    self._lazy = None
         return c
 
     @children.setter

@@ -7,135 +7,21 @@ read from; edits (:mod:`.edits`) change the view and the tree together.
 
 from __future__ import annotations
 
-import math
-import re
 import unicodedata
 from bisect import bisect_left, bisect_right
 from pathlib import Path
 
 from . import timing
 from .blockfile import STATEMENT, Block, Document, Line, parse
-from .blockparse import gc_paused
+from .columns import read_columns
 from .diagnostics import Diagnostic, Reporter
+from .keytrack import _SMOOTH, SMOOTH_TYPES, Event, Keytrack, Mark
 from .names import name_problem
 from .numbers import number_problem, parse_number
 from .recognizer_links import RecognizerConfig, read_recognizer
 
-SMOOTH_TYPES = ("flat", "linear", "smooth")
-_SMOOTH = frozenset(SMOOTH_TYPES)
-
-
-class Event:
-    """``event <frame> <key> <smooth> <value>``."""
-
-    __slots__ = ("frame", "key", "smooth", "value", "line")
-
-    def __init__(self, frame: float, key: str, smooth: str = "flat", value: float = 1.0,
-                 line: Line | None = None):
-        self.frame = frame
-        self.key = key
-        self.smooth = smooth
-        self.value = value
-        self.line = line
-
-    def __repr__(self) -> str:
-        return f"Event({self.frame!r}, {self.key!r}, {self.smooth!r}, {self.value!r})"
-
-    def as_tuple(self) -> tuple:
-        return (self.frame, self.key, self.smooth, self.value)
-
-
-class Mark:
-    """``mark <frame> <character>``."""
-
-    __slots__ = ("frame", "char", "line")
-
-    def __init__(self, frame: float, char: str, line: Line | None = None):
-        self.frame = frame
-        self.char = char
-        self.line = line
-
-    def __repr__(self) -> str:
-        return f"Mark({self.frame!r}, {self.char!r})"
-
-
-class Keytrack:
-    """The events of one keyset, sorted by frame.
-
-    ``frames`` is always a list; ``events`` may be made on first use from
-    columns read in bulk (see :func:`_read_columns`), bound to their lines.
-    """
-
-    def __init__(self, name: str, block: Block | None = None):
-        self.name = name
-        self.block = block
-        self._events: list[Event] = []
-        self._columns = None  # keys, smooths and values until events are made
-        self.frames: list[float] = []
-
-    @property
-    def events(self) -> list[Event]:
-        if self._columns is not None:
-            self._make_events()
-        return self._events
-
-    @events.setter
-    def events(self, events: list[Event]) -> None:
-        self._events = events
-        self._columns = None
-
-    def key_set(self) -> set[str]:
-        """The keys this keytrack's events use."""
-        if self._columns is not None:
-            return self._key_set
-        return {e.key for e in self._events}
-
-    def _make_events(self) -> None:
-        keys, smooths, (raw_values, numbers) = self._columns
-        lines = self.block.children
-        with gc_paused():
-            values = map(numbers.__getitem__, raw_values)
-            self._events = list(map(Event, self.frames, keys, smooths, values, lines))
-        self._columns = None
-
-    def __repr__(self) -> str:
-        return f"Keytrack({self.name!r}, {len(self.events)} events)"
-
-    def event_at(self, frame: float) -> Event | None:
-        i = bisect_left(self.frames, frame)
-        if i < len(self.frames) and self.frames[i] == frame:
-            return self.events[i]
-        return None
-
-    def index_before(self, frame: float) -> int:
-        """Index of the last event at or before ``frame``; -1 when there is none."""
-        return bisect_right(self.frames, frame) - 1
-
-    def events_between(self, a: float, b: float) -> list[Event]:
-        return self.events[bisect_left(self.frames, a): bisect_right(self.frames, b)]
-
-    def next_after(self, frame: float) -> Event | None:
-        i = bisect_right(self.frames, frame)
-        return self.events[i] if i < len(self.events) else None
-
-    def prev_before(self, frame: float) -> Event | None:
-        i = bisect_left(self.frames, frame) - 1
-        return self.events[i] if i >= 0 else None
-
-    # -- used by edits: keep events and frames in step ---------------------
-    def _insert(self, event: Event) -> int:
-        i = bisect_right(self.frames, event.frame)
-        self.events.insert(i, event)
-        self.frames.insert(i, event.frame)
-        return i
-
-    def _remove(self, event: Event) -> int:
-        i = bisect_left(self.frames, event.frame)
-        while self.events[i] is not event:
-            i += 1
-        del self.events[i]
-        del self.frames[i]
-        return i
+__all__ = ["SMOOTH_TYPES", "Event", "Mark", "Keytrack", "TrackFile", "parse_track", "load_track",
+           "new_track", "read_track", "mark_problem"]
 
 
 class TrackFile:
@@ -311,7 +197,7 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
         return
     kt = Keytrack(name, block)
     if block._children is None:
-        columns = _read_columns(block._lazy[0], block._lazy[2])
+        columns = read_columns(block._lazy[0], block._lazy[2])
         if columns is not None:
             kt.frames, kt._columns, kt._key_set = columns[0], columns[1:4], columns[4]
             tf.keytracks.append(kt)
@@ -353,56 +239,6 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
         rep.warning(first.line.lineno, first.line.column(1), "negative-frame",
                     f"keytrack '{name}' has events before frame 0")
     tf.keytracks.append(kt)
-
-
-_NOT_EVENT_RE = re.compile(r"\n(?![ \t]*event[ \t]|\Z)")
-
-
-def _all_lines_start_with_event(text: str, n: int) -> bool:
-    """Whether each of the ``n`` lines of ``text`` has ``event`` as first token."""
-    body = text.lstrip(" \t")
-    head = text[: len(text) - len(body)] + "event" + body[5:6]
-    if body.startswith("event") and body[5:6] in (" ", "\t"):
-        if text.count("\n" + head) == n - 1:  # one indentation throughout: the usual case
-            return True
-    return _NOT_EVENT_RE.search("\n" + text[:-1]) is None
-
-
-def _read_columns(text: str, n: int):
-    """(frames, keys, smooths, (value tokens, their numbers), key set) of a keytrack's content ``text`` (plain
-    text, see :mod:`.blockparse`) when every line is a well-formed event
-    ``event <frame> <key> <smooth> <value>``, the frames ascending and
-    distinct; else ``None`` and the lines are read one by one, with their
-    diagnostics.  Checks whole columns at once: no object per line."""
-    if n == 0 or not _all_lines_start_with_event(text, n):
-        return None
-    tokens = text.split()
-    if len(tokens) != 5 * n:
-        return None
-    # Every line starts with the token 'event'.  The column checks below
-    # prove that no token outside column 0 is 'event', so the n line starts
-    # are the n positions 0, 5, 10...: every line has exactly five tokens.
-    keys = tokens[2::5]
-    key_set = set(keys)
-    if "event" in key_set:
-        return None
-    smooths = tokens[3::5]
-    if not _SMOOTH.issuperset(smooths):
-        return None
-    raw_frames = tokens[1::5]
-    if "".join(raw_frames).isdigit():  # ASCII digits only: the text is plain
-        frames = list(map(float, raw_frames))
-    else:
-        frames = list(map(parse_number, raw_frames))
-        if None in frames or min(frames) < 0:
-            return None
-    if frames != sorted(frames) or len(set(frames)) != n or frames[-1] == math.inf:
-        return None  # unsorted, a frame twice, or too many digits
-    raw_values = tokens[4::5]
-    distinct = {v: parse_number(v) for v in set(raw_values)}
-    if None in distinct.values():
-        return None
-    return frames, keys, smooths, (raw_values, distinct), key_set
 
 
 def _read_event_slow(line: Line, track: str, rep: Reporter) -> Event | None:

@@ -102,6 +102,8 @@ def test_info_track_and_keyset(project):
     assert r.returncode == 0
     assert "fps 24" in r.stdout and "length 41 frames (00:00:01:16" in r.stdout
     assert "keytrack head: 7 events" in r.stdout and "keytrack foot: 3 events" in r.stdout
+    assert f"keyset file {project / 'frog.keyset'}" in r.stdout
+    assert "  keyset foot: 2 keys\n" in r.stdout  # both keys used
     r = cli("info", project / "frog.keyset")
     assert r.returncode == 0 and "keyset head: 5 keys" in r.stdout and "stomp.60" in r.stdout
 

@@ -339,3 +339,34 @@ def test_history_dirty_and_saved():
 def test_invalid_inserts_are_refused(args):
     with pytest.raises(EditError):
         InsertEvent(parse_track(TRACK), "head", *args)
+
+
+def test_one_item_forms_and_retime_marks():
+    from soundsync_tui.model import (
+        DeleteEvent,
+        DeleteMark,
+        MoveEvent,
+        MoveMark,
+        RetimeMarks,
+        SetEventKey,
+        SetEventSmooth,
+        SetEventValue,
+    )
+
+    tf = parse_track(TRACK)
+    kt = tf.keytrack("head")
+    ev = kt.event_at(9)
+    check_undo_redo(tf, SetEventKey(tf, "head", ev, "wide"))
+    check_undo_redo(tf, SetEventSmooth(tf, "head", ev, "smooth"))
+    after = check_undo_redo(tf, SetEventValue(tf, "head", ev, 0.5))
+    assert lines(after)[12] == "    event 9 wide smooth 0.5"
+    after = check_undo_redo(tf, MoveEvent(tf, "head", ev, 20))
+    assert lines(after)[13] == "    event 20 wide smooth 0.5" and kt.frames[-1] == 20
+    check_undo_redo(tf, DeleteEvent(tf, "head", ev))
+    assert kt.event_at(20) is None
+    r, i = tf.marks
+    after = check_undo_redo(tf, RetimeMarks(tf, [r, i], [15, 1]))
+    assert lines(after)[4:6] == ["    mark 1 I", "    mark 15 R"]
+    check_undo_redo(tf, MoveMark(tf, r, 3))
+    check_undo_redo(tf, DeleteMark(tf, r))
+    assert [m.char for m in tf.marks] == ["I"]
