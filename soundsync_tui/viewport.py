@@ -35,7 +35,13 @@ class Viewport:
         return col if 0 <= col < self.width else None
 
     def frame_at(self, column: int) -> int:
-        return int(math.floor(self.first + column * self.fpc + 1e-9))
+        """The frame a click on ``column`` means: the first frame that starts in
+        it (where the drawing puts that frame's events), else the one covering it."""
+        a = self.first + column * self.fpc
+        start = math.ceil(a - 1e-9)
+        if start < a + self.fpc - 1e-9:
+            return int(start)
+        return int(math.floor(a + 1e-9))
 
     def column_frames(self, column: int) -> tuple[float, float]:
         a = self.first + column * self.fpc

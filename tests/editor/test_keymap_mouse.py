@@ -1,0 +1,67 @@
+"""The user's keymap file remaps bindings by id; the mouse sets the playhead and
+lane, drags select, and the wheel pans and zooms."""
+
+from soundsync_tui.app import make_app
+from soundsync_tui.loading import load_session
+from soundsync_tui.screens.keymap import KEYMAP, load_user_keymap
+from soundsync_tui.widgets.timeline import GUTTER
+
+
+async def _ready(pilot):
+    await pilot.pause()
+    await pilot.app.workers.wait_for_complete()
+    await pilot.pause()
+
+
+def test_keymap_file_problems_are_reported(tmp_path):
+    path = tmp_path / "keymap.toml"
+    path.write_text('[keys]\n"frame.next" = "n"\n"no.such" = "z"\n"edit.delete" = 3\n')
+    keymap, problems = load_user_keymap(path)
+    assert keymap == {"frame.next": "n"}
+    assert any("no.such" in p for p in problems) and any("edit.delete" in p for p in problems)
+    path.write_text("[keys\n")
+    assert load_user_keymap(path)[1]  # a TOML error is a problem, not a crash
+    ids = [ident for *_, ident in KEYMAP]
+    assert len(ids) == len(set(ids))
+
+
+async def test_remapped_key_moves_the_playhead(demo, tmp_path, monkeypatch):
+    config = tmp_path / "config" / "soundsync-tui"
+    config.mkdir(parents=True)
+    (config / "keymap.toml").write_text('[keys]\n"frame.next" = "n"\n')
+    services = load_session([str(demo), "--no-audio"])
+    app = make_app(services)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        await pilot.press("n", "n")
+        assert services.session.playhead == 2
+        await pilot.press("l")  # no longer bound to frame.next
+        assert services.session.playhead == 2
+
+
+async def test_click_drag_and_wheel(demo):
+    services = load_session([str(demo), "--no-audio", "--no-images"])
+    app = make_app(services)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        s, v = services.session, services.viewport
+        tl = app.screen.timeline
+        rows = tl.rows()
+        foot_y = next(i for i, r in enumerate(rows) if r.kind == "events" and r.lane == 1)
+        col = v.column_of(20)
+        await pilot.click(tl, offset=(GUTTER + col, foot_y))
+        assert s.playhead == 20 and s.lane_name() == "foot"
+        await pilot.mouse_down(tl, offset=(GUTTER + v.column_of(10), foot_y))
+        await pilot.hover(tl, offset=(GUTTER + v.column_of(30), foot_y))
+        await pilot.mouse_up(tl, offset=(GUTTER + v.column_of(30), foot_y))
+        await pilot.pause()
+        assert s.selection is not None and s.selection.normalized() == (10, 30)
+        whole = v.fpc
+        await pilot.press("plus", "plus")
+        first = v.first
+        tl.post_message(tl.Wheel(1, False, 0))
+        await pilot.pause()
+        assert v.first > first
+        tl.post_message(tl.Wheel(1, True, 0))
+        await pilot.pause()
+        assert whole >= v.fpc > 0
