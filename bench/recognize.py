@@ -6,7 +6,8 @@ Synthesises Harvard sentences with espeak-ng (phoneme timings known exactly),
 runs the recognizers on one core, and prints:
 
 - ``phoneme_rtf``, ``dialog_rtf``, ``volume_rtf``: seconds of audio per second
-  of processing (one process, after a warm-up run);
+  of processing on one core (the process's CPU time, so other load on the
+  machine does not count; wall-clock figures are printed too), after a warm-up;
 - ``phoneme_accuracy_24fps``, ``dialog_accuracy_24fps``: frames whose shape
   matches the truth at that frame or a neighbouring one (exact figures too);
 - baselines measured in the same run: a plain PocketSphinx allphone pass with a
@@ -72,19 +73,23 @@ def main() -> None:
     for name, fn in runs.items():
         fn(utts[0])  # warm-up: decoders are made once per process
         score = Score()
-        spent = 0.0
+        spent = wall = 0.0
         for u in utts:
-            t = time.perf_counter()
+            t, w = time.process_time(), time.perf_counter()
             matches = fn(u)
-            spent += time.perf_counter() - t
+            spent += time.process_time() - t
+            wall += time.perf_counter() - w
             score.add(score_matches(u, matches, fps))
-        figures[name] = (audio / spent, score)
+        figures[name] = (audio / spent, score, audio / wall)
         scores[name] = score
 
     f = int(fps)
     print()
     for name in ("phoneme", "dialog", "volume"):
         print(f"{name}_rtf {figures[name][0]:.1f}")
+    print("(rtf: seconds of audio per second of this process's CPU time, i.e. one core; "
+          "wall-clock: " + ", ".join(f"{n} {figures[n][2]:.1f}" for n in ("phoneme", "dialog", "volume"))
+          + ")")
     for name in ("phoneme", "dialog"):
         s = scores[name]
         print(f"{name}_accuracy_{f}fps {s.accuracy:.3f}")

@@ -1,12 +1,18 @@
 """The dialog recognizer: the spoken text, force-aligned to the sound by PocketSphinx,
 gives timed phones -> mouth shapes; words' first letters can go to the marktrack.
 
-Tolerant of text that does not match the sound: words the dictionary does not
-know are left out, and where the alignment cannot be made the recognizer falls
-back to phone recognition (as the phoneme recognizer does).
+Tolerant of text that does not match the sound.  The sound is also decoded
+freely (phone recognition), which gives each aligned word a goodness of fit:
+the alignment's acoustic score per 10 ms less the free decoding's over the same
+frames.  A word that fits much worse than free decoding (``mismatch``) is taken
+as not said, and its frames follow the free decoding.  Words the dictionary does
+not know are left out; when no alignment can be made at all, every frame follows
+the free decoding (as the phoneme recognizer does).
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from soundsync_tui.model.timing import seconds_to_frame
 
@@ -26,6 +32,54 @@ ALIGN_OPTIONS = {
 }
 
 
+def _is_filler(word: str) -> bool:
+    return word.startswith(("<", "[", "+")) or word == "</s>"
+
+
+def _frame_scores(free: list[sphinx.PhoneSegment], n: int) -> np.ndarray:
+    """The free decoding's acoustic score spread over PocketSphinx frames."""
+    out = np.zeros(n)
+    for seg in free:
+        a = max(0, int(round((seg.start - sphinx.SHIFT) / sphinx.FRAME)))
+        b = min(n, int(round((seg.end - sphinx.SHIFT) / sphinx.FRAME)))
+        if b > a:
+            out[a:b] = seg.score / (b - a)
+    return out
+
+
+def doubtful_words(spoken, reference: np.ndarray, limit: float, reach: int = 1) -> set[int]:
+    """Indices of the words taken as not said: a word whose fit is more than 1.5 x
+    ``limit`` per frame worse than free decoding, or more than ``limit`` worse while
+    it and its ``reach`` neighbours each side (weighted by length) are more than
+    0.75 x ``limit`` worse.  Neighbours count because a word that was not said
+    disturbs the alignment around it, and short words alone score noisily."""
+    if limit <= 0 or not spoken:
+        return set()
+    diffs, lengths = [], []
+    for w in spoken:
+        a = max(0, int(round((w.start - sphinx.SHIFT) / sphinx.FRAME)))
+        b = max(a + 1, int(round((w.end - sphinx.SHIFT) / sphinx.FRAME)))
+        diffs.append(w.score - float(reference[a:b].sum()))
+        lengths.append(b - a)
+    out = set()
+    for i in range(len(spoken)):
+        lo, hi = max(0, i - reach), min(len(spoken), i + reach + 1)
+        own = diffs[i] / lengths[i]
+        around = sum(diffs[lo:hi]) / sum(lengths[lo:hi])
+        if own < -1.5 * limit or (own < -limit and around < -0.75 * limit):
+            out.add(i)
+    return out
+
+
+def _clip(free, start: float, end: float) -> list[tuple[str, float, float]]:
+    out = []
+    for seg in free:
+        a, b = max(seg.start, start), min(seg.end, end)
+        if b > a:
+            out.append((seg.phone, a, b))
+    return out
+
+
 class DialogRecognizer(PhonemeRecognizer):
     """Mouth shapes from the sound guided by its text (typed, or a transcript file)."""
 
@@ -36,27 +90,43 @@ class DialogRecognizer(PhonemeRecognizer):
             raise RecognizerError("the dialog recognizer needs the spoken text (--text FILE)")
         job.step(0.0)
         words = words_of(text)
-        known = [(w, s) for w, s in words if sphinx.has_word(s)]
+        known = [(w, s) for w, s in words if sphinx.has_word(s, **ALIGN_OPTIONS)]
         notes = []
-        unknown = [w for w, s in words if not sphinx.has_word(s)]
+        unknown = [w for w, s in words if not sphinx.has_word(s, **ALIGN_OPTIONS)]
         if unknown:
             notes.append("words not in the dictionary, left out: " + " ".join(unknown))
         pcm = sphinx.prepare(mono, rate)
-        job.step(0.1)
+        job.step(0.05)
+        free = sphinx.recognise_phones(pcm, lw=float(settings["language_weight"]))
+        job.step(0.5)
         aligned = sphinx.align_words(pcm, [s for _, s in known], **ALIGN_OPTIONS) if known else []
-        spoken = [w for w in aligned if not w.word.startswith(("<", "[", "+")) and w.word != "</s>"]
-        job.step(0.8)
-        if len(spoken) != len(known):
-            result = super().run(mono, rate, fps, settings, job, text=None)
-            notes.append("the text could not be aligned to the sound; shapes come from the sound alone")
-            result.notes[:0] = notes
-            return result
-        phones = [(p.phone, p.start, p.end) for w in aligned for p in w.phones]
+        spoken = [w for w in aligned if not _is_filler(w.word)]
+        job.step(0.9)
+        if not known or len(spoken) != len(known):
+            notes.append("the text could not be aligned to the sound; shapes follow the sound alone")
+            phones = [(p.phone, p.start, p.end) for p in free]
+            return Result(shapes_from_phones(phones, mono, rate, fps, settings), [], notes)
+
+        limit = float(settings.get("mismatch", 0.0))
+        reference = _frame_scores(free, len(pcm) // 2 // 160 + 1)
+        doubtful = {id(spoken[i]) for i in doubtful_words(spoken, reference, limit)}
+        phones = []
+        for w in aligned:
+            if id(w) in doubtful:
+                phones += _clip(free, w.start, w.end)
+            else:
+                phones += [(p.phone, p.start, p.end) for p in w.phones]
         matches = shapes_from_phones(phones, mono, rate, fps, settings)
         marks = []
+        pairs = list(zip(known, spoken, strict=True))
+        if doubtful:
+            notes.append(
+                "words that do not seem to match the sound (shapes there follow the sound): "
+                + " ".join(written for (written, _), seg in pairs if id(seg) in doubtful)
+            )
         if settings.get("marks", "on") == "on":
-            for (written, _), seg in zip(known, spoken, strict=True):
+            for (written, _), seg in pairs:
                 char = next((c for c in written if c.isprintable() and not c.isspace()), None)
-                if char:
+                if char and id(seg) not in doubtful:
                     marks.append(MarkMatch(max(0, seconds_to_frame(seg.start, fps)), char))
         return Result(matches, marks, notes)

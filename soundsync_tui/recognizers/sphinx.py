@@ -6,6 +6,7 @@ Decoders are made once per process and configuration, and reused.
 
 from __future__ import annotations
 
+import math
 import threading
 from dataclasses import dataclass
 from functools import lru_cache
@@ -29,6 +30,7 @@ class PhoneSegment:
     phone: str
     start: float
     end: float
+    score: float = 0.0  # acoustic log-likelihood, PocketSphinx's log units (base 1.0001)
 
 
 @dataclass(frozen=True)
@@ -39,6 +41,7 @@ class WordSegment:
     start: float
     end: float
     phones: tuple[PhoneSegment, ...]
+    score: float = 0.0
 
 
 def _model_path() -> str:
@@ -95,14 +98,22 @@ def recognise_phones(pcm: bytes, **options) -> list[PhoneSegment]:
     decoder = _decoder("allphone", tuple(sorted(options.items())))
     with _lock:
         _decode(decoder, pcm)
-        segs = [(s.word, s.start_frame, s.end_frame) for s in decoder.seg()]
-    return [PhoneSegment(normalise_phone(w), a * FRAME + SHIFT, (b + 1) * FRAME + SHIFT)
-        for w, a, b in segs]
+        segs = [(s.word, s.start_frame, s.end_frame, s.ascore) for s in decoder.seg()]
+    return [
+        PhoneSegment(
+            normalise_phone(w), a * FRAME + SHIFT, (b + 1) * FRAME + SHIFT,
+            math.log(max(p, 1e-300)) / _LOG_BASE,
+        )
+        for w, a, b, p in segs
+    ]
 
 
-def has_word(word: str) -> bool:
+_LOG_BASE = math.log(1.0001)  # Segment.ascore is 1.0001 ** score
+
+
+def has_word(word: str, **options) -> bool:
     """Whether the pronouncing dictionary knows ``word``."""
-    decoder = _decoder("align", ())
+    decoder = _decoder("align", tuple(sorted(options.items())))
     with _lock:
         return decoder.lookup_word(word) is not None
 
@@ -138,5 +149,5 @@ def align_words(pcm: bytes, words: list[str], **options) -> list[WordSegment]:
             )
             name = w.name.split("(")[0]
             start, end = w.start * FRAME + SHIFT, (w.start + w.duration) * FRAME + SHIFT
-            out.append(WordSegment(name, start, end, phones))
+            out.append(WordSegment(name, start, end, phones, float(w.score)))
     return out

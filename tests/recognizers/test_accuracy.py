@@ -87,3 +87,17 @@ def test_other_rates_and_channels(corpus, rate):
     base = score_matches(u, Registry().load("dialog").recognize(u.samples, u.rate, FPS, text=u.text), FPS)
     other = score_matches(u, Registry().load("dialog").recognize(stereo, rate, FPS, text=u.text), FPS)
     assert other.accuracy >= base.accuracy - (0.15 if rate == 8000 else 0.05)
+
+
+def test_text_of_another_line_is_mostly_distrusted(corpus):
+    dialog = Registry().load("dialog")
+    for k, u in enumerate(corpus):
+        other = corpus[(k + 1) % len(corpus)].text
+        result = dialog.analyse(u.samples, u.rate, FPS, text=other)
+        trusting = dialog.analyse(u.samples, u.rate, FPS, {"mismatch": "0"}, text=other)
+        assert any(n.startswith("words that do not seem") for n in result.notes)
+        assert len(result.marks) < len(trusting.marks)
+        assert not any(n.startswith("words that do not seem") for n in trusting.notes)
+    # with the right text nothing is distrusted
+    for u in corpus:
+        assert not Registry().load("dialog").analyse(u.samples, u.rate, FPS, text=u.text).notes
