@@ -60,7 +60,7 @@ class Project:
             candidates.append(self._inside(Path(track_path).resolve().parent, name))
         candidates.append(self._inside(self.root / "sound", name))
         for path in candidates:
-            if path.is_file():
+            if is_file(path):
                 return path
         return candidates[0]
 
@@ -79,7 +79,7 @@ class Project:
             except OSError:
                 continue
             for p in entries:
-                if p in seen or not p.is_file():
+                if p in seen or not is_file(p):
                     continue
                 seen.add(p)
                 if p.suffix in (".keyset", ".ks"):
@@ -87,6 +87,15 @@ class Project:
                 elif p.suffix not in (".track", ".wav", ".aiff", ".png", ".py") and _small(p):
                     rest.append(p)
         return first + rest
+
+
+def is_file(path: Path) -> bool:
+    """Whether ``path`` is a file; ``False`` for names the system refuses
+    (too long, a NUL byte, no permission) instead of an exception."""
+    try:
+        return path.is_file()
+    except (OSError, ValueError):
+        return False
 
 
 def _small(path: Path) -> bool:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from .diagnostics import Diagnostic, Reporter
 from .keyset import KeysetFile, load_keyset
-from .project import NameEscapes, Project
+from .project import NameEscapes, Project, is_file
 from .track import TrackFile
 
 
@@ -78,7 +78,7 @@ def check_project_files(file, project: Project) -> list[Diagnostic]:
                     path = project.image_path(key.image)
                 except NameEscapes:
                     continue  # already an error of the file itself
-                if not path.is_file():
+                if not is_file(path):
                     rep.warning(key.line.lineno, key.line.column(3), "image-not-found",
                                 f"image '{key.image}' of key '{key.name}' is not in {project.pix}")
     elif isinstance(file, TrackFile) and file.sound and file.sound_line is not None:
@@ -86,7 +86,7 @@ def check_project_files(file, project: Project) -> list[Diagnostic]:
             path = project.sound_path(file.sound, file.path)
         except NameEscapes:
             return rep.finish()
-        if not path.is_file():
+        if not is_file(path):
             rep.warning(file.sound_line.lineno, file.sound_line.column(1), "sound-not-found",
                         f"sound file '{file.sound}' is neither next to the track nor in "
                         f"{project.root / 'sound'}")

@@ -239,3 +239,18 @@ def test_demo_opens_its_track_in_the_editor(tmp_path, monkeypatch):
     args = type("Args", (), {"fresh": False, "no_edit": False})()
     assert demo.run(args) == 0
     assert opened == [[str(tmp_path / "soundsync-tui" / "demo" / "frog.track")]]
+
+
+@pytest.mark.parametrize("content", [
+    b"begin a\n" * 100_000,  # nested past the limit, never closed
+    b"fps 24\nsound " + b"x" * 10_000_000 + b"\n",  # a 10 MB name no system accepts
+    bytes(range(256)) * 200,  # binary
+], ids=["nested", "long-name", "binary"])
+def test_hostile_files_give_diagnostics_not_tracebacks(tmp_path, content):
+    f = tmp_path / "hostile.track"
+    f.write_bytes(content)
+    for args in (("check", f), ("info", f), ("fmt", f)):
+        r = subprocess.run([sys.executable, "-m", "soundsync_tui", *map(str, args)],
+                           capture_output=True, timeout=120)
+        assert r.returncode in (0, 1), r.stderr[-2000:]
+        assert b"Traceback" not in r.stderr
