@@ -51,16 +51,21 @@ class EditorScreen(Screen):
             with Vertical(id="lanes"):
                 yield Timeline(self.session, self.view, ascii_only=s.ascii_only, id="timeline")
             with Vertical(id="side"):
-                yield from self._side_widgets()
+                if self.services.make_palette is None:
+                    yield Static(self._key_list(), id="keys")
         yield DiagnosticsPanel(id="diagnostics")
         yield Footer()
 
-    def _side_widgets(self):
-        s = self.services
-        if s.make_palette is not None:
-            yield from s.make_palette(self.session)
-        else:
-            yield Static(self._key_list(), id="keys")
+    def _mount_side(self) -> None:
+        """The palette and the preview decode images: they are mounted after the
+        first frame, so the lanes show at once."""
+        make = self.services.make_palette
+        if make is None:
+            return
+        side = self.query_one("#side")
+        side.remove_children()
+        side.mount_all(list(make(self.session)))
+        self.call_after_refresh(self.services.show_pose, self, self.session.playhead)
 
     def _key_list(self):
         from rich.text import Text
@@ -90,6 +95,7 @@ class EditorScreen(Screen):
         self.refresh_diagnostics()
         self.playback.start()
         self._fit_layout(self.size.width, self.size.height)
+        self.call_after_refresh(self._mount_side)
 
     def on_resize(self, event: events.Resize) -> None:
         self._fit_layout(event.size.width, event.size.height)
