@@ -84,12 +84,22 @@ class KeysetFile:
 
 
 def parse_keyset(data: bytes | str, path: str = "<text>", *, nogeom: bool = True) -> KeysetFile:
+    """The keyset file held in ``data`` (``nogeom``: a key needs an image)."""
     return read_keyset(parse(data, path), nogeom=nogeom)
 
 
-def load_keyset(path, *, nogeom: bool = True) -> KeysetFile:
+def load_keyset(path, *, nogeom: bool = True, project=None) -> KeysetFile:
+    """Read the keyset file at ``path``.  With ``project`` (a
+    :class:`~.project.Project`), images that cannot be found there are added
+    to its diagnostics as warnings."""
     path = Path(path)
-    return parse_keyset(path.read_bytes(), str(path), nogeom=nogeom)
+    ks = parse_keyset(path.read_bytes(), str(path), nogeom=nogeom)
+    if project is not None:
+        from .validate import check_project_files
+
+        ks.diagnostics = sorted(ks.diagnostics + check_project_files(ks, project),
+                                key=lambda d: (d.line, d.column))
+    return ks
 
 
 def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:

@@ -231,3 +231,18 @@ def test_dump_never_runs_lines_together():
     assert dump(doc) == "begin keytrack a\n\tevent 1 k flat 1\n\tevent 2 k flat 1\n"
     block.children.pop()
     assert dump(doc) == "begin keytrack a\n\tevent 1 k flat 1"
+
+
+def test_many_begin_and_end_words_inside_lines_take_the_regex_scan():
+    from soundsync_tui.model.blockparse import _parse_lines, _parse_plain, structural_starts
+    from soundsync_tui.model.diagnostics import Reporter
+
+    rows = "".join(f"\tevent {i} bend flat 1.0 endx\n" for i in range(6000))
+    text = "fps 24\nbegin keytrack a\n" + rows + "  end\nend\n\tbegin x\nend x"
+    starts = structural_starts(text)
+    assert [text[s:].split("\n", 1)[0].strip() for s in starts] == [
+        "begin keytrack a", "end", "end", "begin x", "end x"]
+    lazy, eager = _parse_plain(text, Reporter("x")), _parse_lines(text, Reporter("x"), False)
+    assert dump(parse(text)) == text
+    flat = [(ln.raw, ln.kind, ln.lineno) for ln in parse(text).lines()]
+    assert flat[-1] == ("end x", END, 6006) and len(lazy) == len(eager) == 4

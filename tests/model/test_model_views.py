@@ -194,6 +194,14 @@ def test_missing_images_and_sounds_are_warnings(tmp_path):
     assert check_project_files(ok, Project(root)) == []
 
 
+def test_load_keyset_with_a_project_reports_missing_images(tmp_path):
+    root = make_project(tmp_path)
+    (root / "a.keyset").write_text("wire w 0\nbegin keyset a\n\tkey k 0 frog.0\n\tkey j 1 nope.1\nend\n")
+    assert load_keyset(root / "a.keyset").diagnostics == []
+    [d] = load_keyset(root / "a.keyset", project=Project(root)).diagnostics
+    assert (d.code, d.line) == ("image-not-found", 4)
+
+
 def test_find_keyset_for_picks_the_file_holding_the_keytracks(tmp_path):
     root = make_project(tmp_path)
     (root / "other.keyset").write_text("wire w 0\nbegin keyset foot\n\tkey a 0 x\nend\n")
