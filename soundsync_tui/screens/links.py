@@ -92,7 +92,7 @@ class ImageBox(Widget):
         if self._strips is not None and y < len(self._strips):
             return self._strips[y].apply_style(base).adjust_cell_length(width, base)
         if self._strips is None:
-            text = self.empty if self.path is None else ("loading…" if y == 0 else "")
+            text = self.empty if self.path is None else ("loading" if y == 0 else "")
             lines = Text(printable(text), style=base + Style(color="grey62")).wrap(
                 self.app.console, max(width, 1), overflow="ellipsis")
             if y < len(lines):
@@ -155,24 +155,25 @@ class LinkDialog(ModalScreen):
     """
 
     def __init__(self, recognizer: str, targets: list[tuple[str, Path | None]], links: list[Link],
-                 keysets, project, *, mode: str = "truecolor"):
+                 keysets, project, *, mode: str = "truecolor", images: bool = True):
         super().__init__()
         self.recognizer, self.targets = recognizer, targets
-        self.keysets, self.project, self.mode = keysets, project, mode
+        self.keysets, self.project, self.mode, self.images = keysets, project, mode, images
         self.current = {lk.target: (lk.keyset, lk.key) for lk in links}
 
     def compose(self) -> ComposeResult:
         choices = key_choices(self.keysets)
+        mode = self.mode
         with Vertical():
             yield Label(Text(f"Links of recognizer {printable(self.recognizer)}: "
                              "each target to a keyshape", style="bold"))
             with VerticalScroll():
                 for i, (target, image) in enumerate(self.targets):
                     with Horizontal(classes="link-row"):
-                        if any(img is not None for _, img in self.targets):
+                        if self.images and any(img is not None for _, img in self.targets):
                             yield ImageBox(image, "no standard image", mode=self.mode)
                         yield Label(Text(printable(target, 12), style="bold"))
-                        yield Label("→", classes="arrow")
+                        yield Label("->" if mode == "ascii" else "→", classes="arrow")
                         options = [(Text(printable(f"{ks}.{k}")), (ks, k)) for ks, k in choices]
                         now = self.current.get(target)
                         if now is not None and now not in choices:
@@ -182,7 +183,8 @@ class LinkDialog(ModalScreen):
                                      prompt="(not linked)", id=f"link-{i}")
                         path, why = key_image(self.keysets, self.project, *now) if now else \
                             (None, "not linked")
-                        yield ImageBox(path, why, mode=self.mode, id=f"image-{i}")
+                        if self.images:
+                            yield ImageBox(path, why, mode=self.mode, id=f"image-{i}")
             yield Label("", id="link-problem")
             with Horizontal(id="buttons"):
                 yield Button("OK", id="ok", variant="primary")
@@ -191,6 +193,8 @@ class LinkDialog(ModalScreen):
     def on_select_changed(self, event: Select.Changed) -> None:
         ident = event.select.id or ""
         if not ident.startswith("link-"):
+            return
+        if not self.images:
             return
         box = self.query_one(f"#image-{ident[5:]}", ImageBox)
         if event.value is Select.NULL:

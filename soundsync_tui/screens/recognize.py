@@ -98,7 +98,7 @@ class RecognizeScreen(ModalScreen):
     RecognizeScreen #description, RecognizeScreen #help { color: $text-muted; }
     RecognizeScreen #options { height: 1; }
     RecognizeScreen #options > Label { padding: 0 1 0 0; }
-    RecognizeScreen #options > Select { width: 16; height: 1; }
+    RecognizeScreen #options > Select { width: 16; height: 1; margin: 0 2 0 0; }
     RecognizeScreen #options > Select > SelectCurrent { border: none; height: 1; padding: 0; }
     RecognizeScreen #options > Input { width: 1fr; height: 1; border: none; padding: 0; }
     RecognizeScreen #message { color: $warning; height: auto; }
@@ -111,6 +111,7 @@ class RecognizeScreen(ModalScreen):
         self.services = services
         self.session = services.session
         self.registry = registry if registry is not None else default_registry()
+        self.ascii = bool(services.ascii_only)
         self.states: dict[str, _State] = {}
         self.name_chosen: str | None = None
         self.widgets: list[tuple[object, Input | Select, Label]] = []
@@ -153,13 +154,13 @@ class RecognizeScreen(ModalScreen):
                 yield Label("mode")
                 yield Select([(m, m) for m in MODES], value="replace", allow_blank=False,
                              id="mode")
-                yield Label(" spoken text")
+                yield Label("spoken text")
                 yield Input(self._default_text(), placeholder="(for recognizers that align text)",
                             id="text")
             yield Static(self._notes_text(), id="message")
             yield ProgressBar(total=1.0, show_eta=False, id="progress")
             with Horizontal(id="buttons"):
-                yield Button("Links…", id="links-button")
+                yield Button("Links..." if self.ascii else "Links…", id="links-button")
                 yield Button("Run", id="run", variant="primary")
                 yield Button("Cancel run", id="stop", disabled=True)
                 yield Button("Close", id="close")
@@ -273,7 +274,7 @@ class RecognizeScreen(ModalScreen):
                 hint = ""
             else:
                 widget = NumberInput(setting, text)
-                hint = f"{setting.min:g}..{setting.max:g} ↑↓"
+                hint = f"{setting.min:g}..{setting.max:g} " + ("+-" if self.ascii else "↑↓")
             error = Label("", classes="problem")
             widget.tooltip = Text(printable(setting.help)) if setting.help else None
             self.widgets.append((setting, widget, error))
@@ -349,15 +350,16 @@ class RecognizeScreen(ModalScreen):
             return
         by_target = {lk.target: lk for lk in state.links}
         text = Text("links: ", style="bold")
+        arrow = " -> " if self.ascii else " → "
         for i, target in enumerate(self.active_targets()):
             if i:
                 text.append(", ")
             text.append(printable(target.name))
             lk = by_target.get(target.name)
             if lk is None:
-                text.append(" → (not linked)", style="red")
+                text.append(arrow + "(not linked)", style="red")
             else:
-                text.append(" → " + printable(f"{lk.keyset}.{lk.key}"), style="green")
+                text.append(arrow + printable(f"{lk.keyset}.{lk.key}"), style="green")
         self.query_one("#links", Static).update(text)
 
     def action_links(self) -> None:
@@ -369,7 +371,7 @@ class RecognizeScreen(ModalScreen):
             return
         targets = [(t.name, target_image(self.registry, state.spec.name, t))
                    for t in self.active_targets()]
-        mode = "ascii" if self.services.ascii_only else "truecolor"
+        mode = "ascii" if self.ascii else "truecolor"
 
         def done(links):
             if links is None:
@@ -381,7 +383,7 @@ class RecognizeScreen(ModalScreen):
 
         self.app.push_screen(LinkDialog(state.spec.name, targets, state.links,
                                         self.session.keysets, self.session.project,
-                                        mode=mode), done)
+                                        mode=mode, images=self.services.images), done)
 
     # -- running ------------------------------------------------------------------------
     @property
@@ -425,7 +427,7 @@ class RecognizeScreen(ModalScreen):
         self.fraction = 0.0
         self.query_one("#progress", ProgressBar).update(progress=0.0)
         self._set_running(True)
-        self.say(f"running {state.spec.name} over frames {start}..{end}…")
+        self.say(f"running {state.spec.name} over frames {start}..{end}...")
         job = (state.spec.name, values, texts, list(state.links), start, end, text,
                self.services.sound_path, self.session.fps, self.cancel_event)
         self.worker = self.run_worker(lambda: self._work(*job), thread=True, exclusive=True,
@@ -498,7 +500,7 @@ class RecognizeScreen(ModalScreen):
     def action_cancel_run(self) -> None:
         if self.running:
             self.cancel_event.set()
-            self.say("cancelling…")
+            self.say("cancelling...")
 
     def action_close(self) -> None:
         if self.running:

@@ -41,7 +41,9 @@ async def open_screen(pilot, name="volume"):
     names = screen.registry.names()
     olist = screen.query_one("#recognizers", OptionList)
     olist.focus()
-    await pilot.press("home", *["down"] * names.index(name))
+    i = names.index(name)
+    if i != olist.highlighted:
+        await pilot.press("end" if i == len(names) - 1 else "home", *["down"] * i * (i < len(names) - 1))
     await pilot.pause()
     assert screen.name_chosen == name
     return screen
@@ -57,7 +59,8 @@ async def link(pilot, screen, choices):
     first = dialog.query_one("#link-0", Select)
     first.focus()
     options = [v for _, v in first._options]
-    await pilot.press("enter", *["down"] * options.index(choices[0]), "enter")
+    steps = options.index(choices[0]) - options.index(first.value)
+    await pilot.press("enter", *[("down" if steps > 0 else "up")] * abs(steps), "enter")
     await pilot.pause()
     assert first.value == choices[0]
     for i, value in enumerate(choices[1:], 1):
@@ -94,13 +97,13 @@ def expected_volume(sound, start, end, fps=24.0):
 
 async def test_volume_over_selection_one_undo(demo):
     sound = demo.parent / "sound" / "frog.wav"
-    app, services = make(demo)
+    app, services = make(demo, "--no-images")
     s = services.session
     keyset_before = (demo.parent / "frog.keyset").read_bytes()
     async with app.run_test(size=(120, 40)) as pilot:
         head_before, foot_before = events(s.track), events(s.track, "foot")
         marks_before = [(m.frame, m.char) for m in s.track.marks]
-        await pilot.press("w", "w", "v", *["l"] * 26, "v")  # frames 9..35
+        await pilot.press("w", "w", "v", "L", "L", *["l"] * 6, "v")  # frames 9..35
         assert s.selection.normalized() == (9, 35)
         screen = await open_screen(pilot)
         assert "frames 9..35 (the selection)" in str(screen.query_one("#title").render())
@@ -130,7 +133,7 @@ async def test_volume_over_selection_one_undo(demo):
 
 
 async def test_whole_sound_saves_recognizer_block_and_reopens_with_it(demo):
-    app, services = make(demo)
+    app, services = make(demo, "--no-images")
     s = services.session
     async with app.run_test(size=(120, 40)) as pilot:
         screen = await open_screen(pilot)
@@ -168,7 +171,7 @@ async def test_whole_sound_saves_recognizer_block_and_reopens_with_it(demo):
     saved_track = demo.read_text()
     assert f"event {head[1][0]:g} {head[1][1]} smooth" in saved_track
 
-    app, services = make(demo)  # opened again: the block gives settings and links
+    app, services = make(demo, "--no-images")  # opened again: the block gives settings and links
     async with app.run_test(size=(120, 40)) as pilot:
         await pilot.press("R")
         await pilot.pause()
@@ -181,7 +184,7 @@ async def test_whole_sound_saves_recognizer_block_and_reopens_with_it(demo):
 
 
 async def test_run_refused_naming_unlinked_targets(demo):
-    app, services = make(demo)
+    app, services = make(demo, "--no-images")
     s = services.session
     async with app.run_test(size=(120, 40)) as pilot:
         before = events(s.track)
@@ -203,7 +206,7 @@ async def test_run_refused_naming_unlinked_targets(demo):
 
 
 async def test_bad_setting_refuses_run_and_up_down_stay_in_range(demo):
-    app, services = make(demo)
+    app, services = make(demo, "--no-images")
     async with app.run_test(size=(120, 40)) as pilot:
         screen = await open_screen(pilot)
         await link(pilot, screen, VOLUME_LINKS)
@@ -215,6 +218,7 @@ async def test_bad_setting_refuses_run_and_up_down_stay_in_range(demo):
         await run(pilot, screen)
         assert app.screen is screen
         assert "min_hold must be between 1 and 48, not 99" in screen.message_text.plain
+        hold.focus()
         await pilot.press("down")  # from a bad value: the default less one
         assert hold.value == "1"
         await pilot.press("down")
@@ -227,11 +231,11 @@ async def test_bad_setting_refuses_run_and_up_down_stay_in_range(demo):
 
 
 async def test_merge_keeps_old_events_in_range(demo):
-    app, services = make(demo)
+    app, services = make(demo, "--no-images")
     s = services.session
     async with app.run_test(size=(120, 40)) as pilot:
         before = events(s.track)
-        await pilot.press("v", *["l"] * 40, "v")  # 0..40
+        await pilot.press("v", "L", "L", "L", "L", "v")  # 0..40
         screen = await open_screen(pilot)
         screen.query_one("#mode", Select).value = "merge"
         await link(pilot, screen, VOLUME_LINKS)
@@ -245,6 +249,9 @@ async def test_merge_keeps_old_events_in_range(demo):
 
 
 KEYSET_EXTRA = """
+begin recognizer \x1b[31mred
+end
+
 begin recognizer volume
     set min_hold 99
     set wobble 3
@@ -261,8 +268,7 @@ end
 async def test_stored_block_problems_are_shown_and_uninstalled_block_kept(demo):
     keyset = demo.parent / "frog.keyset"
     keyset.write_text(keyset.read_text() + KEYSET_EXTRA)
-    app, services = make(demo)
-    s = services.session
+    app, services = make(demo, "--no-images")
     async with app.run_test(size=(120, 40)) as pilot:
         await pilot.press("R")
         await pilot.pause()
@@ -270,6 +276,7 @@ async def test_stored_block_problems_are_shown_and_uninstalled_block_kept(demo):
         message = screen.message_text.plain
         assert "recognizer 'lipreader' is not installed" in message and "its block is kept" in message
         assert f"{keyset}:" in message
+        assert "recognizer '\\x1b[31mred' is not installed" in message and "\x1b" not in message
         assert "min_hold must be between 1 and 48, not 99" in message
         assert "has no setting 'wobble'; it is kept in the file" in message
         assert "closed → head.closed" in str(screen.query_one("#links").render())
@@ -311,7 +318,8 @@ class SlowRecognizer(Recognizer):
 SLOW_CONFIG = """begin recognizer slow
     description Ten seconds of work, checking for cancel at every step
     setting value float 0 2 1
-    target tick
+    target tick tick.png
+    target tock ../escape.png
 end
 """
 
@@ -326,6 +334,10 @@ def plugins(tmp_path, monkeypatch):
     (package / "slow.py").write_text(SLOW)
     (package / "slow.config").write_text(SLOW_CONFIG)
     (package / "broken.config").write_text(SLOW_CONFIG.replace("slow", "broken"))
+    from PIL import Image
+
+    Image.new("RGB", (16, 16), (250, 20, 20)).save(package / "tick.png")
+    (tmp_path / "plugs" / "escape.png").write_bytes((package / "tick.png").read_bytes())
     monkeypatch.syspath_prepend(str(tmp_path / "plugs"))
     eps = [
         EntryPoint("volume", "soundsync_tui.recognizers.volume:VolumeRecognizer", GROUP),
@@ -341,12 +353,12 @@ def plugins(tmp_path, monkeypatch):
 
 
 async def test_cancel_stops_a_running_recognizer(demo, plugins):
-    app, services = make(demo)
+    app, services = make(demo, "--no-images")
     s = services.session
     async with app.run_test(size=(120, 40)) as pilot:
         before = events(s.track)
         screen = await open_screen(pilot, "slow")
-        await link(pilot, screen, [("head", "croak")])
+        await link(pilot, screen, [("head", "croak"), ("foot", "lift")])
         await pilot.click("#run")
         for _ in range(200):  # until the progress bar has moved
             await pilot.pause(0.02)
@@ -368,7 +380,7 @@ async def test_cancel_stops_a_running_recognizer(demo, plugins):
 
 
 async def test_broken_plugins_are_reported_not_fatal(demo, plugins):
-    app, services = make(demo)
+    app, services = make(demo, "--no-images")
     async with app.run_test(size=(120, 40)) as pilot:
         screen = await open_screen(pilot, "noconfig")
         assert "cannot read noconfig.config" in str(screen.query_one("#description").render())
@@ -380,10 +392,41 @@ async def test_broken_plugins_are_reported_not_fatal(demo, plugins):
         await pilot.press("home")  # broken: its config reads, its module does not import
         await pilot.pause()
         assert screen.name_chosen == "broken"
-        await link(pilot, screen, [("head", "open")])
+        await link(pilot, screen, [("head", "open"), ("foot", "lift")])
         await run(pilot, screen)
         assert app.screen is screen
         assert "recognizer 'broken' failed to import" in screen.message_text.plain
+
+
+async def test_link_dialog_shows_target_and_keyshape_images(demo, plugins):
+    from soundsync_tui.screens.links import ImageBox
+
+    app, services = make(demo)
+    async with app.run_test(size=(120, 40)) as pilot:
+        screen = await open_screen(pilot, "slow")
+        await pilot.press("ctrl+l")
+        await pilot.pause()
+        dialog = app.screen
+        boxes = list(dialog.query(ImageBox))
+        tick, key, tock, _ = boxes  # target image, keyshape image per row
+        assert tick.path is not None and tick.path.name == "tick.png"
+        assert tock.path is None  # a name that leaves the plug-in's folder is not used
+        assert key.path is None and key.empty == "not linked"
+        dialog.query_one("#link-0", Select).value = ("head", "wide")
+        await pilot.pause()
+        await app.workers.wait_for_complete()
+        await pilot.pause()
+        assert key.path == services.session.project.image_path("frog.20")
+        assert key._strips is not None and key.error is None
+        assert tick._strips is not None
+        # the tick image is pure red: its cells are drawn in red
+        colors = {seg.style.bgcolor.triplet for seg in tick._strips[1] if seg.style and
+                  seg.style.bgcolor and seg.style.bgcolor.triplet}
+        assert any(c.red > 200 and c.green < 60 for c in colors)
+        await pilot.press("escape")
+        await pilot.pause()
+        assert app.screen is screen
+        assert "tick → (not linked)" in str(screen.query_one("#links").render())
 
 
 # -- snapshots ----------------------------------------------------------------------------
@@ -433,7 +476,7 @@ class TestRecognizeScreen:
 
         async def run_before(pilot):
             await _settle(pilot)
-            await pilot.press("w", "v", *["l"] * 26, "v")
+            await pilot.press("w", "v", "L", "L", *["l"] * 6, "v")
             screen = await open_screen(pilot)
             screen.states["volume"].links = [Link("closed", "head", "closed")]
             screen.show_links()
