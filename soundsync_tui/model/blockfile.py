@@ -275,9 +275,20 @@ def iter_lines(children):
 
 
 def dump(doc: Document) -> str:
-    """The text of ``doc``.  Only the last line may end without a newline (or
-    with a lone ``\\r``): when an edit has put lines after such a line, it
-    gets the file's line ending, so lines never run together."""
+    """The text of a tree, byte for byte what was parsed plus the edits.
+
+    Parameters
+    ----------
+    doc : Document
+
+    Returns
+    -------
+    str
+        The text (``dump_bytes`` encodes it, invalid bytes restored).  Only
+        the last line may end without a newline (or with a lone ``\\r``): when
+        an edit has put lines after such a line, it gets the file's line
+        ending, so lines never run together.
+    """
     parts = [doc.bom]
     append = parts.append
     open_end = False
@@ -313,6 +324,7 @@ def dump(doc: Document) -> str:
 
 
 def dump_bytes(doc: Document) -> bytes:
+    """The bytes of a tree: :func:`dump` encoded, invalid UTF-8 restored."""
     return dump(doc).encode("utf-8", "surrogateescape")
 
 
@@ -327,14 +339,28 @@ def decode(data: bytes | str) -> tuple[str, bool]:
 
 
 def parse(data: bytes | str, path: str = "<text>") -> Document:
-    """Parse ``data`` into a lossless :class:`Document` (see :mod:`.blockparse`).
-    Never raises on content: problems become the document's diagnostics."""
+    """Parse a block file into its lossless tree (see :mod:`.blockparse`).
+
+    Parameters
+    ----------
+    data : bytes or str
+        The file's content; bytes that are not UTF-8 are kept (and reported).
+    path : str
+        The name diagnostics give the file.
+
+    Returns
+    -------
+    Document
+        The tree, with ``diagnostics`` for structure, control characters and
+        encoding.  Never raises on content; ``dump(parse(data)) == data``.
+    """
     from .blockparse import parse as _parse
 
     return _parse(data, path)
 
 
 def new_line(tokens: list[str], *, indent: str = "", sep: str = " ", eol: str = "\n") -> Line:
+    """A new line of ``tokens`` with the given indent, separator and ending."""
     return Line(indent + sep.join(tokens), eol)
 
 

@@ -30,10 +30,21 @@ def _weight(e, key: str) -> float:
 
 
 def weights_at(events, frame: float) -> dict[str, float]:
-    """The weight of every key that does not weigh 0 at ``frame``.
+    """The weight of every key at ``frame`` (FORMAT-NOTES §10).
 
-    ``events`` is a frame-sorted list of objects with ``frame``, ``key``,
-    ``smooth`` and ``value`` (a :class:`~.track.Keytrack`'s ``events``).
+    Parameters
+    ----------
+    events : list
+        Frame-sorted objects with ``frame``, ``key``, ``smooth`` and
+        ``value`` (a :class:`~.keytrack.Keytrack`'s ``events``).
+    frame : float
+        Any frame, fractional or outside the events.
+
+    Returns
+    -------
+    dict of str to float
+        Every key that does not weigh 0 (absent keys weigh 0); empty before
+        the first event, the last pose after the last.
     """
     i = bisect_right(events, frame, key=_frame) - 1
     if i < 0:

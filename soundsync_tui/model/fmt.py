@@ -45,7 +45,18 @@ def _text(line: Line) -> str:
 
 
 def format_text(doc: Document) -> str:
-    """The canonical text of ``doc`` (a pure function; ``doc`` is unchanged)."""
+    """The canonical layout of a tree (see the module's docstring).
+
+    Parameters
+    ----------
+    doc : Document
+        Left unchanged.
+
+    Returns
+    -------
+    str
+        The text; formatting it again gives the same text.
+    """
     eol = doc.eol()
     out: list[str] = []
     blank_pending = False

@@ -103,7 +103,23 @@ def load_keyset(path, *, nogeom: bool = True, project=None) -> KeysetFile:
 
 
 def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
-    """The typed view of ``doc``, with every problem reported."""
+    """The typed view of a parsed keyset file.
+
+    Parameters
+    ----------
+    doc : Document
+        A tree from :func:`~.blockfile.parse`.
+    nogeom : bool
+        Without geometry (the terminal editor always is): a key without an
+        image is an error.
+
+    Returns
+    -------
+    KeysetFile
+        The wire line, every keyset and shapeset (a name defined twice is not
+        loaded; both places are reported), recognizer blocks, and every
+        problem in ``diagnostics``.
+    """
     ks = KeysetFile(doc)
     rep = Reporter(doc.path)
     wires: list[Wire] = []

@@ -26,6 +26,21 @@ class Project:
 
     @classmethod
     def find(cls, start, explicit=None) -> Project:
+        """The project of the file or folder ``start``.
+
+        Parameters
+        ----------
+        start : str or Path
+            The opened file (or a folder).
+        explicit : str or Path, optional
+            ``--project``: used as it is (the user's own choice).
+
+        Returns
+        -------
+        Project
+            ``explicit``, else the first folder from ``start`` upwards that
+            has ``pix/`` or ``wire/``, else the folder of ``start``.
+        """
         if explicit is not None:
             return cls(Path(explicit).resolve())
         start = Path(start).resolve()

@@ -15,7 +15,20 @@ from .blockfile import dump_bytes
 
 
 def atomic_write(path, data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (readers see the old or the new file)."""
+    """Write ``data`` to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file; a symlink is followed (the link stays a link).
+    data : bytes
+
+    Notes
+    -----
+    A temporary file in the same folder is written, flushed and fsynced,
+    given the old file's permissions, then renamed over it: readers see the
+    old or the new file, never a part.  On failure the old file is untouched.
+    """
     target = Path(os.path.realpath(path))
     folder = target.parent
     try:
@@ -51,7 +64,19 @@ def atomic_write(path, data: bytes) -> None:
 
 
 def save(file, path=None) -> Path:
-    """Save a :class:`~.keyset.KeysetFile` or :class:`~.track.TrackFile`."""
+    """Save a :class:`~.keyset.KeysetFile` or :class:`~.track.TrackFile`.
+
+    Parameters
+    ----------
+    file : KeysetFile or TrackFile
+    path : str or Path, optional
+        Where to write (default: the file's own path).
+
+    Returns
+    -------
+    Path
+        The path written, atomically (:func:`atomic_write`).
+    """
     path = Path(path or file.path)
     atomic_write(path, dump_bytes(file.doc))
     return path

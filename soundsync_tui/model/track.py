@@ -81,10 +81,12 @@ class TrackFile:
 
 
 def parse_track(data: bytes | str, path: str = "<text>") -> TrackFile:
+    """The track file held in ``data`` (see :func:`read_track`)."""
     return read_track(parse(data, path))
 
 
 def load_track(path) -> TrackFile:
+    """Read the track file at ``path`` (``OSError`` when it cannot be read)."""
     path = Path(path)
     return parse_track(path.read_bytes(), str(path))
 
@@ -100,7 +102,21 @@ def new_track(fps: float = timing.DEFAULT_FPS, sound: str | None = None, path: s
 
 
 def read_track(doc: Document) -> TrackFile:
-    """The typed view of ``doc``, with every problem reported."""
+    """The typed view of a parsed track file.
+
+    Parameters
+    ----------
+    doc : Document
+        A tree from :func:`~.blockfile.parse`.
+
+    Returns
+    -------
+    TrackFile
+        Sound, fps, marks and keytracks (events sorted by frame), and in
+        ``diagnostics`` every problem of the file in one pass (those of the
+        tree first); what is wrong is reported and skipped, the rest loaded.
+        Checks against the keyset are :func:`~.validate.check_track_against`.
+    """
     tf = TrackFile(doc)
     rep = Reporter(doc.path)
     for node in doc.children:

@@ -11,7 +11,21 @@ from .track import TrackFile
 
 
 def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Diagnostic]:
-    """Keytracks that name no keyset, and events whose key is not in their keyset."""
+    """Check a track's names against its keyset file.
+
+    Parameters
+    ----------
+    track : TrackFile
+    keysets : KeysetFile or None
+        ``None`` when none was found: one ``no-keyset`` warning.
+
+    Returns
+    -------
+    list of Diagnostic
+        Keytracks that name no keyset (``unknown-keyset``), events whose key
+        is not in their keyset (``unknown-key``), recognizer links to keys
+        that do not exist (``recognizer-link``).
+    """
     rep = Reporter(track.path)
     if keysets is None:
         if track.keytracks:
@@ -47,6 +61,7 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
 
 
 def check_keyset_links(keysets: KeysetFile) -> list[Diagnostic]:
+    """Recognizer links of a keyset file to keys it does not have."""
     rep = Reporter(keysets.path)
     for config in keysets.recognizers:
         _check_links(config, keysets, rep)
@@ -67,7 +82,19 @@ def _check_links(config, keysets: KeysetFile, rep: Reporter) -> None:
 
 
 def check_project_files(file, project: Project) -> list[Diagnostic]:
-    """Warnings for image and sound files that cannot be found."""
+    """Warnings for the files a keyset or track file names that are missing.
+
+    Parameters
+    ----------
+    file : KeysetFile or TrackFile
+    project : Project
+        Where images (``pix/``) and sounds (beside the track, ``sound/``) are.
+
+    Returns
+    -------
+    list of Diagnostic
+        ``image-not-found`` and ``sound-not-found`` warnings.
+    """
     rep = Reporter(file.path)
     if isinstance(file, KeysetFile):
         for ks in file.sets.values():
