@@ -120,3 +120,58 @@ def apply_result(track, result, links, start, end, history=None, **options):
 def options_from(settings) -> dict:
     """``smooth`` and ``value`` apply options from a recognizer's resolved settings."""
     return {"smooth": str(settings.get("smooth", "linear")), "value": float(settings.get("value", 1.0))}
+
+
+def recognize_range(
+    track: TrackFile,
+    keyset_file,
+    recognizer,
+    samples,
+    rate: int,
+    start: int,
+    end: int,
+    *,
+    settings=None,
+    links=None,
+    text: str | None = None,
+    history=None,
+    mode: str = "replace",
+    progress=None,
+    cancel=None,
+):
+    """Everything Recognize does, for the editor and scripts: check the links, run
+    the recognizer (isolated) on the sound of frames ``start..end`` and apply the
+    result as one undoable edit.
+
+    ``settings`` and ``links`` default to the recognizer block of the track, else of
+    the keyset file.  Returns ``(edit, result)``.
+
+    Raises
+    ------
+    NotLinked
+        Naming the targets without (valid) links; nothing is run.
+    RecognizerError
+        When the recognizer fails (a plug-in's own exception is wrapped).
+    """
+    from soundsync_tui.model.timing import frame_to_sample
+
+    from .links import check_links, stored_config
+    from .registry import run_isolated
+
+    name = recognizer.spec.name
+    stored = stored_config(name, track, keyset_file)
+    if settings is None:
+        settings = dict(stored.settings) if stored else {}
+    if links is None:
+        links = list(stored.links) if stored else []
+    check_links(recognizer.spec, links, keyset_file.sets, settings).raise_for_errors()
+    a = max(0, frame_to_sample(start, track.fps, rate))
+    b = max(a, frame_to_sample(end + 1, track.fps, rate))
+    piece = samples[a:b]
+    if len(piece) == 0:
+        raise RecognizerError(f"frames {start}..{end} are past the end of the sound")
+    result = run_isolated(recognizer, piece, rate, track.fps, settings, progress, cancel, text=text)
+    values = recognizer.spec.resolve(settings)
+    edit = apply_result(track, result, links, start, end, history, mode=mode, offset=start,
+                        label=f"recognize {name}", **options_from(values))
+    return edit, result

@@ -97,9 +97,13 @@ class DialogRecognizer(PhonemeRecognizer):
             notes.append("words not in the dictionary, left out: " + " ".join(unknown))
         pcm = sphinx.prepare(mono, rate)
         job.step(0.05)
-        free = sphinx.recognise_phones(pcm, lw=float(settings["language_weight"]))
-        job.step(0.5)
-        aligned = sphinx.align_words(pcm, [s for _, s in known], **ALIGN_OPTIONS) if known else []
+        free = sphinx.recognise_phones(
+            pcm, lambda f: job.step(0.05 + 0.4 * f), lw=float(settings["language_weight"])
+        )
+        aligned = []
+        if known:
+            tick = lambda f: job.step(0.45 + 0.45 * f)  # noqa: E731
+            aligned = sphinx.align_words(pcm, [s for _, s in known], tick, **ALIGN_OPTIONS)
         spoken = [w for w in aligned if not _is_filler(w.word)]
         job.step(0.9)
         if not known or len(spoken) != len(known):

@@ -128,3 +128,15 @@ def uninstalled(configs: Iterable[RecognizerConfig], registry: Registry, path: s
                 f"(installed: {installed}); its block is kept"
             )
     return out
+
+
+def stored_config(name: str, *files) -> RecognizerConfig | None:
+    """The ``begin recognizer NAME`` block of the first of ``files`` (track, keyset...)
+    that has one."""
+    for f in files:
+        if f is None:
+            continue
+        config = next((r for r in f.recognizers if r.name == name), None)
+        if config is not None:
+            return config
+    return None

@@ -16,7 +16,9 @@ class PhonemeRecognizer(Recognizer):
         job.step(0.0)
         pcm = sphinx.prepare(mono, rate)
         job.step(0.1)
-        segs = sphinx.recognise_phones(pcm, lw=float(settings["language_weight"]))
+        segs = sphinx.recognise_phones(
+            pcm, lambda f: job.step(0.1 + 0.8 * f), lw=float(settings["language_weight"])
+        )
         job.step(0.9)
         phones = [(s.phone, s.start, s.end) for s in segs]
         return Result(shapes_from_phones(phones, mono, rate, fps, settings))

@@ -85,19 +85,39 @@ def prepare(mono: np.ndarray, rate: int) -> bytes:
     return to_pcm16(np.concatenate([noise[:pad], x, noise[pad:]]))
 
 
-def _decode(decoder, pcm: bytes) -> None:
+CHUNK = 2 * RATE  # bytes of PCM fed at a time: one second
+
+
+def _decode(decoder, pcm: bytes, tick=None) -> None:
+    """Decode ``pcm`` in one-second pieces, calling ``tick(fraction)`` between them
+    (``tick`` may raise to cancel; the utterance is closed either way)."""
     decoder.start_utt()
-    decoder.process_raw(pcm, full_utt=True)
-    decoder.end_utt()
+    try:
+        for i in range(0, len(pcm), CHUNK):
+            decoder.process_raw(pcm[i : i + CHUNK], full_utt=False)
+            if tick is not None:
+                tick(min(1.0, (i + CHUNK) / len(pcm)))
+    finally:
+        decoder.end_utt()
 
 
-def recognise_phones(pcm: bytes, **options) -> list[PhoneSegment]:
-    """Phone recognition (allphone search with the phone language model)."""
+def recognise_phones(pcm: bytes, tick=None, **options) -> list[PhoneSegment]:
+    """Phone recognition (allphone search with the phone language model).
+
+    Parameters
+    ----------
+    pcm : bytes
+        From :func:`prepare`.
+    tick : callable, optional
+        Called with the fraction done; may raise to cancel.
+    **options
+        PocketSphinx configuration (e.g. ``lw``).
+    """
     if not pcm:
         return []
     decoder = _decoder("allphone", tuple(sorted(options.items())))
     with _lock:
-        _decode(decoder, pcm)
+        _decode(decoder, pcm, tick)
         segs = [(s.word, s.start_frame, s.end_frame, s.ascore) for s in decoder.seg()]
     return [
         PhoneSegment(
@@ -118,8 +138,9 @@ def has_word(word: str, **options) -> bool:
         return decoder.lookup_word(word) is not None
 
 
-def align_words(pcm: bytes, words: list[str], **options) -> list[WordSegment]:
-    """Forced alignment of ``words`` (all in the dictionary) to the audio, with phones.
+def align_words(pcm: bytes, words: list[str], tick=None, **options) -> list[WordSegment]:
+    """Forced alignment of ``words`` (all in the dictionary) to the audio, with phones
+    (two passes: words, then phones and states; ``tick`` as for :func:`recognise_phones`).
 
     Returns an empty list when the alignment fails.
     """
@@ -129,9 +150,9 @@ def align_words(pcm: bytes, words: list[str], **options) -> list[WordSegment]:
     with _lock:
         try:
             decoder.set_align_text(" ".join(words))
-            _decode(decoder, pcm)
+            _decode(decoder, pcm, tick and (lambda f: tick(f / 2)))
             decoder.set_alignment()
-            _decode(decoder, pcm)
+            _decode(decoder, pcm, tick and (lambda f: tick(0.5 + f / 2)))
             alignment = decoder.get_alignment()
         except RuntimeError:
             return []

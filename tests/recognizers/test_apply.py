@@ -70,3 +70,39 @@ def test_unlinked_targets_and_bad_options_are_refused():
 
 def test_options_come_from_settings():
     assert options_from({"smooth": "flat", "value": 0.7}) == {"smooth": "flat", "value": 0.7}
+
+
+def test_recognize_range_checks_links_runs_and_applies(hello, keyset_text):
+    from soundsync_tui.model import SetRecognizerConfig, parse_keyset
+    from soundsync_tui.recognizers.apply import recognize_range
+    from soundsync_tui.recognizers.links import NotLinked
+    from soundsync_tui.recognizers.registry import Registry
+
+    keyset = parse_keyset(keyset_text, "m.keyset")
+    track = parse_track("fps 24\n\nbegin keytrack head\n    event 2 wide flat 1.0\n"
+                        "    event 60 wide flat 1.0\nend\n")
+    volume = Registry().load("volume")
+    history = History()
+    with pytest.raises(NotLinked) as info:
+        recognize_range(track, keyset, volume, hello.samples, hello.rate, 10, 40, history=history)
+    assert "closed, half, extreme" in str(info.value)
+    assert not history.done
+    SetRecognizerConfig(keyset, "volume", {"smooth": "flat", "value": "0.5"}, LINKS[:3]).apply()
+    edit, result = recognize_range(track, keyset, volume, hello.samples, hello.rate, 10, 40,
+                                   history=history)
+    frames = [e.frame for e in track.keytrack("head").events]
+    assert frames[0] == 2 and frames[-1] == 60 and 10 in frames
+    inside = [e for e in track.keytrack("head").events if 10 <= e.frame <= 40]
+    assert len(inside) >= 4
+    assert {e.smooth for e in inside} == {"flat"}
+    assert max(e.value for e in inside) <= 0.5
+    # the sound under frames 10..40 was analysed, and its matches moved to frame 10
+    from soundsync_tui.model.timing import frame_to_sample
+
+    piece = hello.samples[frame_to_sample(10, 24, hello.rate) : frame_to_sample(41, 24, hello.rate)]
+    expected = [(10 + m.frame, m.strength * 0.5) for m in volume.recognize(piece, hello.rate, 24)]
+    assert [(e.frame, e.value) for e in inside] == [
+        (f, pytest.approx(v, abs=1e-3)) for f, v in expected if f <= 40
+    ]
+    history.undo()
+    assert [e.frame for e in track.keytrack("head").events] == [2, 60]

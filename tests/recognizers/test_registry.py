@@ -147,3 +147,28 @@ def test_core_does_not_import_textual():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize("name", ["volume", "onset", "phoneme", "dialog"])
+def test_progress_is_reported_and_cancel_stops(hello, name):
+    from soundsync_tui.recognizers.base import Cancelled
+
+    rec = Registry().load(name)
+    seen = []
+    rec.recognize(hello.samples, hello.rate, 24, progress=seen.append, text=hello.text)
+    assert seen == sorted(seen) and seen[-1] == 1.0 and len(seen) >= 3
+    with pytest.raises(Cancelled):
+        rec.recognize(hello.samples, hello.rate, 24, cancel=lambda: len(seen) > 0, text=hello.text)
+
+
+def test_cancel_midway_through_decoding(hello):
+    from soundsync_tui.recognizers.base import Cancelled
+
+    seen = []
+    with pytest.raises(Cancelled):
+        Registry().load("phoneme").recognize(
+            hello.samples, hello.rate, 24, progress=seen.append, cancel=lambda: len(seen) >= 2
+        )
+    assert 0 < seen[-1] < 0.9
+    # the decoder is usable afterwards
+    assert Registry().load("phoneme").recognize(hello.samples, hello.rate, 24)
