@@ -115,6 +115,10 @@ BASE = ("sound a.wav\r\nfps 24\r\n\r\nbegin marktrack\r\n  mark 2 R\r\n  mark 14
         "begin keytrack head\r\n  event 0 closed flat 1.0\r\n  # note\r\n  event 4\topen flat 1\r\n"
         "  event 9 closed linear 1.0\r\nend keytrack head\r\n")
 
+# the same track without the comment: its keytrack is read in bulk, its lines
+# and events made on first use (the other path of read_track)
+CLEAN = BASE.replace("  # note\r\n", "").replace("4\topen flat 1", "4 open flat 1")
+
 frames = st.integers(min_value=0, max_value=40)
 keys = st.sampled_from(["open", "closed", "wide"])
 action = st.one_of(
@@ -157,15 +161,20 @@ def _make(tf, a):
     return ChangeFps(tf, a[1], keep=a[2])
 
 
+def test_the_clean_base_takes_the_bulk_path():
+    assert parse_track(CLEAN).keytrack("head")._columns is not None
+    assert parse_track(BASE).keytrack("head")._columns is None
+
+
 def _state(tf):
     return (dump(tf.doc), tf.fps, [(m.frame, m.char) for m in tf.marks],
             [(kt.name, [e.as_tuple() for e in kt.events], list(kt.frames)) for kt in tf.keytracks])
 
 
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.lists(action, max_size=12))
-def test_edits_then_undos_restore_the_bytes_and_redos_replay_them(actions):
-    tf = parse_track(BASE)
+@given(st.sampled_from([BASE, CLEAN]), st.lists(action, max_size=12))
+def test_edits_then_undos_restore_the_bytes_and_redos_replay_them(base, actions):
+    tf = parse_track(base)
     history = History()
     states = [_state(tf)]
     for a in actions:
@@ -188,7 +197,7 @@ def test_edits_then_undos_restore_the_bytes_and_redos_replay_them(actions):
     for expected in reversed(states[:-1]):
         history.undo()
         assert _state(tf) == expected
-    assert dump(tf.doc) == BASE
+    assert dump(tf.doc) == base
     for expected in states[1:]:
         history.redo()
         assert _state(tf) == expected
