@@ -69,7 +69,7 @@ def track_summary(tf: TrackFile, keysets: KeysetFile | None = None) -> list[str]
         line = f"keytrack {kt.name}: {n} event{'s' if n != 1 else ''}"
         if n:
             a, b = kt.frames[0], kt.frames[-1]
-            keys = sorted({e.key for e in kt.events})
+            keys = sorted(kt.key_set())
             line += (f", frames {timing.format_frame(a)}-{timing.format_frame(b)} "
                      f"({timing.timecode(a, fps)}-{timing.timecode(b, fps)}), "
                      f"keys {', '.join(keys)}")
