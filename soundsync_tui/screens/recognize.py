@@ -15,61 +15,27 @@ from __future__ import annotations
 
 import math
 import threading
-from dataclasses import dataclass, field
 
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.binding import Binding
-from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.containers import Horizontal, Vertical
 from textual.screen import ModalScreen
 from textual.widgets import Button, Input, Label, OptionList, ProgressBar, Select, Static
 from textual.widgets.option_list import Option
 from textual.worker import Worker, WorkerState
 
+from ..audio.source import SoundError, open_sound
 from ..images.labels import printable
 from ..model.edits import Compound, SetRecognizerConfig
-from ..model.recognizer_links import Link
 from ..model.timing import frame_to_sample
-from ..recognizers.base import Cancelled, RecognizerError, Spec
+from ..recognizers.base import Cancelled, RecognizerError
 from ..recognizers.links import check_links, uninstalled
 from ..recognizers.registry import default_registry, run_isolated
 from .links import LinkDialog, target_image
+from .recognize_settings import RecognizerState, SettingsPane, load_state
 
 MODES = ("replace", "merge")
-
-
-class NumberInput(Input):
-    """The text of a float or integer setting; up and down step it within its range."""
-
-    BINDINGS = [Binding("up", "step(1)", "More", show=False),
-                Binding("down", "step(-1)", "Less", show=False)]
-
-    def __init__(self, setting, value: str):
-        super().__init__(value=value, restrict=r"[-+0-9.eE]*")
-        self.setting = setting
-
-    def action_step(self, direction: int) -> None:
-        s = self.setting
-        span = float(s.max) - float(s.min)
-        step = 1 if s.kind == "int" else 10 ** math.floor(math.log10(span / 50)) if span > 0 else 0
-        try:
-            now = s.parse(self.value)
-        except ValueError:
-            now = s.default
-        new = min(s.max, max(s.min, now + direction * step))
-        self.value = s.format(round(new, 6) if s.kind == "float" else int(new))
-
-
-@dataclass
-class _State:
-    """What the screen holds for one recognizer while it is open."""
-
-    spec: Spec | None
-    problem: str | None = None
-    values: dict[str, str] = field(default_factory=dict)  # text per setting, as typed
-    extra: dict[str, str] = field(default_factory=dict)  # unknown settings, kept in the file
-    links: list[Link] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)
 
 
 class RecognizeScreen(ModalScreen):
@@ -87,14 +53,6 @@ class RecognizeScreen(ModalScreen):
     RecognizeScreen #main { height: auto; max-height: 16; }
     RecognizeScreen #recognizers { width: 18; height: auto; max-height: 14; }
     RecognizeScreen #right { width: 1fr; height: auto; padding: 0 0 0 1; }
-    RecognizeScreen #settings { height: auto; max-height: 11; }
-    RecognizeScreen .setting { height: 1; width: 100%; }
-    RecognizeScreen .setting > Label.name { width: 16; }
-    RecognizeScreen .setting > NumberInput { width: 12; height: 1; border: none; padding: 0; }
-    RecognizeScreen .setting > Select { width: 22; height: 1; }
-    RecognizeScreen .setting > Select > SelectCurrent { border: none; height: 1; padding: 0; }
-    RecognizeScreen .setting > Label.range { width: 14; color: $text-muted; padding: 0 1; }
-    RecognizeScreen .setting > Label.problem { width: 1fr; color: $error; }
     RecognizeScreen #description, RecognizeScreen #help { color: $text-muted; }
     RecognizeScreen #options { height: 1; }
     RecognizeScreen #options > Label { padding: 0 1 0 0; }
@@ -112,9 +70,8 @@ class RecognizeScreen(ModalScreen):
         self.session = services.session
         self.registry = registry if registry is not None else default_registry()
         self.ascii = bool(services.ascii_only)
-        self.states: dict[str, _State] = {}
+        self.states: dict[str, RecognizerState] = {}
         self.name_chosen: str | None = None
-        self.widgets: list[tuple[object, Input | Select, Label]] = []
         self.worker: Worker | None = None
         self.cancel_event = threading.Event()
         self.fraction = 0.0
@@ -127,8 +84,6 @@ class RecognizeScreen(ModalScreen):
             self.session.length
 
     def _sound_frames(self) -> int:
-        from ..audio.source import SoundError, open_sound
-
         if self.services.sound_path is None:
             return 0
         try:
@@ -147,7 +102,7 @@ class RecognizeScreen(ModalScreen):
                                    for i, n in enumerate(names)], id="recognizers")
                 with Vertical(id="right"):
                     yield Static("", id="description")
-                    yield VerticalScroll(id="settings")
+                    yield SettingsPane(ascii_only=self.ascii, id="settings")
                     yield Static("", id="help")
             yield Static("", id="links")
             with Horizontal(id="options"):
@@ -211,35 +166,14 @@ class RecognizeScreen(ModalScreen):
         self.query_one("#message", Static).update(self.message_text)
 
     # -- choosing a recognizer --------------------------------------------------------
-    def state(self, name: str) -> _State:
-        if name not in self.states:
-            self.states[name] = self._load_state(name)
-        return self.states[name]
+    @property
+    def pane(self) -> SettingsPane:
+        return self.query_one("#settings", SettingsPane)
 
-    def _load_state(self, name: str) -> _State:
-        try:
-            spec = self.registry.spec(name)
-        except RecognizerError as exc:
-            return _State(None, problem=str(exc))
-        state = _State(spec, values={s.name: s.format(s.default) for s in spec.settings})
-        keysets = self.session.keysets
-        stored = keysets.recognizer(name) if keysets is not None else None
-        if stored is not None:
-            where = f"{keysets.path}:{stored.block.begin.lineno if stored.block else 0}"
-            for key, text in stored.settings.items():
-                setting = spec.setting(key)
-                if setting is None:
-                    state.extra[key] = text
-                    state.notes.append(f"{where}: recognizer {name!r} has no setting {key!r}; "
-                                       "it is kept in the file")
-                    continue
-                state.values[key] = text
-                try:
-                    setting.parse(text)
-                except ValueError as exc:
-                    state.notes.append(f"{where}: {exc}")
-            state.links = list(stored.links)
-        return state
+    def state(self, name: str) -> RecognizerState:
+        if name not in self.states:
+            self.states[name] = load_state(self.registry, self.session.keysets, name)
+        return self.states[name]
 
     async def on_option_list_option_highlighted(self, event: OptionList.OptionHighlighted) -> None:
         names = self.registry.names()
@@ -254,9 +188,7 @@ class RecognizeScreen(ModalScreen):
         self._keep_values()
         self.name_chosen = name
         state = self.state(name)
-        pane = self.query_one("#settings", VerticalScroll)
-        await pane.remove_children()
-        self.widgets = []
+        await self.pane.show(state.spec, state.values)
         description = self.query_one("#description", Static)
         if state.spec is None:
             description.update(Text(printable(state.problem or ""), style="red"))
@@ -264,72 +196,27 @@ class RecognizeScreen(ModalScreen):
             self.say()
             return
         description.update(Text(printable(state.spec.description)))
-        rows = []
-        for setting in state.spec.settings:
-            text = state.values.get(setting.name, setting.format(setting.default))
-            if setting.kind == "option":
-                options = [(Text(printable(o)), o) for o in setting.options]
-                value = text if text in setting.options else setting.default
-                widget = Select(options, value=value, allow_blank=False)
-                hint = ""
-            else:
-                widget = NumberInput(setting, text)
-                hint = f"{setting.min:g}..{setting.max:g} " + ("+-" if self.ascii else "↑↓")
-            error = Label("", classes="problem")
-            widget.tooltip = Text(printable(setting.help)) if setting.help else None
-            self.widgets.append((setting, widget, error))
-            rows.append(Horizontal(Label(Text(printable(setting.name, 15)), classes="name"),
-                                   widget, Label(hint, classes="range"), error,
-                                   classes="setting"))
-        await pane.mount_all(rows)
-        for setting, widget, error in self.widgets:
-            if isinstance(widget, Input):
-                self._validate(setting, widget, error)
         self.show_links()
         self.say(*state.notes)
 
     def _keep_values(self) -> None:
-        if self.name_chosen is None or self.name_chosen not in self.states:
-            return
-        state = self.states[self.name_chosen]
-        for setting, widget, _ in self.widgets:
-            state.values[setting.name] = str(widget.value)
-
-    def _validate(self, setting, widget: Input, error: Label) -> bool:
-        try:
-            setting.parse(widget.value)
-        except ValueError as exc:
-            error.update(Text(printable(str(exc))))
-            return False
-        error.update("")
-        return True
-
-    def on_input_changed(self, event: Input.Changed) -> None:
-        for setting, widget, error in self.widgets:
-            if widget is event.input:
-                self._validate(setting, widget, error)
+        if self.name_chosen in self.states:
+            self.states[self.name_chosen].values.update(self.pane.texts())
 
     def on_select_changed(self, event: Select.Changed) -> None:
-        if any(widget is event.select for _, widget, _ in self.widgets):
+        if self.pane.owns(event.select):
             self._keep_values()
             self.show_links()  # an option may change which targets apply
 
     def on_descendant_focus(self, event) -> None:
-        for setting, widget, _ in self.widgets:
-            if widget is event.widget or event.widget in widget.walk_children():
-                self.query_one("#help", Static).update(Text(printable(setting.help)))
-                return
+        help_text = self.pane.help_for(event.widget)
+        if help_text is not None:
+            self.query_one("#help", Static).update(Text(printable(help_text)))
 
     # -- settings and links -------------------------------------------------------------
     def settings(self) -> tuple[dict[str, object], dict[str, str], list[str]]:
         """The chosen recognizer's settings: (values, texts to store, problems)."""
-        values, texts, problems = {}, {}, []
-        for setting, widget, _ in self.widgets:
-            try:
-                values[setting.name] = setting.parse(widget.value)
-                texts[setting.name] = setting.format(values[setting.name])
-            except ValueError as exc:
-                problems.append(str(exc))
+        values, texts, problems = self.pane.read()
         if self.name_chosen in self.states:
             texts.update(self.states[self.name_chosen].extra)
         return values, texts, problems
@@ -430,14 +317,12 @@ class RecognizeScreen(ModalScreen):
         self.say(f"running {state.spec.name} over frames {start}..{end}...")
         job = (state.spec.name, values, texts, list(state.links), start, end, text,
                self.services.sound_path, self.session.fps, self.cancel_event)
+        self.job = job
         self.worker = self.run_worker(lambda: self._work(*job), thread=True, exclusive=True,
                                       group="recognize", exit_on_error=False)
-        self.job = job
 
     def _work(self, name, values, texts, links, start, end, text, path, fps, cancel):
         """In the worker thread: read the range of the sound and run the recognizer."""
-        from ..audio.source import open_sound
-
         recognizer = self.registry.load(name)
         with open_sound(path) as src:
             rate = src.rate

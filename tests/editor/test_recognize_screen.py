@@ -138,11 +138,11 @@ async def test_whole_sound_saves_recognizer_block_and_reopens_with_it(demo):
     async with app.run_test(size=(120, 40)) as pilot:
         screen = await open_screen(pilot)
         assert "frames 0..91 (the whole sound)" in str(screen.query_one("#title").render())
-        hold = next(w for st, w, _ in screen.widgets if st.name == "min_hold")
+        hold = screen.pane.widget("min_hold")
         hold.focus()
         await pilot.press("up", "up")  # 2 -> 4
         assert hold.value == "4"
-        smooth = next(w for st, w, _ in screen.widgets if st.name == "smooth")
+        smooth = screen.pane.widget("smooth")
         smooth.value = "smooth"
         await pilot.pause()
         await link(pilot, screen, VOLUME_LINKS)
@@ -177,7 +177,7 @@ async def test_whole_sound_saves_recognizer_block_and_reopens_with_it(demo):
         await pilot.pause()
         screen = app.screen
         assert screen.name_chosen == "volume"  # the recognizer the file has a block for
-        values = {st.name: str(w.value) for st, w, _ in screen.widgets}
+        values = screen.pane.texts()
         assert values["min_hold"] == "4" and values["smooth"] == "smooth"
         shown = str(screen.query_one("#links").render())
         assert "extreme → head.wide" in shown and "not linked" not in shown
@@ -210,7 +210,7 @@ async def test_bad_setting_refuses_run_and_up_down_stay_in_range(demo):
     async with app.run_test(size=(120, 40)) as pilot:
         screen = await open_screen(pilot)
         await link(pilot, screen, VOLUME_LINKS)
-        hold, error = next((w, e) for st, w, e in screen.widgets if st.name == "min_hold")
+        hold, error = next((w, e) for st, w, e in screen.pane.rows if st.name == "min_hold")
         hold.focus()
         await pilot.press("end", "backspace", "9", "9")
         await pilot.pause()
@@ -224,7 +224,7 @@ async def test_bad_setting_refuses_run_and_up_down_stay_in_range(demo):
         await pilot.press("down")
         assert hold.value == "1"  # never below the minimum
         assert str(error.render()) == ""
-        value = next(w for st, w, _ in screen.widgets if st.name == "min_value")
+        value = screen.pane.widget("min_value")
         value.focus()
         await pilot.press("up")
         assert value.value == "0.31"
@@ -280,7 +280,7 @@ async def test_stored_block_problems_are_shown_and_uninstalled_block_kept(demo):
         assert "min_hold must be between 1 and 48, not 99" in message
         assert "has no setting 'wobble'; it is kept in the file" in message
         assert "closed → head.closed" in str(screen.query_one("#links").render())
-        hold = next(w for st, w, _ in screen.widgets if st.name == "min_hold")
+        hold = screen.pane.widget("min_hold")
         hold.value = "3"
         await link(pilot, screen, VOLUME_LINKS)
         await run(pilot, screen)
