@@ -85,14 +85,26 @@ def prepare(mono: np.ndarray, rate: int) -> bytes:
     return to_pcm16(np.concatenate([noise[:pad], x, noise[pad:]]))
 
 
-CHUNK = 2 * RATE  # bytes of PCM fed at a time: one second
+CHUNK = 2 * RATE  # bytes of PCM fed at a time when a sound is long: one second
+WHOLE = 60 * 2 * RATE  # sounds up to a minute are decoded in one piece
 
 
 def _decode(decoder, pcm: bytes, tick=None) -> None:
-    """Decode ``pcm`` in one-second pieces, calling ``tick(fraction)`` between them
-    (``tick`` may raise to cancel; the utterance is closed either way)."""
+    """Decode ``pcm``, calling ``tick(fraction)`` as it goes (``tick`` may raise to
+    cancel; the utterance is closed either way).
+
+    Up to a minute of sound is given to PocketSphinx whole, which normalises the
+    features over the whole utterance (markedly more accurate on short lines); a
+    longer sound is fed in one-second pieces with live normalisation, so that it
+    reports progress and can be cancelled midway.
+    """
     decoder.start_utt()
     try:
+        if len(pcm) <= WHOLE:
+            decoder.process_raw(pcm, full_utt=True)
+            if tick is not None:
+                tick(1.0)
+            return
         for i in range(0, len(pcm), CHUNK):
             decoder.process_raw(pcm[i : i + CHUNK], full_utt=False)
             if tick is not None:

@@ -161,14 +161,16 @@ def test_progress_is_reported_and_cancel_stops(hello, name):
         rec.recognize(hello.samples, hello.rate, 24, cancel=lambda: len(seen) > 0, text=hello.text)
 
 
-def test_cancel_midway_through_decoding(hello):
+def test_cancel_midway_through_decoding_a_long_sound(hello, monkeypatch):
+    from soundsync_tui.recognizers import sphinx
     from soundsync_tui.recognizers.base import Cancelled
 
+    monkeypatch.setattr(sphinx, "WHOLE", 0)  # treat the line as long: decode in pieces
     seen = []
     with pytest.raises(Cancelled):
         Registry().load("phoneme").recognize(
-            hello.samples, hello.rate, 24, progress=seen.append, cancel=lambda: len(seen) >= 2
+            hello.samples, hello.rate, 24, progress=seen.append, cancel=lambda: len(seen) >= 3
         )
-    assert 0 < seen[-1] < 0.9
+    assert 0.1 < seen[-1] < 0.9
     # the decoder is usable afterwards
     assert Registry().load("phoneme").recognize(hello.samples, hello.rate, 24)
