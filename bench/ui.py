@@ -171,8 +171,10 @@ def main() -> int:
     quick = "--quick" in sys.argv
     py = sys.executable
     tmp = Path(tempfile.mkdtemp())
+    # cells: the Kitty/Sixel query of textual-image waits for an answer that this
+    # pty never gives (a real terminal answers at once); it is measured apart
     env = dict(os.environ, XDG_CACHE_HOME=str(tmp / "cache"), XDG_STATE_HOME=str(tmp / "state"),
-               XDG_CONFIG_HOME=str(tmp / "config"))
+               XDG_CONFIG_HOME=str(tmp / "config"), SOUNDSYNC_TUI_GRAPHICS="cells")
     try:
         demo = tmp / "demo"
         shutil.copytree(ROOT / "soundsync_tui" / "demo" / "frog", demo)
@@ -183,6 +185,11 @@ def main() -> int:
         editor = statistics.median(
             startup([py, "-m", "soundsync_tui", "frog.track", "--no-audio"], b"frame 0", cwd=demo,
                     env=env) for _ in range(runs))
+        auto_env = dict(env, SOUNDSYNC_TUI_GRAPHICS="auto")
+        auto = statistics.median(
+            startup([py, "-m", "soundsync_tui", "frog.track", "--no-audio"], b"frame 0", cwd=demo,
+                    env=auto_env) for _ in range(runs))
+        print(f"editor_first_frame_with_graphics_query_ms {auto * 1000:.0f}")
         print(f"bare_first_frame_ms {bare * 1000:.0f}")
         print(f"editor_first_frame_ms {editor * 1000:.0f}")
         print(f"startup_vs_bare_ratio {editor / bare:.2f}  (goal <= 1.3)")

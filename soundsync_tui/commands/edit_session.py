@@ -11,8 +11,13 @@ def main(argv: list[str]) -> int:
     if "--list-devices" in argv:
         from soundsync_tui.audio.player import list_devices
 
-        for d in list_devices():
+        devices = list_devices()
+        for d in devices:
             print(d)
+        if not devices:
+            from soundsync_tui.audio.player import make_player
+
+            print(f"no output devices: {make_player().reason}")
         return 0
     parser()  # argparse errors exit 2 before anything opens
     try:

@@ -91,7 +91,7 @@ class Playback:
 
         try:
             pyramid = load_or_build_pyramid(self.services.sound_path, progress=progress,
-                                            cancel=self._cancel)
+                                            cancel=self._cancel, source=source)
         except Exception as exc:  # noqa: BLE001 - shown to the user, the editor goes on
             app.call_from_thread(self._failed, f"waveform: {exc}")
             return
@@ -123,6 +123,9 @@ class Playback:
                 self.player.load(samples, source.rate)
         self.screen.view.set_length(s.length)
         self.view_changed()
+        problem = getattr(pyramid, "problem", None)
+        if problem:
+            s.message = f"sound: {problem}"
         self.screen.query_one("#info").audio = self._audio_text()
         self.screen.changed(follow=False)
 

@@ -85,6 +85,7 @@ class Timeline(Widget, can_focus=True):
         self.wave_status: str | None = "no sound"
         self.wave_version = 0
         self._cache: dict[int, tuple[tuple, D.Row]] = {}
+        self._strips: dict[int, tuple[tuple, Strip]] = {}
         self._drag_from: tuple[int, int | None, bool, bool] | None = None
 
     # -- layout --------------------------------------------------------------
@@ -104,6 +105,7 @@ class Timeline(Widget, can_focus=True):
 
     def refresh_all(self) -> None:
         self._cache.clear()
+        self._strips.clear()
         self.refresh()
 
     # -- drawing --------------------------------------------------------------
@@ -204,16 +206,32 @@ class Timeline(Widget, can_focus=True):
         kind = rows[y]
         row = self._row(y, kind)
         gtext, gstyle = self._gutter(kind)
-        segments = [Segment(gtext[:width], gstyle)]
         play, sel = self._overlay_columns(kind)
+        # the row with its gutter and selection is cached; the playhead is laid over
+        key = (self._cache[y][0], width, gtext, gstyle, (sel.start, sel.stop) if sel else None)
+        base = self._strips.get(y)
+        if base is None or base[0] != key:
+            base = (key, self._strip(row, gtext, gstyle, sel, width))
+            self._strips[y] = base
+        strip = base[1]
+        if play is None:
+            return strip
+        a, b = GUTTER + play.start, min(GUTTER + play.stop, width)
+        if a >= width:
+            return strip
+        chars, styles = row.chars, row.styles
+        mid = [Segment(chars[c - GUTTER], STYLES[styles[c - GUTTER]] + PLAYHEAD)
+               for c in range(a, b) if c - GUTTER < len(chars)]
+        return Strip.join([strip.crop(0, a), Strip(mid), strip.crop(b, width)])
+
+    def _strip(self, row, gtext: str, gstyle, sel, width: int) -> Strip:
+        segments = [Segment(gtext[:width], gstyle)]
         chars, styles = row.chars, row.styles
         run_text, run_style = [], None
         for col in range(min(len(chars), width - GUTTER)):
             st = STYLES[styles[col]]
             if sel is not None and col in sel:
                 st = st + SELECTION
-            if play is not None and col in play:
-                st = st + PLAYHEAD
             if st is not run_style and st != run_style:
                 if run_text:
                     segments.append(Segment("".join(run_text), run_style))
