@@ -107,3 +107,19 @@ async def test_hostile_names_are_shown_literally(demo):
         for y in range(len(tl.rows())):
             for seg in tl.render_line(y):
                 assert "\x1b" not in seg.text
+
+
+async def test_wide_and_combining_names_keep_the_columns(demo):
+    ks = demo.parent / "frog.keyset"
+    ks.write_text(ks.read_text().replace("key wide 20", "key 口笛 20").replace("key croak", "key e\u0301"))
+    demo.write_text(demo.read_text().replace("wide smooth", "口笛 smooth").replace("croak flat", "e\u0301 flat"))
+    services = load_session([str(demo), "--no-audio", "--no-images"])
+    app = make_app(services)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await _ready(pilot)
+        tl = app.screen.timeline
+        for y in range(len(tl.rows())):
+            strip = tl.render_line(y)
+            assert strip.cell_length == tl.size.width
+        await pilot.press("3")  # insert the wide-named key
+        assert services.session.track.keytrack("head").event_at(0).key == "口笛"

@@ -97,10 +97,41 @@ class TestZoomAndSelection:
                             terminal_size=(100, 30), run_before=run)
 
 
+class TestZoomOut:
+    """Zoomed in three times then out once: the visible span doubled from the
+    closest zoom, the playhead (frame 30) still in view."""
+
+    def test_zoom_out(self, project, snap_compare):
+        async def run(pilot):
+            await settle(pilot)
+            await pilot.press("L", "L", "L", "plus", "plus", "plus", "minus")
+            await pilot.pause()
+
+        assert snap_compare(app_for(project / "frog.track", "--no-images"),
+                            terminal_size=(100, 30), run_before=run)
+
+
+class TestDeleteRedo:
+    """The events of frames 0 and 4 deleted (selection 0-4, x), undone, then
+    redone: the head lane starts at frame 9, the selection 0-4 is still shown
+    and the unsaved marker is on."""
+
+    def test_delete_undo_redo(self, project, snap_compare):
+        async def run(pilot):
+            await settle(pilot)
+            await pilot.press("v", "right", "right", "right", "right", "v", "x", "u", "ctrl+y")
+            await pilot.pause()
+
+        assert snap_compare(app_for(project / "frog.track", "--no-images"),
+                            terminal_size=(100, 30), run_before=run)
+
+
 class TestEditing:
     """After inserting 'wide' at frame 2, moving the event of frame 4 to 6,
     cycling its smoothing to linear and lowering its value to 0.9: the head lane
-    shows ╱open×0.9 at frame 6 and the [+] unsaved marker is on."""
+    shows 'wide' at frame 2 and the moved event's ╱ glyph at frame 6 (its label
+    cut to the room before the next event), the message 'set value' and the [+]
+    unsaved marker."""
 
     def test_insert_move_smooth_value(self, project, snap_compare):
         async def run(pilot):
