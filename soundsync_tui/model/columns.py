@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 import re
+from itertools import islice
+from operator import lt
 
 from .numbers import parse_number
 
@@ -51,8 +53,8 @@ def read_columns(text: str, n: int):
         frames = list(map(parse_number, raw_frames))
         if None in frames or min(frames) < 0:
             return None
-    if frames != sorted(frames) or len(set(frames)) != n or frames[-1] == math.inf:
-        return None  # unsorted, a frame twice, or too many digits
+    if not all(map(lt, frames, islice(frames, 1, None))) or frames[-1] == math.inf:
+        return None  # not strictly ascending (unsorted, a frame twice), or too many digits
     raw_values = tokens[4::5]
     distinct = {v: parse_number(v) for v in set(raw_values)}
     if None in distinct.values():
