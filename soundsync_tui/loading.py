@@ -123,6 +123,9 @@ def load_session(argv, base=None, make_player=None):
         sound_path = None
     session = Session(track, keysets, project, bell=args.bell)
     session.track_is_new = track_is_new
+    if args.verbose:
+        session.message = (f"track {track.path} · keyset {keysets.path if keysets else 'none'} · "
+                           f"sound {sound_path or sound_problem or 'none'} · project {project.root}")
     device = args.audio_device
 
     def player_factory():

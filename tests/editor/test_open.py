@@ -123,3 +123,9 @@ async def test_wide_and_combining_names_keep_the_columns(demo):
             assert strip.cell_length == tl.size.width
         await pilot.press("3")  # insert the wide-named key
         assert services.session.track.keytrack("head").event_at(0).key == "口笛"
+
+
+def test_verbose_names_what_was_found(demo):
+    s = load_session([str(demo), "--no-audio", "-v"]).session
+    assert "keyset " + str(demo.parent / "frog.keyset") in s.message
+    assert "frog.wav" in s.message and f"project {demo.parent}" in s.message
