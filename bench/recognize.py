@@ -44,6 +44,14 @@ def plain_allphone(u, fps):
     return [Match(max(0, int(round(s.start * fps))), sh) for s, sh in zip(segs, shapes, strict=True)]
 
 
+def garbled(text: str) -> str:
+    """The text with its third word replaced and its second-to-last word left out."""
+    words = text.split()
+    words[2] = "banana"
+    del words[-2]
+    return " ".join(words)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sentences", type=int, default=len(HARVARD))
@@ -67,6 +75,9 @@ def main() -> None:
             for m in registry.load("volume").recognize(u.samples, u.rate, fps)
         ],
         "baseline_allphone": lambda u: plain_allphone(u, fps),
+        "dialog_garbled": lambda u: registry.load("dialog").recognize(
+            u.samples, u.rate, fps, text=garbled(u.text)
+        ),
     }
     figures = {}
     scores = {}
@@ -94,6 +105,8 @@ def main() -> None:
         s = scores[name]
         print(f"{name}_accuracy_{f}fps {s.accuracy:.3f}")
         print(f"{name}_exact_accuracy_{f}fps {s.exact_accuracy:.3f}")
+    g = scores["dialog_garbled"]
+    print(f"dialog_accuracy_{f}fps_garbled_text {g.accuracy:.3f}  (a word replaced, one left out)")
     print()
     print("baselines (same run):")
     b = scores["baseline_allphone"]
