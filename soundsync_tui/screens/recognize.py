@@ -359,7 +359,7 @@ class RecognizeScreen(ModalScreen):
             return
         if event.state == WorkerState.ERROR:
             error = event.worker.error
-            self.say(str(error) if isinstance(error, RecognizerError | OSError)
+            self.say(str(error) if isinstance(error, RecognizerError | SoundError | OSError)
                      else f"the recognizer failed: {error!r}")
             return
         self.query_one("#progress", ProgressBar).update(progress=1.0)
@@ -370,14 +370,17 @@ class RecognizeScreen(ModalScreen):
 
         name, values, texts, links, start, end, _, _, _, _ = self.job
         mode = str(self.query_one("#mode", Select).value)
+        # only the links of the targets that apply now write (or clear) keytracks
+        active = {t.name for t in self.states[name].spec.active_targets(values)}
+        used = [lk for lk in links if lk.target in active]
         label = f"recognize {name} {start}..{end}: {len(result.matches)} matches"
         if result.notes:
             label += "; " + "; ".join(printable(n) for n in result.notes)
         try:
-            events = result_edit(self.session.track, result, links, start, end, mode=mode,
+            events = result_edit(self.session.track, result, used, start, end, mode=mode,
                                  offset=start, label=label, **options_from(values))
             config = SetRecognizerConfig(self.session.keysets, name, texts, links)
-        except (RecognizerError, ValueError) as exc:
+        except (RecognizerError, ValueError) as exc:  # EditError is a ValueError
             self.say(str(exc))
             return
         self.dismiss((Compound([config, events], label=label), True))

@@ -315,6 +315,30 @@ class SlowRecognizer(Recognizer):
         return Result([Match(0, "tick")])
 '''
 
+QUICK = '''
+from soundsync_tui.recognizers.base import Match, Recognizer, Result
+
+
+class QuickRecognizer(Recognizer):
+    name = "quick"
+
+    def run(self, mono, rate, fps, settings, job, *, text=None):
+        target = "one" if settings["shapes"] == "a" else "two"
+        return Result([Match(0, target, 0.5), Match(3, target, 1.0)])
+'''
+
+QUICK_CONFIG = """begin recognizer quick
+    description Two events, on the first and fourth frames of the range
+    setting shapes option a a b
+    begin targets shapes a
+        target one
+    end
+    begin targets shapes b
+        target two
+    end
+end
+"""
+
 SLOW_CONFIG = """begin recognizer slow
     description Ten seconds of work, checking for cancel at every step
     setting value float 0 2 1
@@ -334,6 +358,8 @@ def plugins(tmp_path, monkeypatch):
     (package / "slow.py").write_text(SLOW)
     (package / "slow.config").write_text(SLOW_CONFIG)
     (package / "broken.config").write_text(SLOW_CONFIG.replace("slow", "broken"))
+    (package / "quick.py").write_text(QUICK)
+    (package / "quick.config").write_text(QUICK_CONFIG)
     from PIL import Image
 
     Image.new("RGB", (16, 16), (250, 20, 20)).save(package / "tick.png")
@@ -344,12 +370,13 @@ def plugins(tmp_path, monkeypatch):
         EntryPoint("slow", "soundsync_test_plugs.slow:SlowRecognizer", GROUP),
         EntryPoint("broken", "soundsync_test_plugs.nowhere:Broken", GROUP),
         EntryPoint("noconfig", "soundsync_test_plugs.slow:SlowRecognizer", GROUP),
+        EntryPoint("quick", "soundsync_test_plugs.quick:QuickRecognizer", GROUP),
     ]
     registry = Registry(eps)
     monkeypatch.setattr("soundsync_tui.screens.recognize.default_registry", lambda: registry)
     yield registry
-    sys.modules.pop("soundsync_test_plugs.slow", None)
-    sys.modules.pop("soundsync_test_plugs", None)
+    for name in ("soundsync_test_plugs.slow", "soundsync_test_plugs.quick", "soundsync_test_plugs"):
+        sys.modules.pop(name, None)
 
 
 async def test_cancel_stops_a_running_recognizer(demo, plugins):
@@ -427,6 +454,41 @@ async def test_link_dialog_shows_target_and_keyshape_images(demo, plugins):
         await pilot.pause()
         assert app.screen is screen
         assert "tick → (not linked)" in str(screen.query_one("#links").render())
+
+
+async def test_targets_follow_options_and_only_active_links_write(demo, plugins):
+    """Targets under ``begin targets shapes a|b`` follow the option; a stored link of
+    a target that does not apply is kept in the file but clears no keytrack."""
+    keyset = demo.parent / "frog.keyset"
+    keyset.write_text(keyset.read_text() + "\nbegin recognizer quick\n    link two foot stomp\nend\n")
+    app, services = make(demo, "--no-images")
+    s = services.session
+    async with app.run_test(size=(120, 40)) as pilot:
+        foot = events(s.track, "foot")
+        await pilot.press("v", "L", "L", "L", "v")  # 0..30, foot has events at 0, 12, 24
+        await pilot.press("R")
+        await pilot.pause()
+        screen = app.screen
+        assert screen.name_chosen == "quick"
+        shapes = screen.pane.widget("shapes")
+        assert str(screen.query_one("#links").render()) == "links: one → (not linked)"
+        shapes.value = "b"
+        await pilot.pause()
+        assert str(screen.query_one("#links").render()) == "links: two → foot.stomp"
+        shapes.value = "a"
+        await pilot.pause()
+        await link(pilot, screen, [("head", "open")])
+        await run(pilot, screen)
+        assert type(app.screen).__name__ == "EditorScreen"
+        assert [e for e in events(s.track) if e[0] <= 30] == [
+            (0.0, "open", "linear", 0.5), (3.0, "open", "linear", 1.0)]
+        assert events(s.track, "foot") == foot
+        await pilot.press("ctrl+s")
+        await pilot.pause()
+    text = keyset.read_text()
+    block = [line.strip() for line in text[text.index("begin recognizer quick"):].splitlines()]
+    assert block[0] == "begin recognizer quick" and block[-1] == "end"
+    assert sorted(block[1:-1]) == ["link one head open", "link two foot stomp", "set shapes a"]
 
 
 # -- snapshots ----------------------------------------------------------------------------
