@@ -146,3 +146,29 @@ def find_keyset_for(track: TrackFile, project: Project, *, nogeom: bool = True) 
 def _looks_like_keyset(data: bytes) -> bool:
     head = data[:4096]
     return b"begin keyset" in head or b"begin shapeset" in head or head.lstrip().startswith(b"wire")
+
+
+def fresh_diagnostics(file) -> list[Diagnostic]:
+    """The diagnostics of a keyset or track file as it is now, after edits.
+
+    ``file.diagnostics`` describe the file as it was read; edits do not
+    update them (an edit may fix a problem or shift the lines below it).
+
+    Parameters
+    ----------
+    file : KeysetFile or TrackFile
+
+    Returns
+    -------
+    list of Diagnostic
+        Those of the file's current text, with its current line numbers (the
+        text is read again; the file and its tree are left as they are).
+    """
+    from .blockfile import dump
+    from .keyset import parse_keyset
+    from .track import parse_track
+
+    text = dump(file.doc)
+    if isinstance(file, KeysetFile):
+        return parse_keyset(text, file.path).diagnostics
+    return parse_track(text, file.path).diagnostics

@@ -239,3 +239,17 @@ def test_every_code_is_documented():
     tf = parse_track("fps x\nfps 0\n\x01\nend\nbegin\nend\n" + "begin a\n" * 70 + "ab\r")
     for d in tf.diagnostics:
         assert d.code in CODES
+
+
+def test_fresh_diagnostics_follow_the_edits():
+    from soundsync_tui.model import DeleteEvents, History, InsertMark
+    from soundsync_tui.model.validate import fresh_diagnostics
+
+    tf = parse_track("fps 24\nbegin keytrack a\n\tevent 1 k flat 1\n\tevent 1 j flat 1\n"
+                     "\tevent 4 k bouncy 1\nend\n")
+    assert [(d.code, d.line) for d in tf.diagnostics] == [("duplicate-frame", 4), ("bad-smooth", 5)]
+    kt = tf.keytrack("a")
+    History().do(DeleteEvents(tf, "a", [kt.events[1]]))
+    History().do(InsertMark(tf, 2, "x"))  # a marktrack block above the keytrack
+    assert [(d.code, d.line) for d in fresh_diagnostics(tf)] == [("bad-smooth", 9)]
+    assert [(d.code, d.line) for d in tf.diagnostics] == [("duplicate-frame", 4), ("bad-smooth", 5)]
