@@ -243,8 +243,11 @@ class RecognizeScreen(ModalScreen):
                 text.append(", ")
             text.append(printable(target.name))
             lk = by_target.get(target.name)
+            keysets = self.session.keysets
             if lk is None:
                 text.append(arrow + "(not linked)", style="red")
+            elif keysets is None or keysets.find_key(lk.keyset, lk.key) is None:
+                text.append(arrow + printable(f"{lk.keyset}.{lk.key}") + " (missing)", style="red")
             else:
                 text.append(arrow + printable(f"{lk.keyset}.{lk.key}"), style="green")
         self.query_one("#links", Static).update(text)

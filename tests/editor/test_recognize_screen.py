@@ -256,6 +256,7 @@ begin recognizer volume
     set min_hold 99
     set wobble 3
     link closed head closed
+    link half head ajar
 end
 
 begin recognizer lipreader
@@ -279,9 +280,13 @@ async def test_stored_block_problems_are_shown_and_uninstalled_block_kept(demo):
         assert "recognizer '\\x1b[31mred' is not installed" in message and "\x1b" not in message
         assert "min_hold must be between 1 and 48, not 99" in message
         assert "has no setting 'wobble'; it is kept in the file" in message
-        assert "closed → head.closed" in str(screen.query_one("#links").render())
+        shown = str(screen.query_one("#links").render())
+        assert "closed → head.closed, half → head.ajar (missing)" in shown
         hold = screen.pane.widget("min_hold")
         hold.value = "3"
+        await run(pilot, screen)
+        assert "target 'half' is linked to head.ajar, but keyset 'head' has no key 'ajar'" in \
+            screen.message_text.plain
         await link(pilot, screen, VOLUME_LINKS)
         await run(pilot, screen)
         assert type(app.screen).__name__ == "EditorScreen"
@@ -292,6 +297,33 @@ async def test_stored_block_problems_are_shown_and_uninstalled_block_kept(demo):
     volume = text[text.index("begin recognizer volume"):text.index("begin recognizer lipreader")]
     assert "set min_hold 3" in volume and "set wobble 3" in volume
     assert volume.count("link ") == 3
+
+
+async def test_dialog_with_the_transcript_beside_the_sound_writes_marks(demo):
+    """The dialog recognizer (PocketSphinx alignment) with SOUND-STEM.txt as the
+    spoken text: the words' first letters replace the marks of the range, in order."""
+    line = "Ribbit. I am the frog, and I sing all night long."
+    (demo.parent / "sound" / "frog.txt").write_text(line + "\n")
+    app, services = make(demo, "--no-images")
+    s = services.session
+    async with app.run_test(size=(120, 40)) as pilot:
+        marks_before = [(m.frame, m.char) for m in s.track.marks]
+        screen = await open_screen(pilot, "dialog")
+        assert screen.query_one("#text").value == line
+        keys = ["closed", "open", "open", "wide", "open2", "open2", "croak", "open", "closed"]
+        await link(pilot, screen, [("head", k) for k in keys])  # A-H and X
+        await run(pilot, screen)
+        assert type(app.screen).__name__ == "EditorScreen"
+        marks = [(m.frame, m.char) for m in s.track.marks]
+        initials = iter("RIatfaIsanl")
+        # the word initials, in order (kept old marks, such as R at 2, would break it)
+        assert all(ch in initials for _, ch in marks)
+        assert len(marks) >= 6 and marks[0] == (0, "R")
+        frames = [f for f, _ in marks]
+        assert frames == sorted(frames) and frames[-1] > 40  # spread over the line
+        assert {e[1] for e in events(s.track)} <= set(keys)
+        await pilot.press("u")
+        assert [(m.frame, m.char) for m in s.track.marks] == marks_before
 
 
 # -- plug-ins: a slow one (for Cancel) and broken ones -----------------------------------
