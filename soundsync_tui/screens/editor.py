@@ -28,7 +28,7 @@ class EditorScreen(Screen):
     EditorScreen { layout: vertical; }
     #main { height: 1fr; }
     #lanes { width: 1fr; height: 1fr; overflow-y: auto; }
-    #side { width: 46; height: 1fr; border-left: solid $panel-lighten-2; }
+    #side { width: 54; height: 1fr; border-left: solid $panel-lighten-2; }
     #side.-hidden { display: none; }
     #keys { height: auto; }
     DiagnosticsPanel.-hidden { display: none; }
@@ -337,6 +337,54 @@ class EditorScreen(Screen):
                 self.session.keysets_dirty = True
 
         self.app.push_screen(RecognizeScreen(self.services), done)
+
+    # -- preview windows ----------------------------------------------------------------
+    def _preview(self):
+        try:
+            return self.query_one("#preview")
+        except Exception:  # noqa: BLE001 - no images (--no-images, no keyset, narrow screen)
+            self.session.message = "no preview (images are off)"
+            self.changed(follow=False)
+            return None
+
+    def action_window(self, which: str) -> None:
+        preview = self._preview()
+        if preview is None:
+            return
+        name = f"show_{which}"
+        setattr(preview, name, not getattr(preview, name))
+        self.session.message = f"{which} window {'on' if getattr(preview, name) else 'off'}"
+        self.changed(follow=False)
+
+    def action_reference(self) -> None:
+        """Reference footage: NAME [FIRST [START]] — pix/NAME.FIRST, NAME.FIRST+1 ...
+        until the sequence breaks, its first image shown at frame START."""
+        preview = self._preview()
+        if preview is None:
+            return
+
+        def done(text):
+            if text is None:
+                return
+            parts = text.split()
+            try:
+                if not parts:
+                    preview.set_reference(None)
+                    self.session.message = "no reference sequence"
+                else:
+                    first = int(parts[1]) if len(parts) > 1 else 1
+                    start = float(parts[2]) if len(parts) > 2 else float(self.session.playhead)
+                    seq = preview.set_reference(parts[0], first, start)
+                    n = len(seq) if seq is not None else 0
+                    self.session.message = (f"reference {parts[0]}: {n} images from frame "
+                                            f"{start:g}" if n else f"no pix/{parts[0]}.{first}")
+            except ValueError as exc:
+                self.session.message = str(exc)
+            self.changed(follow=False)
+
+        self.app.push_screen(TextPrompt(
+            "reference sequence: NAME [FIRST [START]] (pix/NAME.FIRST …, shown from frame "
+            "START; empty: none)", "ref 1 0"), done)
 
     # -- files ------------------------------------------------------------------------
     def action_save(self) -> None:

@@ -14,7 +14,7 @@ def side_widgets(services, session):
     current = session.lane_name()
     protocol = services.graphics
     yield PosePreview(session.keysets, session.project, session.track, current_keyset=current,
-                      image_size=(12, 6), mode=mode, protocol=protocol, id="preview")
+                      image_size=(10, 5), mode=mode, protocol=protocol, id="preview")
     yield KeyPalette(session.keysets, session.project, current, thumb_size=(8, 4),
                      mode=mode, protocol=protocol, id="palette")
 

@@ -129,3 +129,23 @@ def test_verbose_names_what_was_found(demo):
     s = load_session([str(demo), "--no-audio", "-v"]).session
     assert "keyset " + str(demo.parent / "frog.keyset") in s.message
     assert "frog.wav" in s.message and f"project {demo.parent}" in s.message
+
+
+async def test_reference_sequence_and_window_toggles(demo):
+    services = load_session([str(demo), "--no-audio"])
+    app = make_app(services)
+    async with app.run_test(size=(200, 50)) as pilot:
+        await _ready(pilot)
+        await pilot.press("alt+f")
+        await pilot.pause()
+        for ch in "ref 1 10":
+            await pilot.press(ch if ch != " " else "space")
+        await pilot.press("enter")
+        await pilot.pause()
+        preview = app.screen.query_one("#preview")
+        assert len(preview.reference) == 12  # ref.1 .. ref.12 in the demo's pix/
+        assert "reference ref: 12 images from frame 10" in services.session.message
+        await pilot.press("alt+2")
+        assert preview.show_mixed is False
+        await pilot.press("alt+2")
+        assert preview.show_mixed is True
