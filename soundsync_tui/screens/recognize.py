@@ -47,7 +47,7 @@ class RecognizeScreen(ModalScreen):
     DEFAULT_CSS = """
     RecognizeScreen { align: center middle; }
     RecognizeScreen > #box {
-        width: 96; height: auto; max-height: 100%;
+        width: 96; max-width: 100%; height: auto; max-height: 100%;
         border: thick $accent; background: $surface; padding: 0 1;
     }
     RecognizeScreen #main { height: auto; max-height: 16; }
@@ -59,9 +59,9 @@ class RecognizeScreen(ModalScreen):
     RecognizeScreen #options > Select { width: 16; height: 1; margin: 0 2 0 0; }
     RecognizeScreen #options > Select > SelectCurrent { border: none; height: 1; padding: 0; }
     RecognizeScreen #options > Input { width: 1fr; height: 1; border: none; padding: 0; }
-    RecognizeScreen #message { color: $warning; height: auto; }
-    RecognizeScreen #buttons { height: 3; width: auto; }
-    RecognizeScreen Button { margin: 0 1 0 0; min-width: 8; }
+    RecognizeScreen #message { color: $warning; height: auto; max-height: 4; }
+    RecognizeScreen #buttons { height: 1; width: auto; margin: 1 0 0 0; }
+    RecognizeScreen Button { margin: 0 2 0 0; min-width: 8; }
     """
 
     def __init__(self, services, registry=None):
@@ -115,10 +115,11 @@ class RecognizeScreen(ModalScreen):
             yield Static(self._notes_text(), id="message")
             yield ProgressBar(total=1.0, show_eta=False, id="progress")
             with Horizontal(id="buttons"):
-                yield Button("Links..." if self.ascii else "Links…", id="links-button")
-                yield Button("Run", id="run", variant="primary")
-                yield Button("Cancel run", id="stop", disabled=True)
-                yield Button("Close", id="close")
+                yield Button("Links..." if self.ascii else "Links…", id="links-button",
+                             compact=True)
+                yield Button("Run", id="run", variant="primary", compact=True)
+                yield Button("Cancel run", id="stop", disabled=True, compact=True)
+                yield Button("Close", id="close", compact=True)
 
     def on_mount(self) -> None:
         names = self.registry.names()
@@ -132,6 +133,10 @@ class RecognizeScreen(ModalScreen):
         olist.highlighted = names.index(first)
         olist.focus()
         self.set_interval(0.1, self._show_progress)
+
+    def on_resize(self, event) -> None:
+        # short terminals: the settings scroll, the buttons stay on the screen
+        self.pane.styles.max_height = max(3, min(11, event.size.height - 16))
 
     def range_text(self) -> str:
         start, end = self.frame_range()
