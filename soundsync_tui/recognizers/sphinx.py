@@ -64,9 +64,14 @@ def _decoder(kind: str, options: tuple[tuple[str, object], ...]):
         base["dict"] = f"{mp}/en-us/cmudict-en-us.dict"
     base.update(dict(options))
     try:
-        return Decoder(**base)
+        decoder = Decoder(**base)
     except (RuntimeError, ValueError) as exc:
         raise RecognizerError(f"PocketSphinx could not start: {exc}") from exc
+    _initial_cmn[id(decoder)] = decoder.get_cmn()
+    return decoder
+
+
+_initial_cmn: dict[int, str] = {}
 
 
 PAD = 0.25  # seconds of quiet added before and after, so the decoder can open and close
@@ -96,8 +101,12 @@ def _decode(decoder, pcm: bytes, tick=None) -> None:
     Up to a minute of sound is given to PocketSphinx whole, which normalises the
     features over the whole utterance (markedly more accurate on short lines); a
     longer sound is fed in one-second pieces with live normalisation, so that it
-    reports progress and can be cancelled midway.
+    reports progress and can be cancelled midway.  The feature extraction (noise
+    estimate, cepstral mean) starts afresh every time, so a sound's result does not
+    depend on what was decoded before.
     """
+    decoder.reinit_feat()
+    decoder.set_cmn(_initial_cmn[id(decoder)])
     decoder.start_utt()
     try:
         if len(pcm) <= WHOLE:

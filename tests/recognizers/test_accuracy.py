@@ -101,3 +101,14 @@ def test_text_of_another_line_is_mostly_distrusted(corpus):
     # with the right text nothing is distrusted
     for u in corpus:
         assert not Registry().load("dialog").analyse(u.samples, u.rate, FPS, text=u.text).notes
+
+
+@pytest.mark.parametrize("name", ["phoneme", "dialog"])
+def test_results_do_not_depend_on_what_was_recognized_before(corpus, name):
+    rec = Registry().load(name)
+    a, b = corpus[0], corpus[2]
+    first = rec.analyse(a.samples, a.rate, FPS, text=a.text)
+    again = rec.analyse(a.samples, a.rate, FPS, text=a.text)
+    rec.analyse(b.samples, b.rate, FPS, text=b.text)
+    rec.analyse(a.samples, a.rate, FPS, text=b.text)
+    assert rec.analyse(a.samples, a.rate, FPS, text=a.text) == first == again
