@@ -79,7 +79,8 @@ class RecognizeScreen(ModalScreen):
         keysets = self.session.keysets
         configs = keysets.recognizers if keysets is not None else []
         path = keysets.path if keysets is not None else ""
-        self.not_installed = uninstalled(configs, self.registry, path)
+        self.not_installed = uninstalled(configs, self.registry, path) + uninstalled(
+            self.session.track.recognizers, self.registry, self.session.track.path)
         self.sound_frames = self.session.sound_frames or self._sound_frames() or \
             self.session.length
 
@@ -125,6 +126,7 @@ class RecognizeScreen(ModalScreen):
         names = self.registry.names()
         keysets = self.session.keysets
         stored = [r.name for r in keysets.recognizers] if keysets is not None else []
+        stored += [r.name for r in self.session.track.recognizers]
         first = next((n for n in stored if n in names), names[0] if names else None)
         olist = self.query_one("#recognizers", OptionList)
         if first is None:
@@ -177,7 +179,8 @@ class RecognizeScreen(ModalScreen):
 
     def state(self, name: str) -> RecognizerState:
         if name not in self.states:
-            self.states[name] = load_state(self.registry, self.session.keysets, name)
+            files = (self.session.keysets, self.session.track)
+            self.states[name] = load_state(self.registry, files, name)
         return self.states[name]
 
     async def on_option_list_option_highlighted(self, event: OptionList.OptionHighlighted) -> None:

@@ -58,18 +58,20 @@ class RecognizerState:
     notes: list[str] = field(default_factory=list)  # problems of the stored block
 
 
-def load_state(registry, keysets, name: str) -> RecognizerState:
+def load_state(registry, files, name: str) -> RecognizerState:
     """The spec of recognizer ``name`` (read from its config, nothing imported) and
-    the settings and links its block in ``keysets`` holds, with what is wrong there."""
+    the settings and links of the first block for it in ``files`` (the keyset file,
+    then the track file; None entries are skipped), with what is wrong there."""
     try:
         spec = registry.spec(name)
     except RecognizerError as exc:
         return RecognizerState(None, problem=str(exc))
     state = RecognizerState(spec, values={s.name: s.format(s.default) for s in spec.settings})
-    stored = keysets.recognizer(name) if keysets is not None else None
+    found = ((f, f.recognizer(name)) for f in files if f is not None)
+    source, stored = next(((f, r) for f, r in found if r is not None), (None, None))
     if stored is None:
         return state
-    where = f"{keysets.path}:{stored.block.begin.lineno if stored.block else 0}"
+    where = f"{source.path}:{stored.block.begin.lineno if stored.block else 0}"
     for key, text in stored.settings.items():
         setting = spec.setting(key)
         if setting is None:

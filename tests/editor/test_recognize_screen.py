@@ -183,6 +183,37 @@ async def test_whole_sound_saves_recognizer_block_and_reopens_with_it(demo):
         assert "extreme → head.wide" in shown and "not linked" not in shown
 
 
+async def test_block_of_a_track_made_by_the_recognize_command_is_used(demo):
+    """A track written by ``soundsync-tui recognize`` holds the recognizer block it
+    was made with; the screen starts from it and the run stores it in the keyset file."""
+    from soundsync_tui.cli import main
+
+    folder = demo.parent
+    made = folder / "made.track"
+    assert main(["recognize", str(folder / "sound" / "frog.wav"), "-r", "volume",
+                 "-k", str(folder / "frog.keyset"), "-fps", "24", "-o", str(made),
+                 "--set", "min_hold=5", "--link", "closed=head.closed",
+                 "--link", "half=head.open2", "--link", "extreme=head.croak"]) == 0
+    assert "link extreme head croak" in made.read_text()
+    app, services = make(made, "--keyset", str(folder / "frog.keyset"), "--no-images")
+    async with app.run_test(size=(120, 40)) as pilot:
+        before = events(services.session.track)
+        await pilot.press("R")
+        await pilot.pause()
+        screen = app.screen
+        assert screen.name_chosen == "volume"
+        assert screen.pane.texts()["min_hold"] == "5"
+        assert str(screen.query_one("#links").render()) == (
+            "links: closed → head.closed, half → head.open2, extreme → head.croak")
+        await run(pilot, screen)
+        assert type(app.screen).__name__ == "EditorScreen"
+        assert events(services.session.track) == before  # same settings, same sound
+        await pilot.press("ctrl+s")
+        await pilot.pause()
+    text = (folder / "frog.keyset").read_text()
+    assert "set min_hold 5" in text and "link half head open2" in text
+
+
 async def test_run_refused_naming_unlinked_targets(demo):
     app, services = make(demo, "--no-images")
     s = services.session
