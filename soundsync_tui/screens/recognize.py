@@ -45,7 +45,7 @@ class RecognizeScreen(ModalScreen):
                 Binding("ctrl+l", "links", "Links", id="recognize.links")]
 
     DEFAULT_CSS = """
-    RecognizeScreen { align: center middle; }
+    RecognizeScreen { align: center middle; background: $background; }
     RecognizeScreen > #box {
         width: 96; max-width: 100%; height: auto; max-height: 100%;
         border: thick $accent; background: $surface; padding: 0 1;
