@@ -85,7 +85,7 @@ def run(args) -> int:
     from soundsync_tui.model import has_errors, load_keyset
     from soundsync_tui.model.timing import DEFAULT_FPS, check_fps
     from soundsync_tui.recognizers.base import RecognizerError
-    from soundsync_tui.recognizers.links import check_links, merge_links, parse_link
+    from soundsync_tui.recognizers.links import check_links, merge_links, parse_link, uninstalled
     from soundsync_tui.recognizers.registry import default_registry
 
     registry = default_registry()
@@ -117,6 +117,8 @@ def run(args) -> int:
         print(_clean(d), file=sys.stderr)
     if has_errors(keyset.diagnostics):
         return 1
+    for warning in uninstalled(keyset.recognizers, registry, args.keyset):
+        print(_clean(warning), file=sys.stderr)
     stored = next((r for r in keyset.recognizers if r.name == name), None)
     settings = dict(stored.settings) if stored else {}
     settings.update(given)

@@ -1,16 +1,19 @@
 """The dialog recognizer: the spoken text, force-aligned to the sound by PocketSphinx,
 gives timed phones -> mouth shapes; words' first letters can go to the marktrack.
 
-Tolerant of text that does not match the sound.  The sound is also decoded
+Words the dictionary lacks (names, invented words) are pronounced from their
+spelling.  Tolerant of text that does not match the sound.  The sound is also decoded
 freely (phone recognition), which gives each aligned word a goodness of fit:
 the alignment's acoustic score per 10 ms less the free decoding's over the same
 frames.  A word that fits much worse than free decoding (``mismatch``) is taken
-as not said, and its frames follow the free decoding.  Words the dictionary does
-not know are left out; when no alignment can be made at all, every frame follows
-the free decoding (as the phoneme recognizer does).
+as not said, and its frames follow the free decoding.  When no alignment can be
+made at all, every frame follows the free decoding (as the phoneme recognizer
+does).
 """
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 
@@ -20,6 +23,7 @@ from . import sphinx
 from .base import MarkMatch, RecognizerError, Result
 from .phoneme import PhonemeRecognizer
 from .speech import shapes_from_phones
+from .spelling import guess_phones
 from .text import words_of
 
 ALIGN_OPTIONS = {
@@ -30,6 +34,33 @@ ALIGN_OPTIONS = {
     "fillprob": 1e-20,
     "silprob": 1e-20,
 }
+
+
+def dictionary_words(words: list[tuple[str, str]]) -> tuple[list[tuple[str, str]], list[str]]:
+    """``(written, dictionary word)`` for each word that can be aligned: words the
+    dictionary lacks get a pronunciation guessed from their spelling; words with no
+    letters a-z are left out.  Also returns notes saying which."""
+    known, guessed, dropped = [], [], []
+    for written, spoken in words:
+        if sphinx.has_word(spoken, **ALIGN_OPTIONS):
+            known.append((written, spoken))
+            continue
+        key = re.sub(r"[^a-z']", "", spoken)
+        if key and not sphinx.has_word(key, **ALIGN_OPTIONS):
+            phones = guess_phones(key)
+            if phones:
+                sphinx.add_word(key, phones, **ALIGN_OPTIONS)
+                guessed.append(written)
+        if key and sphinx.has_word(key, **ALIGN_OPTIONS):
+            known.append((written, key))
+        else:
+            dropped.append(written)
+    notes = []
+    if guessed:
+        notes.append("words not in the dictionary, pronounced from their spelling: " + " ".join(guessed))
+    if dropped:
+        notes.append("words that cannot be pronounced, left out: " + " ".join(dropped))
+    return known, notes
 
 
 def _is_filler(word: str) -> bool:
@@ -89,12 +120,7 @@ class DialogRecognizer(PhonemeRecognizer):
         if text is None or not text.strip():
             raise RecognizerError("the dialog recognizer needs the spoken text (--text FILE)")
         job.step(0.0)
-        words = words_of(text)
-        known = [(w, s) for w, s in words if sphinx.has_word(s, **ALIGN_OPTIONS)]
-        notes = []
-        unknown = [w for w, s in words if not sphinx.has_word(s, **ALIGN_OPTIONS)]
-        if unknown:
-            notes.append("words not in the dictionary, left out: " + " ".join(unknown))
+        known, notes = dictionary_words(words_of(text))
         pcm = sphinx.prepare(mono, rate)
         job.step(0.05)
         free = sphinx.recognise_phones(

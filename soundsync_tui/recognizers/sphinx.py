@@ -159,6 +159,13 @@ def has_word(word: str, **options) -> bool:
         return decoder.lookup_word(word) is not None
 
 
+def add_word(word: str, phones: list[str], **options) -> None:
+    """Teach the alignment decoder (of these ``options``) a pronunciation."""
+    decoder = _decoder("align", tuple(sorted(options.items())))
+    with _lock:
+        decoder.add_word(word, " ".join(phones), True)
+
+
 def align_words(pcm: bytes, words: list[str], tick=None, **options) -> list[WordSegment]:
     """Forced alignment of ``words`` (all in the dictionary) to the audio, with phones
     (two passes: words, then phones and states; ``tick`` as for :func:`recognise_phones`).

@@ -67,12 +67,15 @@ def test_dialog_marks_word_starts(corpus):
         assert abs(mark.frame - start * FPS) <= 2
 
 
-def test_unknown_words_are_left_out_and_reported(corpus):
-    u = corpus[0]
-    text = u.text.replace("sheet", "sheet zqxv")
-    result = Registry().load("dialog").analyse(u.samples, u.rate, FPS, text=text)
-    assert any("zqxv" in note for note in result.notes)
+def test_unknown_words_are_pronounced_from_their_spelling():
+    u = synthesize("Hello Zorbo, this is Kwazimu speaking.")
+    dialog = Registry().load("dialog")
+    result = dialog.analyse(u.samples, u.rate, FPS, text=u.text)
+    assert any("Zorbo" in n and "Kwazimu" in n and "spelling" in n for n in result.notes)
+    assert "".join(m.char for m in result.marks) == "HZtiKs"
     assert score_matches(u, result.matches, FPS).accuracy >= 0.8
+    result = dialog.analyse(u.samples, u.rate, FPS, text=u.text + " 名前")
+    assert any("left out: 名前" in n for n in result.notes)
 
 
 @pytest.mark.parametrize("rate", [8000, 48000])

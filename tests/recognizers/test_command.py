@@ -49,6 +49,7 @@ def test_dialog_with_text_writes_events_and_marks(project, capsys):
 
 def test_links_and_settings_come_from_the_keyset_file(project, capsys, keyset_text):
     text = keyset_text + (
+        "\nbegin recognizer lipsinc\n    link a head open\nend\n"
         "\nbegin recognizer volume\n    set half_db -2\n    set extreme_db -1\n"
         "    link closed head closed\n    link half head open\n    link extreme head wide\nend\n"
     )
@@ -56,6 +57,7 @@ def test_links_and_settings_come_from_the_keyset_file(project, capsys, keyset_te
     args = ["recognize", str(project / "hello.wav"), "-r", "volume", "-k",
             str(project / "mouth.keyset"), "-fps", "24", "-o", str(project / "v.track")]
     assert main(args) == 0
+    assert "recognizer 'lipsinc' is not installed" in capsys.readouterr().err
     strict = load_track(project / "v.track")
     assert strict.recognizers[0].settings == {"half_db": "-2", "extreme_db": "-1"}
     assert main(args + ["--force", "--set", "half_db=-60", "--set", "extreme_db=-50"]) == 0
