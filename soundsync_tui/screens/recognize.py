@@ -42,7 +42,8 @@ class RecognizeScreen(ModalScreen):
     """Choose, configure, link and run a recognizer (see the module docstring)."""
 
     BINDINGS = [Binding("escape", "close", "Close", id="recognize.close"),
-                Binding("ctrl+l", "links", "Links", id="recognize.links")]
+                Binding("ctrl+l", "links", "Links", id="recognize.links"),
+                Binding("ctrl+r", "run", "Run", id="recognize.run")]
 
     DEFAULT_CSS = """
     RecognizeScreen { align: center middle; background: $background; }
@@ -399,12 +400,16 @@ class RecognizeScreen(ModalScreen):
     def action_cancel_run(self) -> None:
         if self.running:
             self.cancel_event.set()
-            self.say("cancelling...")
+            self.say("cancelling: the recognizer stops at its next check "
+                     "(Escape again closes this screen; nothing is applied)")
 
     def action_close(self) -> None:
-        if self.running:
+        """Close; while a run goes on, the first Escape cancels it and the second closes
+        the screen (a recognizer that checks rarely then finishes unseen, unapplied)."""
+        if self.running and not self.cancel_event.is_set():
             self.action_cancel_run()
             return
+        self.cancel_event.set()
         self.dismiss(None)
 
     def on_button_pressed(self, event: Button.Pressed) -> None:

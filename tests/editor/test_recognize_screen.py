@@ -220,7 +220,7 @@ async def test_run_refused_naming_unlinked_targets(demo):
     async with app.run_test(size=(120, 40)) as pilot:
         before = events(s.track)
         screen = await open_screen(pilot)
-        await pilot.click("#run")
+        await pilot.press("ctrl+r")  # Run
         await pilot.pause()
         assert "not linked: closed, half, extreme" in screen.message_text.plain
         await link(pilot, screen, VOLUME_LINKS[:2])  # extreme stays unlinked
@@ -402,6 +402,24 @@ QUICK_CONFIG = """begin recognizer quick
 end
 """
 
+STUBBORN = '''
+import time
+from soundsync_tui.recognizers.base import Match, Recognizer, Result
+
+STATE = {"release": False, "finished": False}
+
+
+class StubbornRecognizer(Recognizer):
+    name = "stubborn"
+
+    def run(self, mono, rate, fps, settings, job, *, text=None):
+        job.report(0.5)
+        while not STATE["release"]:  # never checks for cancel
+            time.sleep(0.01)
+        STATE["finished"] = True
+        return Result([Match(0, "tick")])
+'''
+
 SLOW_CONFIG = """begin recognizer slow
     description Ten seconds of work, checking for cancel at every step
     setting value float 0 2 1
@@ -422,6 +440,8 @@ def plugins(tmp_path, monkeypatch):
     (package / "slow.config").write_text(SLOW_CONFIG)
     (package / "broken.config").write_text(SLOW_CONFIG.replace("slow", "broken"))
     (package / "quick.py").write_text(QUICK)
+    (package / "stubborn.py").write_text(STUBBORN)
+    (package / "stubborn.config").write_text(SLOW_CONFIG.replace("slow", "stubborn"))
     (package / "quick.config").write_text(QUICK_CONFIG)
     from PIL import Image
 
@@ -434,12 +454,14 @@ def plugins(tmp_path, monkeypatch):
         EntryPoint("broken", "soundsync_test_plugs.nowhere:Broken", GROUP),
         EntryPoint("noconfig", "soundsync_test_plugs.slow:SlowRecognizer", GROUP),
         EntryPoint("quick", "soundsync_test_plugs.quick:QuickRecognizer", GROUP),
+        EntryPoint("stubborn", "soundsync_test_plugs.stubborn:StubbornRecognizer", GROUP),
     ]
     registry = Registry(eps)
     monkeypatch.setattr("soundsync_tui.screens.recognize.default_registry", lambda: registry)
     yield registry
-    for name in ("soundsync_test_plugs.slow", "soundsync_test_plugs.quick", "soundsync_test_plugs"):
-        sys.modules.pop(name, None)
+    for name in ("slow", "quick", "stubborn"):
+        sys.modules.pop(f"soundsync_test_plugs.{name}", None)
+    sys.modules.pop("soundsync_test_plugs", None)
 
 
 async def test_cancel_stops_a_running_recognizer(demo, plugins):
@@ -467,6 +489,34 @@ async def test_cancel_stops_a_running_recognizer(demo, plugins):
         assert events(s.track) == before and not s.dirty
         assert s.keysets.recognizer("slow") is None
         assert not screen.query_one("#run").disabled
+
+
+async def test_escape_twice_leaves_a_recognizer_that_ignores_cancel(demo, plugins):
+    app, services = make(demo, "--no-images")
+    s = services.session
+    async with app.run_test(size=(120, 40)) as pilot:
+        before = events(s.track)
+        screen = await open_screen(pilot, "stubborn")
+        await link(pilot, screen, [("head", "croak"), ("foot", "lift")])
+        await pilot.click("#run")
+        await pilot.pause(0.2)
+        await pilot.press("escape")  # cancel: asked, but this one never checks
+        await pilot.pause(0.1)
+        assert app.screen is screen and screen.running
+        assert "Escape again closes" in screen.message_text.plain
+        await pilot.press("escape")
+        await pilot.pause()
+        assert type(app.screen).__name__ == "EditorScreen"
+        state = sys.modules["soundsync_test_plugs.stubborn"].STATE
+        state["release"] = True  # now it finishes, unseen
+        for _ in range(100):
+            await pilot.pause(0.02)
+            if state["finished"]:
+                break
+        await pilot.pause(0.1)
+        assert state["finished"]
+        assert events(s.track) == before and not s.dirty
+        assert s.keysets.recognizer("stubborn") is None
 
 
 async def test_broken_plugins_are_reported_not_fatal(demo, plugins):
