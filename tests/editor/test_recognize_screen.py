@@ -236,6 +236,36 @@ async def test_run_refused_naming_unlinked_targets(demo):
         assert events(s.track) == before and not s.dirty
 
 
+async def test_without_keyset_or_sound_run_is_refused_with_the_reason(tmp_path):
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    shutil.copy(DEMO / "sound" / "frog.wav", alone / "frog.wav")
+    (alone / "a.track").write_text("sound frog.wav\nfps 24\n")
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "b.track").write_text("fps 24\n")
+    shutil.copy(DEMO / "frog.keyset", other / "b.keyset")
+    app, services = make(alone / "a.track", "--no-images")
+    assert services.session.keysets is None
+    async with app.run_test(size=(120, 40)) as pilot:
+        screen = await open_screen(pilot)
+        await pilot.press("ctrl+l")
+        await pilot.pause()
+        assert app.screen is screen
+        assert "no keyset file to link to" in screen.message_text.plain
+        await pilot.press("ctrl+r")
+        await pilot.pause()
+        assert "there is no keyset file" in screen.message_text.plain
+    app, services = make(other / "b.track", "--keyset", str(other / "b.keyset"), "--no-images")
+    async with app.run_test(size=(120, 40)) as pilot:
+        screen = await open_screen(pilot)
+        await link(pilot, screen, VOLUME_LINKS)
+        await pilot.press("ctrl+r")
+        await pilot.pause()
+        assert app.screen is screen and not screen.running
+        assert "no sound" in screen.message_text.plain
+
+
 async def test_bad_setting_refuses_run_and_up_down_stay_in_range(demo):
     app, services = make(demo, "--no-images")
     async with app.run_test(size=(120, 40)) as pilot:
