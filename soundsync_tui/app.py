@@ -97,6 +97,7 @@ class Services:
     def jump_to(self, screen, diagnostic) -> None:
         s = self.session
         if Path(diagnostic.path) == Path(s.track.path):
+            s.track.doc.renumber()  # line numbers as the file is now
             line = diagnostic.line
             for kt_index, name in enumerate(s.lane_names):
                 kt = s.track.keytrack(name)

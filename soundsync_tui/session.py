@@ -382,15 +382,18 @@ class Session:
         return target
 
     def diagnostics(self) -> list[Diagnostic]:
-        from .model.validate import check_project_files, check_track_against
+        """The problems of the open files as they are now (after edits)."""
+        return diagnostics_of(self.snapshot(), self.project)
 
-        out = list(self.track.diagnostics)
-        out += check_track_against(self.track, self.keysets)
+    def snapshot(self) -> tuple:
+        """The open files' current text, taken on the editing thread, so the
+        checks can run in a worker: ((path, bytes, is_track), ...)."""
+        from .model.blockfile import dump_bytes
+
+        files = [(self.track.path, dump_bytes(self.track.doc), True)]
         if self.keysets is not None:
-            out = list(self.keysets.diagnostics) + out
-            out += check_project_files(self.keysets, self.project)
-        out += check_project_files(self.track, self.project)
-        return out
+            files.append((self.keysets.path, dump_bytes(self.keysets.doc), False))
+        return tuple(files)
 
     # -- what is at a frame -----------------------------------------------------------
     def active_keys(self, frame: float | None = None) -> dict[str, str | None]:
@@ -405,6 +408,27 @@ class Session:
 
     def timecode(self, frame: float | None = None) -> str:
         return timing.timecode(self.playhead if frame is None else frame, self.fps)
+
+
+def diagnostics_of(snapshot, project: Project) -> list[Diagnostic]:
+    """Read ``snapshot`` (from :meth:`Session.snapshot`) again and check it: the
+    files' own problems, the track against its keyset, missing images and sound."""
+    from .model.keyset import parse_keyset
+    from .model.track import parse_track
+    from .model.validate import check_project_files, check_track_against
+
+    track = keysets = None
+    for path, data, is_track in snapshot:
+        if is_track:
+            track = parse_track(data, path)
+        else:
+            keysets = parse_keyset(data, path)
+    out = []
+    if keysets is not None:
+        out += keysets.diagnostics + check_project_files(keysets, project)
+    out += track.diagnostics + check_track_against(track, keysets)
+    out += check_project_files(track, project)
+    return out
 
 
 def frames_per_column_limits(length: int, width: int) -> tuple[float, float]:

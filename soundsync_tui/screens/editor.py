@@ -28,7 +28,8 @@ class EditorScreen(Screen):
     EditorScreen { layout: vertical; }
     #main { height: 1fr; }
     #lanes { width: 1fr; height: 1fr; overflow-y: auto; }
-    #side { width: 54; height: 1fr; border-left: solid $panel-lighten-2; }
+    #side { width: 24; height: 1fr; border-left: solid $panel-lighten-2; }
+    #side.-images { width: 54; }
     #side.-hidden { display: none; }
     #keys { height: auto; }
     DiagnosticsPanel.-hidden { display: none; }
@@ -64,7 +65,9 @@ class EditorScreen(Screen):
             return
         side = self.query_one("#side")
         side.remove_children()
+        side.add_class("-images")
         side.mount_all(list(make(self.session)))
+        self._fit_layout(self.size.width, self.size.height)
         self.call_after_refresh(self.services.show_pose, self, self.session.playhead)
 
     def _key_list(self):
@@ -102,7 +105,7 @@ class EditorScreen(Screen):
 
     def _fit_layout(self, width: int, height: int) -> None:
         side = self.query_one("#side")
-        side.set_class(width < 100, "-hidden")
+        side.set_class(width < (110 if side.has_class("-images") else 70), "-hidden")
         self.query_one(DiagnosticsPanel).set_class(height < 20, "-hidden")
         self.timeline.wave_height = 6 if height >= 30 else 4 if height >= 20 else 2
         self.timeline.refresh_all()
@@ -135,8 +138,20 @@ class EditorScreen(Screen):
         self._diag_timer = self.set_timer(0.25, self.refresh_diagnostics)
 
     def refresh_diagnostics(self) -> None:
+        """Check the files as they are now: the text is taken here, read and
+        checked again in a worker (a long track takes a while)."""
         self._diag_timer = None
-        self.query_one(DiagnosticsPanel).show(self.session.diagnostics())
+        snapshot = self.session.snapshot()
+        project = self.session.project
+        app = self.app
+
+        def work() -> None:
+            from ..session import diagnostics_of
+
+            found = diagnostics_of(snapshot, project)
+            app.call_from_thread(self.query_one(DiagnosticsPanel).show, found)
+
+        self.run_worker(work, thread=True, exclusive=True, group="diagnostics")
 
     def _ring(self, before: int) -> None:
         if self.session.bells > before:

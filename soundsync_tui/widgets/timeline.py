@@ -86,10 +86,19 @@ class Timeline(Widget, can_focus=True):
         self.wave_version = 0
         self._cache: dict[int, tuple[tuple, D.Row]] = {}
         self._strips: dict[int, tuple[tuple, Strip]] = {}
+        self._rows: tuple | None = None
         self._drag_from: tuple[int, int | None, bool, bool] | None = None
 
     # -- layout --------------------------------------------------------------
     def rows(self) -> list[RowKind]:
+        key = (self.wave_height, len(self.session.lane_names))
+        if self._rows is not None and self._rows[0] == key:
+            return self._rows[1]
+        out = self._make_rows()
+        self._rows = (key, out)
+        return out
+
+    def _make_rows(self) -> list[RowKind]:
         out = [RowKind("labels"), RowKind("ticks")]
         out += [RowKind("wave", None, i) for i in range(self.wave_height)]
         out.append(RowKind("marks", MARK_LANE))

@@ -149,3 +149,26 @@ async def test_reference_sequence_and_window_toggles(demo):
         assert preview.show_mixed is False
         await pilot.press("alt+2")
         assert preview.show_mixed is True
+
+
+async def test_diagnostics_follow_edits_and_jump(demo):
+    from soundsync_tui.widgets.diagnostics_panel import DiagnosticsPanel
+
+    demo.write_text(demo.read_text().replace("event 30 croak flat 1.2", "event 30 grin flat 1.2"))
+    services = load_session([str(demo), "--no-audio", "--no-images"])
+    app = make_app(services)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        panel = app.screen.query_one(DiagnosticsPanel)
+        assert [d.code for d in panel.items] == ["unknown-key"]
+        await pilot.press("2")  # an edit above it: line numbers below do not move (1 line changed)
+        await pilot.press("k", "k", "tab")  # the mark lane, then back to head
+        panel.post_message(DiagnosticsPanel.Jump(panel.items[0]))
+        await pilot.pause()
+        s = services.session
+        assert s.playhead == 30 and s.lane_name() == "head"
+        await pilot.press("x")  # delete the bad event
+        await pilot.pause(0.4)
+        await app.workers.wait_for_complete()
+        await pilot.pause()
+        assert panel.items == []
