@@ -142,6 +142,7 @@ class RecognizeScreen(ModalScreen):
         self.pane.styles.max_height = max(3, min(11, event.size.height - 16))
 
     def range_text(self) -> str:
+        """``frames A..B (the selection)`` or ``(the whole sound)``."""
         start, end = self.frame_range()
         which = "the selection" if self.session.selection is not None else "the whole sound"
         return f"frames {start}..{end} ({which})"
@@ -179,6 +180,7 @@ class RecognizeScreen(ModalScreen):
         return self.query_one("#settings", SettingsPane)
 
     def state(self, name: str) -> RecognizerState:
+        """What the screen holds for recognizer ``name`` (read on first use)."""
         if name not in self.states:
             files = (self.session.keysets, self.session.track)
             self.states[name] = load_state(self.registry, files, name)
@@ -231,6 +233,7 @@ class RecognizeScreen(ModalScreen):
         return values, texts, problems
 
     def active_targets(self) -> list:
+        """The chosen recognizer's targets under the option settings shown now."""
         state = self.states.get(self.name_chosen)
         if state is None or state.spec is None:
             return []
@@ -241,6 +244,7 @@ class RecognizeScreen(ModalScreen):
         return state.spec.active_targets(values)
 
     def show_links(self) -> None:
+        """The links line: each target and its keyshape, unlinked or missing in red."""
         state = self.states.get(self.name_chosen)
         if state is None or state.spec is None:
             return
@@ -262,6 +266,7 @@ class RecognizeScreen(ModalScreen):
         self.query_one("#links", Static).update(text)
 
     def action_links(self) -> None:
+        """Open the link dialog for the targets that apply now."""
         state = self.states.get(self.name_chosen)
         if state is None or state.spec is None or self.running:
             return
@@ -287,6 +292,7 @@ class RecognizeScreen(ModalScreen):
     # -- running ------------------------------------------------------------------------
     @property
     def running(self) -> bool:
+        """Whether a run is going on."""
         return self.worker is not None and self.worker.state in (WorkerState.PENDING,
                                                                  WorkerState.RUNNING)
 
@@ -312,6 +318,7 @@ class RecognizeScreen(ModalScreen):
         return []
 
     def action_run(self) -> None:
+        """Run over the range in a thread, or say why not."""
         if self.running:
             return
         problems = self.refusal()
@@ -398,6 +405,7 @@ class RecognizeScreen(ModalScreen):
         self.dismiss((Compound([config, events], label=label), True))
 
     def action_cancel_run(self) -> None:
+        """Ask the running recognizer to stop (it sees the flag at its next check)."""
         if self.running:
             self.cancel_event.set()
             self.say("cancelling: the recognizer stops at its next check "
