@@ -266,6 +266,17 @@ async def test_without_keyset_or_sound_run_is_refused_with_the_reason(tmp_path):
         assert "no sound" in screen.message_text.plain
 
 
+async def test_ascii_mode_texts(demo):
+    app, services = make(demo, "--ascii", "--no-images")
+    async with app.run_test(size=(120, 40)) as pilot:
+        screen = await open_screen(pilot)
+        links = str(screen.query_one("#links").render())
+        assert links == "links: closed -> (not linked), half -> (not linked), extreme -> (not linked)"
+        ranges = [str(label.render()) for label in screen.query(".range")]
+        assert "-80..0 +-" in ranges and all(r.isascii() for r in ranges)
+        assert str(screen.query_one("#links-button").label) == "Links..."
+
+
 async def test_bad_setting_refuses_run_and_up_down_stay_in_range(demo):
     app, services = make(demo, "--no-images")
     async with app.run_test(size=(120, 40)) as pilot:
