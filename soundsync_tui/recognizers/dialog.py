@@ -21,8 +21,9 @@ from soundsync_tui.model.timing import seconds_to_frame
 
 from . import sphinx
 from .base import MarkMatch, RecognizerError, Result
-from .phoneme import PhonemeRecognizer
-from .speech import shapes_from_phones
+from .phoneme import PhonemeRecognizer, free_phones
+from .pieces import cut_points
+from .speech import loudness_db, shapes_from_phones
 from .spelling import guess_phones
 from .text import words_of
 
@@ -68,7 +69,8 @@ def _is_filler(word: str) -> bool:
 
 
 def _frame_scores(free: list[sphinx.PhoneSegment], n: int) -> np.ndarray:
-    """The free decoding's acoustic score spread over PocketSphinx frames."""
+    """The free decoding's acoustic score spread over 10 ms frames (times from the
+    sound's start, as the aligned words')."""
     out = np.zeros(n)
     for seg in free:
         a = max(0, int(round((seg.start - sphinx.SHIFT) / sphinx.FRAME)))
@@ -111,6 +113,35 @@ def _clip(free, start: float, end: float) -> list[tuple[str, float, float]]:
     return out
 
 
+def _within(word: sphinx.WordSegment, lo: float, hi: float) -> sphinx.WordSegment:
+    """``word`` with its start and end kept inside ``lo..hi`` (the alignment may put
+    a word's edge in the quiet padding around a piece)."""
+    start, end = min(max(word.start, lo), hi), max(min(word.end, hi), lo)
+    if (start, end) == (word.start, word.end):
+        return word
+    return sphinx.WordSegment(word.word, start, end, word.phones, word.score)
+
+
+def _onset(word: sphinx.WordSegment, db: np.ndarray, quiet: float, fps: float) -> int:
+    """The frame a word is first heard: its aligned start, moved past a pause the
+    alignment gave it (alignment prefers words to pauses): past the first quiet run
+    in the word's first half, else to its first loud frame."""
+    first = max(0, seconds_to_frame(word.start, fps))
+    last = max(first, min(len(db), seconds_to_frame(word.end, fps)))
+    half = first + (last - first + 1) // 2
+    f = first
+    while f < half and db[f] >= quiet:
+        f += 1
+    if f < half:  # a pause: the word starts after it
+        while f < last and db[f] < quiet:
+            f += 1
+        return f if f < last else first
+    f = first
+    while f < last and db[f] < quiet:
+        f += 1
+    return f if f < last else first
+
+
 class DialogRecognizer(PhonemeRecognizer):
     """Mouth shapes from the sound guided by its text (typed, or a transcript file)."""
 
@@ -121,42 +152,73 @@ class DialogRecognizer(PhonemeRecognizer):
             raise RecognizerError("the dialog recognizer needs the spoken text (--text FILE)")
         job.step(0.0)
         known, notes = dictionary_words(words_of(text))
-        pcm = sphinx.prepare(mono, rate)
-        job.step(0.05)
-        free = sphinx.recognise_phones(
-            pcm, lambda f: job.step(0.05 + 0.4 * f), lw=float(settings["language_weight"])
-        )
-        aligned = []
-        if known:
-            tick = lambda f: job.step(0.45 + 0.45 * f)  # noqa: E731
-            aligned = sphinx.align_words(pcm, [s for _, s in known], tick, **ALIGN_OPTIONS)
-        spoken = [w for w in aligned if not _is_filler(w.word)]
-        job.step(0.9)
-        if not known or len(spoken) != len(known):
+        free = free_phones(mono, rate, settings, job, 0.02, 0.38)
+        groups = self._groups(mono, rate, settings, known) if known else None
+        if not groups:
             notes.append("the text could not be aligned to the sound; shapes follow the sound alone")
             phones = [(p.phone, p.start, p.end) for p in free]
             return Result(shapes_from_phones(phones, mono, rate, fps, settings), [], notes)
-
+        job.step(0.5)
+        reference = _frame_scores(free, int(len(mono) / rate / sphinx.FRAME) + 200)
         limit = float(settings.get("mismatch", 0.0))
-        reference = _frame_scores(free, len(pcm) // 2 // 160 + 1)
-        doubtful = {id(spoken[i]) for i in doubtful_words(spoken, reference, limit)}
-        phones = []
-        for w in aligned:
-            if id(w) in doubtful:
-                phones += _clip(free, w.start, w.end)
-            else:
-                phones += [(p.phone, p.start, p.end) for p in w.phones]
+        phones, pairs, doubtful, lost = [], [], set(), []
+        total = max(1, len(mono))
+        for a, b, words in groups:
+            lo, hi = a / rate, b / rate
+            aligned = []
+            if words:
+                tick = lambda f, a=a, b=b: job.step(0.5 + 0.45 * (a + f * (b - a)) / total)  # noqa: E731
+                pcm = sphinx.prepare(mono[a:b], rate)
+                aligned = sphinx.align_words(pcm, [s for _, s in words], tick, **ALIGN_OPTIONS)
+                aligned = [sphinx.shifted(w, lo) for w in aligned]
+            spoken = [w for w in aligned if not _is_filler(w.word)]
+            if len(spoken) != len(words):
+                phones += _clip(free, lo, hi)
+                lost += [written for written, _ in words]
+                continue
+            doubtful |= {id(spoken[i]) for i in doubtful_words(spoken, reference, limit)}
+            for w in aligned:
+                if id(w) in doubtful:
+                    phones += _clip(free, w.start, w.end)
+                else:
+                    phones += [(p.phone, p.start, p.end) for p in w.phones]
+            pairs += [(word, seg, lo, hi) for word, seg in zip(words, spoken, strict=True)]
         matches = shapes_from_phones(phones, mono, rate, fps, settings)
-        marks = []
-        pairs = list(zip(known, spoken, strict=True))
+        if lost:
+            notes.append("parts of the text could not be aligned; shapes there follow the sound: "
+                         + " ".join(lost))
         if doubtful:
             notes.append(
                 "words that do not seem to match the sound (shapes there follow the sound): "
-                + " ".join(written for (written, _), seg in pairs if id(seg) in doubtful)
+                + " ".join(written for (written, _), seg, _, _ in pairs if id(seg) in doubtful)
             )
+        marks = []
         if settings.get("marks", "on") == "on":
-            for (written, _), seg in pairs:
+            db = loudness_db(mono, rate, fps)
+            quiet = float(settings["silence_db"])
+            for (written, _), seg, lo, hi in pairs:
                 char = next((c for c in written if c.isprintable() and not c.isspace()), None)
                 if char and id(seg) not in doubtful:
-                    marks.append(MarkMatch(max(0, seconds_to_frame(seg.start, fps)), char))
+                    marks.append(MarkMatch(_onset(_within(seg, lo, hi), db, quiet, fps), char))
         return Result(matches, marks, notes)
+
+    @staticmethod
+    def _groups(mono, rate, settings, known):
+        """``(start, end, words)``: the sound cut at pauses into pieces, each with the
+        words the word-level alignment of the whole text puts there (one piece, all
+        the words, for a short line); None when the text cannot be aligned."""
+        pieces = cut_points(mono, rate, silence_db=float(settings["silence_db"]))
+        if len(pieces) == 1:
+            return [(0, len(mono), known)]
+        times = sphinx.word_times(sphinx.prepare(mono, rate), [s for _, s in known], **ALIGN_OPTIONS)
+        spoken = [t for t in times if not _is_filler(t[0])]
+        if len(spoken) != len(known):
+            return None
+        groups = [(a, b, []) for a, b in pieces]
+        j = 0
+        for word, (_, start, end) in zip(known, spoken, strict=True):
+            middle = (start + end) / 2 * rate
+            while j + 1 < len(groups) and middle >= groups[j][1]:
+                j += 1
+            groups[j][2].append(word)
+        return groups

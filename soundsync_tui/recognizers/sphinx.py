@@ -94,7 +94,7 @@ CHUNK = 2 * RATE  # bytes of PCM fed at a time when a sound is long: one second
 WHOLE = 60 * 2 * RATE  # sounds up to a minute are decoded in one piece
 
 
-def _decode(decoder, pcm: bytes, tick=None) -> None:
+def _decode(decoder, pcm: bytes, tick=None, whole: bool = False) -> None:
     """Decode ``pcm``, calling ``tick(fraction)`` as it goes (``tick`` may raise to
     cancel; the utterance is closed either way).
 
@@ -109,7 +109,7 @@ def _decode(decoder, pcm: bytes, tick=None) -> None:
     decoder.set_cmn(_initial_cmn[id(decoder)])
     decoder.start_utt()
     try:
-        if len(pcm) <= WHOLE:
+        if whole or len(pcm) <= WHOLE:
             decoder.process_raw(pcm, full_utt=True)
             if tick is not None:
                 tick(1.0)
@@ -157,6 +157,36 @@ def has_word(word: str, **options) -> bool:
     decoder = _decoder("align", tuple(sorted(options.items())))
     with _lock:
         return decoder.lookup_word(word) is not None
+
+
+def word_times(pcm: bytes, words: list[str], **options) -> list[tuple[str, float, float]]:
+    """Word-level forced alignment only (the first pass of :func:`align_words`), over
+    the whole sound in one piece: ``(word, start, end)`` of the words and pauses, or an
+    empty list when it fails."""
+    if not pcm or not words:
+        return []
+    decoder = _decoder("align", tuple(sorted(options.items())))
+    with _lock:
+        try:
+            decoder.set_align_text(" ".join(words))
+            _decode(decoder, pcm, whole=True)
+            segs = decoder.seg()
+        except RuntimeError:
+            return []
+        if segs is None:
+            return []
+        return [
+            (s.word.split("(")[0], s.start_frame * FRAME + SHIFT, (s.end_frame + 1) * FRAME + SHIFT)
+            for s in segs
+        ]
+
+
+def shifted(word: WordSegment, offset: float) -> WordSegment:
+    """``word`` with its times (and its phones') moved by ``offset`` seconds."""
+    phones = tuple(
+        PhoneSegment(p.phone, p.start + offset, p.end + offset, p.score) for p in word.phones
+    )
+    return WordSegment(word.word, word.start + offset, word.end + offset, phones, word.score)
 
 
 def add_word(word: str, phones: list[str], **options) -> None:

@@ -115,3 +115,26 @@ def test_results_do_not_depend_on_what_was_recognized_before(corpus, name):
     rec.analyse(b.samples, b.rate, FPS, text=b.text)
     rec.analyse(a.samples, a.rate, FPS, text=b.text)
     assert rec.analyse(a.samples, a.rate, FPS, text=a.text) == first == again
+
+
+def test_long_sounds_are_cut_at_pauses_and_aligned_piece_by_piece(monkeypatch):
+    from soundsync_tui.recognizers import dialog, phoneme, pieces
+
+    text = " ".join(HARVARD[i] for i in (1, 4, 10))
+    u = synthesize(text)
+    trust = {"mismatch": "0"}
+    whole = Registry().load("dialog").analyse(u.samples, u.rate, FPS, trust, text=text)
+
+    def short(mono, rate, **kw):
+        return pieces.cut_points(mono, rate, longest=3.0, **kw)
+
+    monkeypatch.setattr(dialog, "cut_points", short)
+    monkeypatch.setattr(phoneme, "cut_points", short)
+    cuts = short(u.samples, u.rate)
+    assert len(cuts) >= 3
+    assert cuts[0][0] == 0 and cuts[-1][1] == len(u.samples)
+    assert all(a[1] == b[0] for a, b in zip(cuts, cuts[1:], strict=False))
+    result = Registry().load("dialog").analyse(u.samples, u.rate, FPS, trust, text=text)
+    assert len(result.marks) == len(text.split()) == len(whole.marks)
+    assert score_matches(u, result.matches, FPS).accuracy >= 0.85
+    assert all(abs(a.frame - b.frame) <= 2 for a, b in zip(result.marks, whole.marks, strict=True))

@@ -46,3 +46,21 @@ def test_frame_rms_follows_the_frames():
     assert len(rms) == 10
     assert rms[3] == pytest.approx(0.5)
     assert rms[[0, 1, 2, 4, 9]].max() == 0
+
+
+def test_cut_points_fall_in_pauses():
+    from soundsync_tui.recognizers.pieces import cut_points
+
+    rate = 1000
+    x = np.full(30 * rate, 0.5, np.float32)
+    for pause in (7.0, 15.0, 22.0):  # quiet stretches of 0.3 s
+        x[int(pause * rate) : int((pause + 0.3) * rate)] = 0.0
+    cuts = cut_points(x, rate, longest=10.0)
+    assert len(cuts) == 4
+    for (_, b), pause in zip(cuts, (7.0, 15.0, 22.0), strict=False):
+        assert pause < b / rate < pause + 0.3
+    assert cut_points(x[: 5 * rate], rate, longest=10.0) == [(0, 5 * rate)]
+    # no pause: cut at the quietest point of the second half
+    y = np.full(25 * rate, 0.5, np.float32)
+    y[8 * rate] = 0.0
+    assert cut_points(y, rate, longest=10.0)[0] == (0, 8 * rate)

@@ -159,8 +159,9 @@ def _utterance(text, samples, rate, events) -> Utterance:
         if kind == _EVENT_WORD:
             # text_position counts characters from 1
             begin = max(0, text_pos - 1)
-            word = text[begin : begin + int(length)] if len(encoded) == len(text) else ""
-            words.append((word, pos / 1000.0))
+            word = text[begin : begin + int(length)] if len(encoded) == len(text) else "?"
+            if word.strip():  # espeak-ng sometimes reports an empty word at a pause
+                words.append((word, pos / 1000.0))
     return Utterance(text, samples, rate, segments, words)
 
 
