@@ -107,6 +107,25 @@ def main() -> None:
         print(f"{name}_exact_accuracy_{f}fps {s.exact_accuracy:.3f}")
     g = scores["dialog_garbled"]
     print(f"dialog_accuracy_{f}fps_garbled_text {g.accuracy:.3f}  (a word replaced, one left out)")
+    marks_hit = marks_total = 0
+    for u in utts:
+        result = registry.load("dialog").analyse(u.samples, u.rate, fps, text=u.text)
+        for word, start in u.words:
+            marks_total += 1
+            marks_hit += any(
+                m.char == word[0] and abs(m.frame - start * fps) <= 1 for m in result.marks
+            )
+    print(f"dialog_marks_within_1_frame {marks_hit / max(1, marks_total):.3f}  "
+          f"(word starts as espeak-ng reports them, {marks_total} words)")
+    long_text = " ".join(texts)
+    long_utt = synthesize(long_text)
+    for name in ("phoneme", "dialog"):
+        t = time.process_time()
+        matches = registry.load(name).recognize(long_utt.samples, long_utt.rate, fps, text=long_text)
+        spent = time.process_time() - t
+        s = score_matches(long_utt, matches, fps)
+        print(f"{name}_accuracy_{f}fps_one_long_sound {s.accuracy:.3f}  "
+              f"({long_utt.duration:.0f} s in one file, voice en-us, rtf {long_utt.duration / spent:.1f})")
     print()
     print("baselines (same run):")
     b = scores["baseline_allphone"]
