@@ -55,6 +55,7 @@ class RecognizeScreen(ModalScreen):
     RecognizeScreen #recognizers { width: 18; height: auto; max-height: 14; }
     RecognizeScreen #right { width: 1fr; height: auto; padding: 0 0 0 1; }
     RecognizeScreen #description, RecognizeScreen #help { color: $text-muted; }
+    RecognizeScreen #help { height: 2; }  /* focus moves must not move the buttons */
     RecognizeScreen #options { height: 1; }
     RecognizeScreen #options > Label { padding: 0 1 0 0; }
     RecognizeScreen #options > Select { width: 16; height: 1; margin: 0 2 0 0; }
@@ -105,7 +106,7 @@ class RecognizeScreen(ModalScreen):
                 with Vertical(id="right"):
                     yield Static("", id="description")
                     yield SettingsPane(ascii_only=self.ascii, id="settings")
-                    yield Static("", id="help")
+                    yield Static(self.keys_hint(), id="help")
             yield Static("", id="links")
             with Horizontal(id="options"):
                 yield Label("mode")
@@ -139,7 +140,7 @@ class RecognizeScreen(ModalScreen):
 
     def on_resize(self, event) -> None:
         # short terminals: the settings scroll, the buttons stay on the screen
-        self.pane.styles.max_height = max(3, min(11, event.size.height - 16))
+        self.pane.styles.max_height = max(3, min(11, event.size.height - 17))
 
     def range_text(self) -> str:
         """``frames A..B (the selection)`` or ``(the whole sound)``."""
@@ -219,10 +220,18 @@ class RecognizeScreen(ModalScreen):
             self._keep_values()
             self.show_links()  # an option may change which targets apply
 
+    def keys_hint(self) -> str:
+        arrows = "up/down" if self.ascii else "↑↓"
+        return f"tab: next  {arrows}: step a number  ctrl+l: links  ctrl+r: run  esc: close"
+
     def on_descendant_focus(self, event) -> None:
         help_text = self.pane.help_for(event.widget)
-        if help_text is not None:
-            self.query_one("#help", Static).update(Text(printable(help_text)))
+        self.query_one("#help", Static).update(
+            Text(printable(help_text)) if help_text is not None else self.keys_hint())
+
+    def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
+        if self.pane.rows:  # enter on a recognizer: on to its first setting
+            self.pane.rows[0][1].focus()
 
     # -- settings and links -------------------------------------------------------------
     def settings(self) -> tuple[dict[str, object], dict[str, str], list[str]]:

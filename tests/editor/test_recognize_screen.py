@@ -138,8 +138,12 @@ async def test_whole_sound_saves_recognizer_block_and_reopens_with_it(demo):
     async with app.run_test(size=(120, 40)) as pilot:
         screen = await open_screen(pilot)
         assert "frames 0..91 (the whole sound)" in str(screen.query_one("#title").render())
+        assert "ctrl+r: run" in str(screen.query_one("#help").render())
+        await pilot.press("enter", "tab", "tab", "tab")  # to the fourth setting, min_hold
         hold = screen.pane.widget("min_hold")
-        hold.focus()
+        assert screen.focused is hold
+        assert str(screen.query_one("#help").render()) == \
+            "a level is held at least this many frames"
         await pilot.press("up", "up")  # 2 -> 4
         assert hold.value == "4"
         smooth = screen.pane.widget("smooth")
