@@ -20,10 +20,12 @@ from soundsync_tui.cli import UsageError
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("sounds", nargs="+", metavar="SOUND", help="sound files to recognize")
-    parser.add_argument("--recognizer", "-r", required=True, metavar="NAME",
+    parser.add_argument("sounds", nargs="*", metavar="SOUND", help="sound files to recognize")
+    parser.add_argument("--list", action="store_true",
+                        help="list the installed recognizers with their targets and settings")
+    parser.add_argument("--recognizer", "-r", metavar="NAME",
                         help="recognizer name (see --list)")
-    parser.add_argument("--keyset", "-k", required=True, metavar="F",
+    parser.add_argument("--keyset", "-k", metavar="F",
                         help="keyset file (its recognizer block gives links and settings)")
     parser.add_argument("--link", action="append", default=[], metavar="TARGET=KEYSET.KEY",
                         help="link a target to a keyshape (repeatable; overrides the keyset file)")
@@ -89,6 +91,12 @@ def run(args) -> int:
     from soundsync_tui.recognizers.registry import default_registry
 
     registry = default_registry()
+    if args.list:
+        return _list(registry)
+    for needed, flag in ((args.sounds, "SOUND"), (args.recognizer, "--recognizer"),
+                         (args.keyset, "--keyset")):
+        if not needed:
+            raise UsageError(f"{flag} is required (or --list)")
     name = args.recognizer
     try:
         spec = registry.spec(name)
@@ -172,6 +180,36 @@ def run(args) -> int:
             for fut in as_completed(futures):
                 report(*fut.result())
     return 1 if failures else 0
+
+
+def _list(registry) -> int:
+    """Print each installed recognizer's description, targets and settings (read from
+    the .config files; no plug-in is imported)."""
+    from soundsync_tui.recognizers.base import OptionSetting, RecognizerError
+
+    failed = False
+    for name in registry.names():
+        try:
+            spec = registry.spec(name)
+        except RecognizerError as exc:
+            print(f"{name}: error: {_clean(exc)}", file=sys.stderr)
+            failed = True
+            continue
+        print(f"{name}: {_clean(spec.description)}")
+        groups: dict = {}
+        for t in spec.targets:
+            groups.setdefault(t.when, []).append(t.name)
+        for when, names in groups.items():
+            where = f" ({when[0]}={when[1]})" if when else ""
+            print(f"  targets{where}: {_clean(' '.join(names))}")
+        for st in spec.settings:
+            if isinstance(st, OptionSetting):
+                kind = "|".join(st.options)
+            else:
+                kind = f"{st.kind} {st.format(st.min)}..{st.format(st.max)}"
+            line = f"  {st.name} ({kind}, default {st.format(st.default)})"
+            print(_clean(line + (f": {st.help}" if st.help else "")))
+    return 1 if failed else 0
 
 
 def _run_one(job: _Job) -> tuple[bool, str]:

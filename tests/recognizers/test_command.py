@@ -111,3 +111,28 @@ def test_dialog_without_text_is_an_error_per_file(project, capsys):
                str(project / "mouth.keyset"), *links])
     assert rc == 1
     assert "needs the spoken text" in capsys.readouterr().err
+
+
+def test_list_shows_recognizers_without_importing_them():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from soundsync_tui.cli import main; rc = main(['recognize', '--list']); "
+        "print([m for m in sys.modules if m.startswith('soundsync_tui.recognizers.') and "
+        "m.rsplit('.', 1)[1] in ('volume', 'phoneme', 'dialog', 'onset')], rc)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    lines = out.stdout.splitlines()
+    assert lines[-1] == "[] 0"
+    text = "\n".join(lines)
+    assert "volume: Loudness" in text
+    assert "  targets: closed half extreme" in text
+    assert "  targets (shapes=preston): AI E O U etc FV L MBP WQ rest" in text
+    assert "  half_db (float -80..0, default -26): loudness" in text
+    assert "  shapes (rhubarb|preston, default rhubarb)" in text
+
+
+def test_sound_recognizer_and_keyset_are_required_without_list(capsys):
+    assert main(["recognize", "x.wav", "-k", "k.keyset"]) == 2
+    assert "--recognizer is required" in capsys.readouterr().err
