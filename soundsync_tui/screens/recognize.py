@@ -161,8 +161,8 @@ class RecognizeScreen(ModalScreen):
             return ""
         candidate = path.with_suffix(".txt")
         try:
-            return printable(" ".join(candidate.read_text(encoding="utf-8", errors="replace")
-                                      .split()))
+            with open(candidate, encoding="utf-8", errors="replace") as f:
+                return printable(" ".join(f.read(65536).split()))  # a transcript, not a book
         except OSError:
             return ""
 
