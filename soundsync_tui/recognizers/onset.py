@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from soundsync_tui.model.timing import sample_to_frame
+from soundsync_tui.model.timing import frames_in, sample_to_frame
 
 from .base import Match, Recognizer, Result
 from .signal import resample
@@ -70,11 +70,12 @@ class OnsetRecognizer(Recognizer):
             frame = sample_to_frame(i * HOP + (WINDOW * 13) // 16, fps, RATE)
             value = floor + (1 - floor) * float(flux[i]) / strongest
             hits[frame] = max(hits.get(frame, 0.0), round(value, 3))
+        last = frames_in(len(mono), fps, rate)
         matches = []
         frames = sorted(hits)
         for n, frame in enumerate(frames):
             matches.append(Match(frame, "stomp", hits[frame]))
             nxt = frames[n + 1] if n + 1 < len(frames) else None
-            if release and (nxt is None or frame + release < nxt):
+            if release and frame + release < last and (nxt is None or frame + release < nxt):
                 matches.append(Match(frame + release, "lift", 1.0))
         return Result(matches)

@@ -1,3 +1,5 @@
+import pytest
+
 from soundsync_tui.recognizers.rules import Rules, apply_rules, frame_shapes, frames_to_matches
 from soundsync_tui.recognizers.shapes import (
     RHUBARB,
@@ -68,3 +70,47 @@ def test_matches_are_placed_where_shapes_change():
 def test_rules_read_from_settings():
     r = Rules.from_settings({"shapes": "preston", "min_hold": 3, "tweens": "on"})
     assert (r.shape_set, r.min_hold, r.tweens, r.relax_shape) == ("preston", 3, True, "etc")
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+SHAPES = st.lists(st.sampled_from(list("ABCDX")), min_size=1, max_size=60)
+
+
+@settings(max_examples=200, deadline=None)
+@given(SHAPES, st.integers(1, 6))
+def test_minimum_hold_holds_every_shape_but_the_first(frames, hold):
+    out = apply_rules(frames, rules(min_hold=hold, short_pause=0, long_pause=0))
+    assert len(out) == len(frames)
+    runs = [len(list(g)) for _, g in __import__("itertools").groupby(out)]
+    assert all(r >= hold for r in runs[1:])
+
+
+@settings(max_examples=200, deadline=None)
+@given(SHAPES, st.integers(0, 4), st.integers(0, 4), st.integers(0, 12), st.booleans())
+def test_rules_keep_length_and_shape_set(frames, hold, ahead, pause, tweens):
+    r = rules(min_hold=max(1, hold), anticipation=ahead, short_pause=pause // 3,
+              long_pause=pause, tweens=tweens)
+    out = apply_rules(frames, r)
+    assert len(out) == len(frames)
+    assert set(out) <= set("ABCDEFGHX")
+    if not frames.count("X"):
+        assert out[0] == frames[0]
+
+
+@pytest.mark.parametrize("name", ["volume", "phoneme", "dialog", "onset"])
+def test_empty_odd_and_bad_input(name):
+    import numpy as np
+
+    from soundsync_tui.recognizers.base import RecognizerError
+    from soundsync_tui.recognizers.registry import Registry
+
+    rec = Registry().load(name)
+    assert rec.recognize(np.zeros(0, np.float32), 16000, 24, text="hi") == []
+    noise = np.random.default_rng(0).normal(0, 0.3, (16000, 8)).astype(np.float32)
+    for m in rec.recognize(noise, 16000, 24, text="hello there"):
+        assert 0 <= m.frame <= 24 and m.target in {t.name for t in rec.targets()}
+    for rate, fps in [(0, 24), (16000.5, 24), (16000, 0), (16000, float("nan"))]:
+        with pytest.raises(RecognizerError):
+            rec.recognize(np.zeros(100), rate, fps, text="hi")

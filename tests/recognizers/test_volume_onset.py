@@ -98,3 +98,9 @@ def test_onset_min_gap_and_release_settings():
 
 def test_silence_gives_no_onsets():
     assert Registry().load("onset").recognize(np.zeros(RATE), RATE, FPS) == []
+
+
+def test_no_release_after_the_end_of_the_sound():
+    x = hits([0.4, 2.9])
+    matches = Registry().load("onset").recognize(x, RATE, FPS)
+    assert [m.target for m in matches] == ["stomp", "lift", "stomp"]
