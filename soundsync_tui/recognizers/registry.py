@@ -77,7 +77,7 @@ class Registry:
                     f"recognizer {name!r}: cannot read {name}.config beside {module}: {exc}"
                 ) from exc
             try:
-                spec = parse_config(text, f"{module.replace('.', '/')}/../{name}.config")
+                spec = parse_config(text, str(res))
             except ConfigError as exc:
                 raise RecognizerFailed(f"recognizer {name!r}: {exc}") from exc
             if spec.name != name:

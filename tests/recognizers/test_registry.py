@@ -174,3 +174,27 @@ def test_cancel_midway_through_decoding_a_long_sound(hello, monkeypatch):
     assert 0.1 < seen[-1] < 0.9
     # the decoder is usable afterwards
     assert Registry().load("phoneme").recognize(hello.samples, hello.rate, 24)
+
+
+def test_a_broken_config_is_reported_with_its_file_and_line(tmp_path):
+    pkg = tmp_path / "brokencfg"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "rec.py").write_text("from soundsync_tui.recognizers.base import Recognizer\n"
+                                "class R(Recognizer):\n    pass\n")
+    (pkg / "zap.config").write_text("begin recognizer zap\n    setting x float 0 1 7\nend\n")
+    code = textwrap.dedent(
+        """
+        from importlib.metadata import EntryPoint
+        from soundsync_tui.recognizers.registry import Registry, RecognizerFailed, GROUP
+        r = Registry([EntryPoint("zap", "brokencfg.rec:R", GROUP)])
+        try:
+            r.spec("zap")
+        except RecognizerFailed as exc:
+            print(exc)
+        """
+    )
+    env = {"PYTHONPATH": str(tmp_path), "PATH": "/usr/bin:/bin"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert out.returncode == 0, out.stderr
+    assert f"{pkg / 'zap.config'}:2: error: default 7.0 of x is outside 0.0..1.0" in out.stdout
