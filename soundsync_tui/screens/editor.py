@@ -125,7 +125,7 @@ class EditorScreen(Screen):
         if doc:
             self.view.set_length(s.length)
             self.services.on_change(s)
-        self.timeline.refresh()
+        self.timeline.update()
         self.query_one(InfoBar).refresh()
         self.services.show_pose(self, s.playhead)
         if doc:

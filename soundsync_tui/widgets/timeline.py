@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from rich.segment import Segment
 from rich.style import Style
 from textual import events
+from textual.geometry import Region
 from textual.message import Message
 from textual.strip import Strip
 from textual.widget import Widget
@@ -87,6 +88,7 @@ class Timeline(Widget, can_focus=True):
         self._cache: dict[int, tuple[tuple, D.Row]] = {}
         self._strips: dict[int, tuple[tuple, Strip]] = {}
         self._rows: tuple | None = None
+        self._last: tuple = (None, None)
         self._drag_from: tuple[int, int | None, bool, bool] | None = None
 
     # -- layout --------------------------------------------------------------
@@ -111,6 +113,25 @@ class Timeline(Widget, can_focus=True):
 
     def time_width(self) -> int:
         return max(1, self.size.width - GUTTER)
+
+    def _state(self) -> tuple:
+        s, v = self.session, self.view
+        sel = s.selection.normalized() + (s.selection.all_lanes,) if s.selection else None
+        return (v.version, v.width, s.version, sel, s.lane, self.wave_version, self.size)
+
+    def update(self) -> None:
+        """Redraw after an action: when only the playhead moved, just the columns
+        it left and the columns it reached (the compositor then works on those)."""
+        state = self._state()
+        play = self._frame_cols(self.session.playhead, self.session.playhead)
+        old_state, old_play = self._last
+        self._last = (state, play)
+        if state != old_state or old_play is None or play is None:
+            self.refresh()
+            return
+        height = self.size.height
+        for cols in {(old_play.start, old_play.stop), (play.start, play.stop)}:
+            self.refresh(Region(GUTTER + cols[0], 0, cols[1] - cols[0], height))
 
     def refresh_all(self) -> None:
         self._cache.clear()
