@@ -244,11 +244,33 @@ class Recognizer:
         mono = as_mono(samples)
         job = _Job(progress, cancel)
         result = self.run(mono, int(rate), fps, values, job, text=text)
+        _check_result(self.spec.name, result, {t.name for t in self.spec.active_targets(values)})
         job.report(1.0)
         return result
 
     def run(self, mono, rate, fps, settings, job, *, text=None) -> Result:  # pragma: no cover
         raise NotImplementedError
+
+
+def _check_result(name: str, result, targets: set[str]) -> None:
+    """Refuse output a recognizer should not produce, naming the first bad item."""
+    if not isinstance(result, Result):
+        raise RecognizerError(f"recognizer {name!r} returned {type(result).__name__}, not a Result")
+    for m in result.matches:
+        ok = (
+            isinstance(m, Match)
+            and isinstance(m.frame, int | np.integer)
+            and m.frame >= 0
+            and m.target in targets
+            and isinstance(m.strength, int | float | np.number)
+            and math.isfinite(m.strength)
+        )
+        if not ok:
+            raise RecognizerError(f"recognizer {name!r} proposed an unusable match: {m!r}"[:300])
+    for mk in result.marks:
+        ok = isinstance(mk, MarkMatch) and isinstance(mk.frame, int | np.integer) and mk.frame >= 0
+        if not ok or not isinstance(mk.char, str) or len(mk.char) != 1 or not mk.char.isprintable():
+            raise RecognizerError(f"recognizer {name!r} proposed an unusable mark: {mk!r}"[:300])
 
 
 class _Job:

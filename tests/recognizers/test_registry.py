@@ -59,6 +59,11 @@ class BadRecognizer(Recognizer):
 
 class NotARecognizer:
     pass
+
+class SillyRecognizer(Recognizer):
+    name = "silly"
+    def run(self, mono, rate, fps, settings, job, *, text=None):
+        return Result([Match(0, "beep"), Match(3, "nonsense\x1b[2J")])
 '''
 
 CONFIG = """begin recognizer {name}
@@ -75,7 +80,7 @@ def _install(tmp_path):
     (pkg / "__init__.py").write_text("")
     (pkg / "plug.py").write_text(PLUGIN)
     (pkg / "broken.py").write_text("raise ImportError('needs libfoo')\n")
-    for name in ("good", "bad", "broken", "odd"):
+    for name in ("good", "bad", "broken", "odd", "silly"):
         (pkg / f"{name}.config").write_text(CONFIG.format(name=name))
     dist = tmp_path / "thirdparty-1.0.dist-info"
     dist.mkdir()
@@ -83,6 +88,7 @@ def _install(tmp_path):
     (dist / "entry_points.txt").write_text(
         f"[{GROUP}]\ngood = thirdparty.plug:GoodRecognizer\nbad = thirdparty.plug:BadRecognizer\n"
         "broken = thirdparty.broken:Whatever\nodd = thirdparty.plug:NotARecognizer\n"
+        "silly = thirdparty.plug:SillyRecognizer\n"
     )
 
 
@@ -91,17 +97,18 @@ def test_third_party_plugins_are_found_run_and_isolated(tmp_path):
     code = textwrap.dedent(
         """
         import numpy as np
-        from soundsync_tui.recognizers.registry import Registry, RecognizerFailed, run_isolated
+        from soundsync_tui.recognizers.base import RecognizerError
+        from soundsync_tui.recognizers.registry import Registry, run_isolated
         r = Registry()
         print(r.names())
         x = np.zeros(800, np.float32)
         print(run_isolated(r.load("good"), x, 8000, 24, {"gain": "0.25"}).matches)
-        for name in ("bad", "broken", "odd"):
+        for name in ("bad", "broken", "odd", "silly"):
             try:
                 rec = r.load(name)
                 run_isolated(rec, x, 8000, 24)
-            except RecognizerFailed as exc:
-                print(name, "FAILED", exc)
+            except RecognizerError as exc:
+                print(name, "FAILED", str(exc).encode("unicode_escape").decode())
         print(r.load("volume").spec.name)
         """
     )
@@ -109,14 +116,18 @@ def test_third_party_plugins_are_found_run_and_isolated(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert out.returncode == 0, out.stderr
     lines = out.stdout.splitlines()
-    assert lines[0] == "['bad', 'broken', 'dialog', 'good', 'odd', 'onset', 'phoneme', 'volume']"
+    assert lines[0] == (
+        "['bad', 'broken', 'dialog', 'good', 'odd', 'onset', 'phoneme', 'silly', 'volume']"
+    )
     assert lines[1] == "[Match(frame=0, target='beep', strength=0.25)]"
     assert lines[2].startswith("bad FAILED recognizer 'bad' raised ZeroDivisionError")
     assert "plug.py:" in lines[2]
     assert "broken FAILED recognizer 'broken' failed to import" in lines[3]
     assert "needs libfoo" in lines[3]
     assert "odd FAILED" in lines[4] and "is not a Recognizer class" in lines[4]
-    assert lines[5] == "volume"
+    assert lines[5].startswith("silly FAILED") and "unusable match" in lines[5]
+    assert "nonsense" in lines[5]
+    assert lines[6] == "volume"
 
 
 def test_a_plugin_without_its_config_is_reported():
