@@ -229,6 +229,10 @@ def _recognize_file(job: _Job) -> tuple[bool, str]:
     from soundsync_tui.recognizers.registry import default_registry, run_isolated
 
     out = Path(job.output)
+    name = Path(job.sound).name
+    if not name.isprintable() or any(c.isspace() for c in name):
+        return False, (f"{_clean(job.sound)}: error: a track file cannot name this sound "
+                       "(names cannot hold spaces or control characters); rename the file")
     if out.exists() and not job.force:
         return False, f"{_clean(job.sound)}: error: {_clean(out)} exists (use --force to replace it)"
     text = None
@@ -250,7 +254,7 @@ def _recognize_file(job: _Job) -> tuple[bool, str]:
         result = run_isolated(recognizer, samples, rate, job.fps, job.settings, text=text)
     except RecognizerError as exc:
         return False, f"{_clean(job.sound)}: error: {_clean(exc)}"
-    track = new_track(job.fps, sound=Path(job.sound).name, path=str(out))
+    track = new_track(job.fps, sound=name, path=str(out))
     n = max(1, frames_in(len(samples), job.fps, rate))
     edit = result_edit(track, result, job.links, 0, n, label=f"recognize {job.name}",
                        **options_from(settings))

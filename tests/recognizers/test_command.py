@@ -136,3 +136,14 @@ def test_list_shows_recognizers_without_importing_them():
 def test_sound_recognizer_and_keyset_are_required_without_list(capsys):
     assert main(["recognize", "x.wav", "-k", "k.keyset"]) == 2
     assert "--recognizer is required" in capsys.readouterr().err
+
+
+def test_sound_names_a_track_cannot_hold_are_refused(project, capsys):
+    import shutil
+
+    shutil.copy(project / "hello.wav", project / "my line.wav")
+    rc = main(["recognize", str(project / "my line.wav"), "-r", "volume", "-k",
+               str(project / "mouth.keyset"), *VOLUME])
+    assert rc == 1
+    assert "cannot name this sound" in capsys.readouterr().err
+    assert not (project / "my line.track").exists()
