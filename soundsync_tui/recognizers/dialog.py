@@ -37,20 +37,26 @@ ALIGN_OPTIONS = {
 }
 
 
+_GUESSED: set[str] = set()  # words this process added to the dictionary
+
+
 def dictionary_words(words: list[tuple[str, str]]) -> tuple[list[tuple[str, str]], list[str]]:
     """``(written, dictionary word)`` for each word that can be aligned: words the
     dictionary lacks get a pronunciation guessed from their spelling; words with no
     letters a-z are left out.  Also returns notes saying which."""
     known, guessed, dropped = [], [], []
     for written, spoken in words:
-        if sphinx.has_word(spoken, **ALIGN_OPTIONS):
+        if spoken not in _GUESSED and sphinx.has_word(spoken, **ALIGN_OPTIONS):
             known.append((written, spoken))
             continue
         key = re.sub(r"[^a-z']", "", spoken)
-        if key and not sphinx.has_word(key, **ALIGN_OPTIONS):
+        if key in _GUESSED:
+            guessed.append(written)
+        elif key and not sphinx.has_word(key, **ALIGN_OPTIONS):
             phones = guess_phones(key)
             if phones:
                 sphinx.add_word(key, phones, **ALIGN_OPTIONS)
+                _GUESSED.add(key)
                 guessed.append(written)
         if key and sphinx.has_word(key, **ALIGN_OPTIONS):
             known.append((written, key))

@@ -74,8 +74,9 @@ def test_unknown_words_are_pronounced_from_their_spelling():
     assert any("Zorbo" in n and "Kwazimu" in n and "spelling" in n for n in result.notes)
     assert "".join(m.char for m in result.marks) == "HZtiKs"
     assert score_matches(u, result.matches, FPS).accuracy >= 0.8
-    result = dialog.analyse(u.samples, u.rate, FPS, text=u.text + " 名前")
-    assert any("left out: 名前" in n for n in result.notes)
+    again = dialog.analyse(u.samples, u.rate, FPS, text=u.text + " 名前")
+    assert any("left out: 名前" in n for n in again.notes)
+    assert again.matches == result.matches and again.notes[0] == result.notes[0]
 
 
 @pytest.mark.parametrize("rate", [8000, 48000])
