@@ -30,6 +30,7 @@ STYLES = {
     "status": Style(color="#e0e0e0", bgcolor="#101418", italic=True),
     "mark": Style(color="#ffcc66", bgcolor="#101418", bold=True),
     "unknown": Style(color="#ff5050", bgcolor="#101418", bold=True),
+    "crowded": Style(color="#8fa8c8", bgcolor="#101418"),
     "gutter": Style(color="#a0a8b0", bgcolor="#1c2128"),
     "gutter_current": Style(color="#101418", bgcolor="#7fb4ff", bold=True),
 }

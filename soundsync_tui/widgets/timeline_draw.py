@@ -204,7 +204,7 @@ def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tupl
             occupied.append((col, i, j - i))
     for k, (col, i, count) in enumerate(occupied):
         e = events[i]
-        style = key_style(keyset, e.key)
+        style = key_style(keyset, e.key) if count == 1 else "crowded"
         glyph = g["many"] if count > 1 else g.get(e.smooth, "?")
         events_row.chars[col], events_row.styles[col] = glyph, style
         nxt = occupied[k + 1][0] if k + 1 < len(occupied) else w
@@ -219,6 +219,9 @@ def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tupl
     # the curve: weight of the key of the next event (its incoming transition)
     levels = g["levels"]
     top = len(levels) - 1
+    # zoomed out, a column holds several transitions: one colour reads better
+    # (and draws faster) than a colour per key
+    per_key = view.fpc <= 2
     for col in range(w):
         a, b = view.column_frames(col)
         if a >= length:
@@ -232,5 +235,5 @@ def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tupl
         level = int(round(max(0.0, min(1.0, weight)) * top))
         if level:
             curve.chars[col] = levels[level]
-            curve.styles[col] = key_style(keyset, target.key)
+            curve.styles[col] = key_style(keyset, target.key) if per_key else "crowded"
     return events_row, curve
