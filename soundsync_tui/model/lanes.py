@@ -5,6 +5,8 @@ reverts exactly (it restores what it saved)."""
 
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
+
 from .blockfile import Line, block_style
 from .numbers import format_value
 from .timing import format_frame
@@ -37,6 +39,9 @@ class EventLane:
 
     def items(self) -> list:
         return self.kt.events
+
+    def frames(self) -> list:
+        return self.kt.frames
 
     def set_items(self, items: list) -> None:
         self.kt.events = items
@@ -72,6 +77,9 @@ class MarkLane:
 
     def items(self) -> list:
         return self.track.marks
+
+    def frames(self) -> list:
+        return self.track.mark_frames
 
     def set_items(self, items: list) -> None:
         self.track.marks = items
@@ -114,6 +122,14 @@ class LaneChange:
         already sharing a frame in the file do not block other edits)."""
         if not self.lane.unique_frames:
             return
+        if self._small_insert():
+            frames, taken = self.lane.frames(), set()
+            for item in self.adds:
+                i = bisect_left(frames, item.frame)
+                if i < len(frames) and frames[i] == item.frame or item.frame in taken:
+                    raise EditError(f"frame {format_frame(item.frame)} already has an event")
+                taken.add(item.frame)
+            return
         removed = {id(x) for x in self.removes}
         changed = {id(x): f for x, f in self.changes}
         kept: set[float] = set()
@@ -132,11 +148,19 @@ class LaneChange:
                 raise EditError(f"frame {format_frame(frame)} already has an event")
             kept.add(frame)
 
+    def _small_insert(self) -> bool:
+        """Only a few new items: the common case (a key press), done by bisection
+        instead of passes over the whole lane."""
+        return bool(self.adds) and not self.removes and not self.changes and len(self.adds) <= 16
+
     # -- apply / revert ----------------------------------------------------
     def apply(self) -> None:
         lane, block = self.lane, self.lane.block
         if self._saved is None:
             self._check()
+        if self._small_insert():
+            self._apply_small_insert()
+            return
         children = block.children
         self._saved = (
             list(children),
@@ -174,6 +198,30 @@ class LaneChange:
         items.sort(key=lambda x: x.frame)
         lane.set_items(items)
         self._place(moved, self.adds, items)
+
+    def _apply_small_insert(self) -> None:
+        lane = self.lane
+        children = lane.block.children
+        self._saved = (list(children), list(lane.items()), [], [(x, x.line) for x in self.adds])
+        items = list(lane.items())
+        frames = list(lane.frames())
+        for item in sorted(self.adds, key=lambda x: x.frame):
+            if item.line is None:
+                item.line = self._make_line(item)
+            k = bisect_right(frames, item.frame)
+            items.insert(k, item)
+            frames.insert(k, item.frame)
+            # after the line of the previous item, else before the next one's
+            index = None
+            if k > 0:
+                index = _index_or_none(children, items[k - 1].line)
+                index = None if index is None else index + 1
+            if index is None and k + 1 < len(items):
+                index = _index_or_none(children, items[k + 1].line)
+            if index is None:
+                index = _end_index(children)
+            children.insert(index, item.line)
+        lane.set_items(items)
 
     def revert(self) -> None:
         children, items, changed, added = self._saved
@@ -255,6 +303,13 @@ def _index(children: list, line: Line) -> int:
         if c is line:
             return i
     raise ValueError("line not in block")
+
+
+def _index_or_none(children: list, line) -> int | None:
+    for i, c in enumerate(children):
+        if c is line:
+            return i
+    return None
 
 
 def _end_index(children: list) -> int:
