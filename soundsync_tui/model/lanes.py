@@ -122,6 +122,8 @@ class LaneChange:
         already sharing a frame in the file do not block other edits)."""
         if not self.lane.unique_frames:
             return
+        if not self.adds and not any("frame" in f for _, f in self.changes):
+            return  # nothing lands on a frame
         if self._small_insert():
             frames, taken = self.lane.frames(), set()
             for item in self.adds:
@@ -189,6 +191,9 @@ class LaneChange:
             line.raw = raw
             if "frame" in fields:
                 moved.append(item)
+        if not moved and not self.adds and not self.removes:
+            lane.set_items(list(lane.items()))  # order unchanged; a new list for the view
+            return
         removed = {id(x) for x in self.removes}
         items = [x for x in lane.items() if id(x) not in removed]
         for item in self.adds:
