@@ -16,7 +16,6 @@ from ..session import MARK_LANE
 from ..widgets.diagnostics_panel import DiagnosticsPanel
 from ..widgets.infobar import InfoBar
 from ..widgets.timeline import Timeline
-from .dialogs import Choice, EventDialog, KeyChooser, TextPrompt
 from .keymap import bindings
 from .playback import Playback
 
@@ -185,6 +184,8 @@ class EditorScreen(Screen):
         self.changed()
 
     def action_goto(self) -> None:
+        from .dialogs import TextPrompt
+
         def done(text):
             if not text:
                 return
@@ -251,6 +252,8 @@ class EditorScreen(Screen):
         self._edit(self.session.insert_key, n)
 
     def action_choose_key(self) -> None:
+        from .dialogs import KeyChooser
+
         ks = self.session.keyset_of()
         if ks is None:
             self.session.message = "no keyset for this lane"
@@ -276,6 +279,8 @@ class EditorScreen(Screen):
         self._edit(self.session.nudge_value, delta)
 
     def action_edit_event(self) -> None:
+        from .dialogs import EventDialog
+
         s = self.session
         if s.lane == MARK_LANE:
             s.message = "choose a keytrack lane"
@@ -374,6 +379,8 @@ class EditorScreen(Screen):
     def action_reference(self) -> None:
         """Reference footage: NAME [FIRST [START]] — pix/NAME.FIRST, NAME.FIRST+1 ...
         until the sequence breaks, its first image shown at frame START."""
+        from .dialogs import TextPrompt
+
         preview = self._preview()
         if preview is None:
             return
@@ -406,6 +413,8 @@ class EditorScreen(Screen):
         self.services.save(self)
 
     def action_open(self) -> None:
+        from .dialogs import TextPrompt
+
         def done(path):
             if path:
                 self.services.open_path(self, path)
@@ -418,6 +427,8 @@ class EditorScreen(Screen):
         self.app.push_screen(HelpScreen())
 
     def action_quit_editor(self) -> None:
+        from .dialogs import Choice
+
         if not self.session.dirty:
             self.playback.close()
             self.app.exit()
