@@ -90,6 +90,7 @@ class Timeline(Widget, can_focus=True):
         self._strips: dict[int, tuple[tuple, Strip]] = {}
         self._rows: tuple | None = None
         self._last: tuple = (None, None)
+        self._overlaid: dict[int, tuple[tuple, Strip]] = {}
         self._drag_from: tuple[int, int | None, bool, bool] | None = None
 
     # -- layout --------------------------------------------------------------
@@ -130,6 +131,8 @@ class Timeline(Widget, can_focus=True):
         if state != old_state or old_play is None or play is None:
             self.refresh()
             return
+        if (old_play.start, old_play.stop) == (play.start, play.stop):
+            return  # the playhead stays in its column: nothing to draw
         height = self.size.height
         for cols in {(old_play.start, old_play.stop), (play.start, play.stop)}:
             self.refresh(Region(GUTTER + cols[0], 0, cols[1] - cols[0], height))
@@ -137,6 +140,7 @@ class Timeline(Widget, can_focus=True):
     def refresh_all(self) -> None:
         self._cache.clear()
         self._strips.clear()
+        self._overlaid.clear()
         self.refresh()
 
     # -- drawing --------------------------------------------------------------
@@ -250,10 +254,17 @@ class Timeline(Widget, can_focus=True):
         a, b = GUTTER + play.start, min(GUTTER + play.stop, width)
         if a >= width:
             return strip
+        # the same Strip object while nothing under it changed, so Textual's
+        # own per-strip caches (filters, crops) keep working
+        over = self._overlaid.get(y)
+        if over is not None and over[0] == (key, a, b):
+            return over[1]
         chars, styles = row.chars, row.styles
         mid = [Segment(chars[c - GUTTER], STYLES[styles[c - GUTTER]] + PLAYHEAD)
                for c in range(a, b) if c - GUTTER < len(chars)]
-        return Strip.join([strip.crop(0, a), Strip(mid), strip.crop(b, width)])
+        joined = Strip.join([strip.crop(0, a), Strip(mid), strip.crop(b, width)])
+        self._overlaid[y] = ((key, a, b), joined)
+        return joined
 
     def _strip(self, row, gtext: str, gstyle, sel, width: int) -> Strip:
         segments = [Segment(gtext[:width], gstyle)]
