@@ -123,16 +123,38 @@ def startup(argv, marker: bytes, cwd=None, env=None) -> float:
         p.close()
 
 
-def key_latency(argv, cwd, keys: bytes, expect, n: int, env=None) -> float:
-    """Median seconds from writing ``keys`` to reading the frame ``expect(i)``."""
+def key_latency(argv, cwd, keys: bytes, expect, n: int, env=None, setup: bytes = b"") -> float:
+    """Median seconds from writing ``keys`` to reading the frame ``expect(i)``
+    (after writing ``setup``, e.g. zoom keys)."""
     p = Pty(argv, cwd=cwd, env=env)
     try:
         p.read_until(expect(0))
         p.drain(1.0)
+        for byte in setup:
+            os.write(p.master, bytes([byte]))
+            p.drain(0.2)
         times = []
         for i in range(1, n + 1):
             t = p.send(keys)
             times.append(p.read_until(expect(i)) - t)
+            p.drain(0.05)
+        return statistics.median(times)
+    finally:
+        p.close()
+
+
+def insert_latency(argv, cwd, n: int, env=None) -> float:
+    p = Pty(argv, cwd=cwd, env=env)
+    try:
+        p.read_until(b"frame 0")
+        p.drain(1.0)
+        times = []
+        for i in range(1, n + 1):
+            p.send(b"\x1b[C")
+            p.read_until(f"frame {i} ".encode())
+            p.drain(0.05)
+            t = p.send(b"1")
+            times.append(p.read_until(f"insert a at {i}".encode()) - t)
             p.drain(0.05)
         return statistics.median(times)
     finally:
@@ -180,15 +202,18 @@ def main() -> int:
         shutil.copytree(ROOT / "soundsync_tui" / "demo" / "frog", demo)
         (tmp / "bare.py").write_text(BARE)
         (tmp / "floor.py").write_text(FLOOR)
-        runs = 3 if quick else 7
-        bare = statistics.median(startup([py, str(tmp / "bare.py")], b"READY-0") for _ in range(runs))
-        editor = statistics.median(
-            startup([py, "-m", "soundsync_tui", "frog.track", "--no-audio"], b"frame 0", cwd=demo,
-                    env=env) for _ in range(runs))
+        runs = 3 if quick else 11
+        # interleaved, so a change in the machine's load hits both alike
+        bare_t, editor_t = [], []
+        for _ in range(runs):
+            bare_t.append(startup([py, str(tmp / "bare.py")], b"READY-0"))
+            editor_t.append(startup([py, "-m", "soundsync_tui", "frog.track", "--no-audio"],
+                                    b"frame 0", cwd=demo, env=env))
+        bare, editor = statistics.median(bare_t), statistics.median(editor_t)
         auto_env = dict(env, SOUNDSYNC_TUI_GRAPHICS="auto")
         auto = statistics.median(
             startup([py, "-m", "soundsync_tui", "frog.track", "--no-audio"], b"frame 0", cwd=demo,
-                    env=auto_env) for _ in range(runs))
+                    env=auto_env) for _ in range(max(3, runs // 3)))
         print(f"editor_first_frame_with_graphics_query_ms {auto * 1000:.0f}")
         print(f"bare_first_frame_ms {bare * 1000:.0f}")
         print(f"editor_first_frame_ms {editor * 1000:.0f}")
@@ -200,13 +225,18 @@ def main() -> int:
                             lambda i: f"frame {i} row 0".encode(), n)
         cmd = [py, "-m", "soundsync_tui", str(large), "--no-audio", "--no-images"]
         right = key_latency(cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env)
-        # insert: move one frame, then '1' inserts; wait for the message of the insert
-        insert = key_latency(cmd, tmp, b"1", lambda i: b"frame 0" if i == 0 else
-                             b"insert a at 0", 1 if quick else 3, env=env)
+        # zoomed in to the closest zoom, every step moves the playhead's columns
+        right_zoomed = key_latency(cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n,
+                                   env=env, setup=b"+" * 40)
+        # insert: step one frame (not timed), then time '1' until the info bar
+        # says that the event was inserted on that frame
+        insert = insert_latency(cmd, tmp, 5 if quick else 15, env=env)
         print(f"floor_key_ms {floor * 1000:.1f}")
-        print(f"editor_right_ms {right * 1000:.1f}")
+        print(f"editor_right_ms {right * 1000:.1f} (whole file in view)")
+        print(f"editor_right_zoomed_ms {right_zoomed * 1000:.1f} (4 columns a frame)")
         print(f"editor_insert_ms {insert * 1000:.1f}")
         print(f"key_latency_vs_floor_ratio {right / floor:.2f} (right), "
+              f"{right_zoomed / floor:.2f} (right, zoomed in), "
               f"{insert / floor:.2f} (insert)  (goal <= 2)")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
