@@ -1,7 +1,11 @@
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
+import soundfile as sf
+
+from tests.snapshot_store import store_snapshots_in
 
 DEMO = Path(__file__).resolve().parents[2] / "soundsync_tui" / "demo" / "frog"
 
@@ -23,3 +27,26 @@ def make(track, *extra):
 
     services = load_session([str(track), "--no-audio", *extra])
     return make_app(services), services
+
+
+@pytest.fixture
+def snapshot(snapshot):
+    """Editor snapshots go under tests/snapshots/editor/."""
+    return store_snapshots_in(snapshot, "editor")
+
+
+@pytest.fixture
+def tones(tmp_path, monkeypatch):
+    """The demo with a synthetic sound (three tone bursts, the same on every
+    machine); its project folder."""
+    target = tmp_path / "frog"
+    shutil.copytree(DEMO, target)
+    rate = 16000
+    t = np.arange(int(rate * 2.2)) / rate
+    tone = 0.8 * np.clip(np.sin(2 * np.pi * 1.3 * t), 0, None) ** 2 * np.sin(2 * np.pi * 220 * t)
+    (target / "sound").mkdir(exist_ok=True)
+    sf.write(target / "sound" / "frog.wav", tone.astype(np.float32), rate, subtype="PCM_16")
+    monkeypatch.setenv("SOUNDSYNC_TUI_STATE", str(tmp_path / "state"))
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    return target

@@ -11,12 +11,9 @@ from __future__ import annotations
 import shutil
 import sys
 from importlib.metadata import EntryPoint
-from pathlib import Path
 
-import numpy as np
 import pytest
 import soundfile as sf
-from pytest_textual_snapshot import SVGImageExtension
 from textual.widgets import OptionList, Select
 
 from soundsync_tui.model import Link
@@ -649,36 +646,11 @@ async def test_targets_follow_options_and_only_active_links_write(demo, plugins)
     assert sorted(block[1:-1]) == ["link one head open", "link two foot stomp", "set shapes a"]
 
 
-# -- snapshots ----------------------------------------------------------------------------
-SNAPSHOTS = Path(__file__).resolve().parents[1] / "snapshots" / "editor"
-
-
-class _SVG(SVGImageExtension):
-    @classmethod
-    def dirname(cls, *, test_location) -> str:
-        return str(SNAPSHOTS)
-
-
+# -- snapshots (stored under tests/snapshots/editor/ by tests/editor/conftest.py) -----
 @pytest.fixture
-def snapshot(snapshot):
-    original = type(snapshot).use_extension
-    snapshot.use_extension = lambda extension_class=None: original(snapshot, _SVG)
-    return snapshot
-
-
-@pytest.fixture
-def tones(tmp_path, monkeypatch):
-    """The demo with a synthetic sound (the same on every machine)."""
-    target = tmp_path / "frog"
-    shutil.copytree(DEMO, target)
-    rate = 16000
-    t = np.arange(int(rate * 2.2)) / rate
-    tone = 0.8 * np.clip(np.sin(2 * np.pi * 1.3 * t), 0, None) ** 2 * np.sin(2 * np.pi * 220 * t)
-    sf.write(target / "sound" / "frog.wav", tone.astype(np.float32), rate, subtype="PCM_16")
-    monkeypatch.setenv("SOUNDSYNC_TUI_STATE", str(tmp_path / "state"))
-    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
-    return target / "frog.track"
+def tones_track(tones):
+    """The track of the demo with a synthetic sound (tests/editor/conftest.py)."""
+    return tones / "frog.track"
 
 
 async def _settle(pilot):
@@ -688,7 +660,7 @@ async def _settle(pilot):
 
 
 class TestRecognizeScreen:
-    def test_volume_settings(self, tones, snap_compare):
+    def test_volume_settings(self, tones_track, snap_compare):
         """The volume recognizer chosen over the selection 4..30: its description, one
         row per declared setting (number fields with their range, an option list for
         smooth), the links line with closed linked and half/extreme not, the mode
@@ -702,12 +674,12 @@ class TestRecognizeScreen:
             screen.show_links()
             await _settle(pilot)
 
-        app, _ = make(tones, "--no-images")
+        app, _ = make(tones_track, "--no-images")
         assert snap_compare(app, terminal_size=(100, 34), run_before=run_before)
 
 
 class TestRecognizeLinks:
-    def test_link_dialog(self, tones, snap_compare):
+    def test_link_dialog(self, tones_track, snap_compare):
         """The link dialog of the volume recognizer: closed → head.closed and
         half → head.open with the frog's closed and open mouths beside them,
         extreme not linked."""
@@ -722,5 +694,5 @@ class TestRecognizeLinks:
             await pilot.pause(0.2)
             await _settle(pilot)
 
-        app, _ = make(tones)
+        app, _ = make(tones_track)
         assert snap_compare(app, terminal_size=(100, 30), run_before=run_before)

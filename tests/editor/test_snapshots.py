@@ -5,46 +5,13 @@ The project is the demo's keyset, track and images with a synthetic sound
 
 from __future__ import annotations
 
-import shutil
-from pathlib import Path
-
-import numpy as np
 import pytest
-import soundfile as sf
-from pytest_textual_snapshot import SVGImageExtension
-
-from tests.editor.conftest import DEMO
-
-SNAPSHOTS = Path(__file__).resolve().parents[1] / "snapshots" / "editor"
-
-
-class EditorSVGExtension(SVGImageExtension):
-    @classmethod
-    def dirname(cls, *, test_location) -> str:
-        return str(SNAPSHOTS)
 
 
 @pytest.fixture
-def snapshot(snapshot):
-    original = type(snapshot).use_extension
-    snapshot.use_extension = lambda extension_class=None: original(snapshot, EditorSVGExtension)
-    return snapshot
-
-
-@pytest.fixture
-def project(tmp_path, monkeypatch):
-    target = tmp_path / "frog"
-    shutil.copytree(DEMO, target)
-    rate = 16000
-    t = np.arange(int(rate * 2.2)) / rate
-    envelope = np.clip(np.sin(2 * np.pi * 1.3 * t), 0, None) ** 2
-    tone = 0.8 * envelope * np.sin(2 * np.pi * 220 * t)
-    (target / "sound").mkdir(exist_ok=True)
-    sf.write(target / "sound" / "frog.wav", tone.astype(np.float32), rate, subtype="PCM_16")
-    monkeypatch.setenv("SOUNDSYNC_TUI_STATE", str(tmp_path / "state"))
-    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
-    return target
+def project(tones):
+    """The demo with a synthetic sound (``tones`` of tests/editor/conftest.py)."""
+    return tones
 
 
 def app_for(track, *extra):

@@ -2,23 +2,12 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
-from pytest_textual_snapshot import SVGImageExtension
 
-SNAPSHOTS = Path(__file__).resolve().parents[1] / "snapshots" / "images"
-
-
-class ImagesSVGExtension(SVGImageExtension):
-    @classmethod
-    def dirname(cls, *, test_location) -> str:
-        return str(SNAPSHOTS)
+from tests.snapshot_store import store_snapshots_in
 
 
 @pytest.fixture
 def snapshot(snapshot):
     """syrupy's snapshot, whose SVG extension (set by snap_compare) stores here."""
-    original = type(snapshot).use_extension
-    snapshot.use_extension = lambda extension_class=None: original(snapshot, ImagesSVGExtension)
-    return snapshot
+    return store_snapshots_in(snapshot, "images")
