@@ -6,7 +6,6 @@ No Textual import.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -429,16 +428,3 @@ def diagnostics_of(snapshot, project: Project) -> list[Diagnostic]:
     out += track.diagnostics + check_track_against(track, keysets)
     out += check_project_files(track, project)
     return out
-
-
-def frames_per_column_limits(length: int, width: int) -> tuple[float, float]:
-    """(most zoomed in, whole file) frames per column."""
-    return 0.25, max(length / max(width, 1), 0.25)
-
-
-def clamp(x: float, lo: float, hi: float) -> float:
-    return lo if x < lo else hi if x > hi else x
-
-
-def isfinite(x: float) -> bool:
-    return math.isfinite(x)
