@@ -8,6 +8,8 @@ each keytrack with the keys of its keyset it does not use.  Exit 1 when the file
 
 from __future__ import annotations
 
+import math
+
 from soundsync_tui.model import timing
 from soundsync_tui.model.diagnostics import ERROR
 from soundsync_tui.model.keyset import KeysetFile
@@ -56,6 +58,10 @@ def track_summary(tf: TrackFile, keysets: KeysetFile | None = None) -> list[str]
     if keysets is not None:
         out.append(f"keyset file {keysets.path}")
     out.append(f"sound {tf.sound}" if tf.sound else "no sound")
+    seconds = _sound_seconds(tf)
+    if seconds is not None:
+        out.append(f"sound length {math.ceil(seconds * fps - 1e-9)} frames "
+                   f"({timing.timecode(seconds * fps, fps)}, {seconds:.2f} s)")
     out.append(f"fps {timing.format_frame(fps)}" + ("" if tf.fps_line else " (no fps line: default)"))
     out.append(f"length {last + 1} frames ({timing.timecode(last, fps)} at the last event or mark, "
                f"{timing.frame_to_seconds(last, fps):.2f} s)")
@@ -82,6 +88,24 @@ def track_summary(tf: TrackFile, keysets: KeysetFile | None = None) -> list[str]
     for r in tf.recognizers:
         out.append(f"recognizer {r.name}: {len(r.settings)} settings, {len(r.links)} links")
     return out
+
+
+def _sound_seconds(tf: TrackFile) -> float | None:
+    """The length of the track's sound when it can be found and read, else None."""
+    if not tf.sound or tf.path.startswith("<"):
+        return None
+    try:
+        import soundfile
+
+        from ..model.project import Project
+
+        path = Project.find(tf.path).sound_path(tf.sound, tf.path)
+        if not path.is_file():
+            return None
+        info = soundfile.info(str(path))
+        return info.frames / info.samplerate if info.samplerate > 0 else None
+    except Exception:  # noqa: BLE001 - an unreadable sound just goes unmentioned here
+        return None
 
 
 def summary(file, keysets: KeysetFile | None = None) -> list[str]:

@@ -101,6 +101,10 @@ def test_info_track_and_keyset(project):
     r = cli("info", project / "frog.track")
     assert r.returncode == 0
     assert "fps 24" in r.stdout and "length 41 frames (00:00:01:16" in r.stdout
+    import soundfile
+
+    seconds = soundfile.info(str(project / "sound" / "frog.wav")).duration
+    assert f"sound length {-(-int(seconds * 24 * 1000) // 1000)} frames" in r.stdout
     assert "keytrack head: 7 events" in r.stdout and "keytrack foot: 3 events" in r.stdout
     assert f"keyset file {project / 'frog.keyset'}" in r.stdout
     assert "  keyset foot: 2 keys\n" in r.stdout  # both keys used
