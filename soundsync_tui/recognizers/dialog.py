@@ -128,17 +128,20 @@ def _within(word: sphinx.WordSegment, lo: float, hi: float) -> sphinx.WordSegmen
     return sphinx.WordSegment(word.word, start, end, word.phones, word.score)
 
 
-def _onset(word: sphinx.WordSegment, db: np.ndarray, quiet: float, fps: float) -> int:
+def _onset(word: sphinx.WordSegment, db: np.ndarray, quiet: float, fps: float,
+           leading: bool = False) -> int:
     """The frame a word is first heard: its aligned start, moved past a pause the
     alignment gave it (alignment prefers words to pauses): past the first quiet run
-    in the word's first half, else to its first loud frame."""
+    in the word's first half, else to its first loud frame.  For the ``leading``
+    word of a piece only the quiet before it is skipped: sound before a pause in
+    it cannot be the end of an earlier word."""
     first = max(0, seconds_to_frame(word.start, fps))
     last = max(first, min(len(db), seconds_to_frame(word.end, fps)))
     half = first + (last - first + 1) // 2
     f = first
     while f < half and db[f] >= quiet:
         f += 1
-    if f < half:  # a pause: the word starts after it
+    if f < half and f > first and not leading:  # a pause: the word starts after it
         while f < last and db[f] < quiet:
             f += 1
         return f if f < last else first
@@ -159,7 +162,7 @@ class DialogRecognizer(PhonemeRecognizer):
         job.step(0.0)
         known, notes = dictionary_words(words_of(text))
         free = free_phones(mono, rate, settings, job, 0.02, 0.38)
-        groups = self._groups(mono, rate, settings, known) if known else None
+        groups = self._groups(mono, rate, settings, known, job) if known else None
         if not groups:
             notes.append("the text could not be aligned to the sound; shapes follow the sound alone")
             phones = [(p.phone, p.start, p.end) for p in free]
@@ -202,21 +205,26 @@ class DialogRecognizer(PhonemeRecognizer):
         if settings.get("marks", "on") == "on":
             db = loudness_db(mono, rate, fps)
             quiet = float(settings["silence_db"])
+            piece = None
             for (written, _), seg, lo, hi in pairs:
+                leading, piece = piece != lo, lo
                 char = next((c for c in written if c.isprintable() and not c.isspace()), None)
                 if char and id(seg) not in doubtful:
-                    marks.append(MarkMatch(_onset(_within(seg, lo, hi), db, quiet, fps), char))
+                    at = _onset(_within(seg, lo, hi), db, quiet, fps, leading)
+                    marks.append(MarkMatch(at, char))
         return Result(matches, marks, notes)
 
     @staticmethod
-    def _groups(mono, rate, settings, known):
+    def _groups(mono, rate, settings, known, job):
         """``(start, end, words)``: the sound cut at pauses into pieces, each with the
         words the word-level alignment of the whole text puts there (one piece, all
         the words, for a short line); None when the text cannot be aligned."""
         pieces = cut_points(mono, rate, silence_db=float(settings["silence_db"]))
         if len(pieces) == 1:
             return [(0, len(mono), known)]
-        times = sphinx.word_times(sphinx.prepare(mono, rate), [s for _, s in known], **ALIGN_OPTIONS)
+        pcm = sphinx.prepare(mono, rate)
+        tick = lambda f: job.step(0.4 + 0.1 * f)  # noqa: E731
+        times = sphinx.word_times(pcm, [s for _, s in known], tick, **ALIGN_OPTIONS)
         spoken = [t for t in times if not _is_filler(t[0])]
         if len(spoken) != len(known):
             return None

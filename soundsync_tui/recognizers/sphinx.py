@@ -83,43 +83,71 @@ SHIFT = 0.0128 - PAD
 
 def prepare(mono: np.ndarray, rate: int) -> bytes:
     """Mono float samples at any rate as 16 kHz 16-bit PCM for PocketSphinx, with
-    ``PAD`` seconds of faint noise before and after (times are reported without it)."""
-    x = resample(mono, rate, RATE)
-    pad = int(PAD * RATE)
-    noise = np.random.default_rng(0).normal(0.0, 1e-4, 2 * pad).astype(np.float32)
-    return to_pcm16(np.concatenate([noise[:pad], x, noise[pad:]]))
+    ``PAD`` seconds of quiet before and after (times are reported without it).
 
-
-CHUNK = 2 * RATE  # bytes of PCM fed at a time when a sound is long: one second
-WHOLE = 60 * 2 * RATE  # sounds up to a minute are decoded in one piece
-
-
-def _decode(decoder, pcm: bytes, tick=None, whole: bool = False) -> None:
-    """Decode ``pcm``, calling ``tick(fraction)`` as it goes (``tick`` may raise to
-    cancel; the utterance is closed either way).
-
-    Up to a minute of sound is given to PocketSphinx whole, which normalises the
-    features over the whole utterance (markedly more accurate on short lines); a
-    longer sound is fed in one-second pieces with live normalisation, so that it
-    reports progress and can be cancelled midway.  The feature extraction (noise
-    estimate, cepstral mean) starts afresh every time, so a sound's result does not
-    depend on what was decoded before.
+    Faint noise (a few 16-bit steps) is added throughout: PocketSphinx's live
+    normaliser leaves frames of digital silence (edited-in pauses, synthetic
+    speech) un-normalised, which would make them unlike anything in its model.
     """
+    x = resample(mono, rate, RATE).astype(np.float32)
+    pad = np.zeros(int(PAD * RATE), dtype=np.float32)
+    x = np.concatenate([pad, x, pad])
+    x += np.random.default_rng(0).normal(0.0, 1e-4, len(x)).astype(np.float32)
+    return to_pcm16(x)
+
+
+STEP = RATE  # bytes of PCM fed at a time: half a second (16-bit samples)
+
+
+@lru_cache(maxsize=1)
+def _normaliser():
+    """A decoder used only for its feature extraction: a phone loop with beams so
+    narrow that its search costs a few percent of a real decode."""
+    return _decoder("allphone", (("beam", 1e-2), ("pbeam", 1e-2), ("wbeam", 1e-2)))
+
+
+def utterance_cmn(pcm: bytes) -> str:
+    """The cepstral mean of ``pcm`` taken as one whole utterance (PocketSphinx's
+    batch normalisation), as ``Decoder.set_cmn`` takes it."""
+    decoder = _normaliser()
     decoder.reinit_feat()
     decoder.set_cmn(_initial_cmn[id(decoder)])
     decoder.start_utt()
     try:
-        if whole or len(pcm) <= WHOLE:
-            decoder.process_raw(pcm, full_utt=True)
-            if tick is not None:
-                tick(1.0)
-            return
-        for i in range(0, len(pcm), CHUNK):
-            decoder.process_raw(pcm[i : i + CHUNK], full_utt=False)
-            if tick is not None:
-                tick(min(1.0, (i + CHUNK) / len(pcm)))
+        decoder.process_raw(pcm, no_search=True, full_utt=True)
+        return decoder.get_cmn()
     finally:
         decoder.end_utt()
+
+
+def _decode(decoder, pcm: bytes, tick=None) -> None:
+    """Decode ``pcm`` fed in half-second steps, calling ``tick(fraction)`` after each
+    (``tick`` may raise to cancel: the utterance is closed and the exception
+    passed on).
+
+    The features are normalised over the whole sound, as PocketSphinx does when
+    given a whole utterance (markedly more accurate on short lines than its live
+    normalisation): the utterance's cepstral mean is measured first (a cheap pass)
+    and set again before every step, so the live normaliser never drifts from it.
+    The feature extraction starts afresh every time, so a sound's result does not
+    depend on what was decoded before.
+    """
+    mean = utterance_cmn(pcm)
+    decoder.reinit_feat()
+    decoder.start_utt()
+    try:
+        for i in range(0, len(pcm), STEP):
+            decoder.set_cmn(mean)
+            decoder.process_raw(pcm[i : i + STEP], full_utt=False)
+            if tick is not None:
+                tick(min(1.0, (i + STEP) / len(pcm)))
+    except BaseException:
+        try:  # closing a half-decoded alignment fails; the cancel is what counts
+            decoder.end_utt()
+        except RuntimeError:
+            pass
+        raise
+    decoder.end_utt()
 
 
 def recognise_phones(pcm: bytes, tick=None, **options) -> list[PhoneSegment]:
@@ -159,17 +187,17 @@ def has_word(word: str, **options) -> bool:
         return decoder.lookup_word(word) is not None
 
 
-def word_times(pcm: bytes, words: list[str], **options) -> list[tuple[str, float, float]]:
-    """Word-level forced alignment only (the first pass of :func:`align_words`), over
-    the whole sound in one piece: ``(word, start, end)`` of the words and pauses, or an
-    empty list when it fails."""
+def word_times(pcm: bytes, words: list[str], tick=None, **options) -> list[tuple[str, float, float]]:
+    """Word-level forced alignment only (the first pass of :func:`align_words`):
+    ``(word, start, end)`` of the words and pauses, or an empty list when it fails
+    (``tick`` as for :func:`recognise_phones`)."""
     if not pcm or not words:
         return []
     decoder = _decoder("align", tuple(sorted(options.items())))
     with _lock:
         try:
             decoder.set_align_text(" ".join(words))
-            _decode(decoder, pcm, whole=True)
+            _decode(decoder, pcm, tick)
             segs = decoder.seg()
         except RuntimeError:
             return []

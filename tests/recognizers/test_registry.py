@@ -172,21 +172,6 @@ def test_progress_is_reported_and_cancel_stops(hello, name):
         rec.recognize(hello.samples, hello.rate, 24, cancel=lambda: len(seen) > 0, text=hello.text)
 
 
-def test_cancel_midway_through_decoding_a_long_sound(hello, monkeypatch):
-    from soundsync_tui.recognizers import sphinx
-    from soundsync_tui.recognizers.base import Cancelled
-
-    monkeypatch.setattr(sphinx, "WHOLE", 0)  # treat the line as long: decode in pieces
-    seen = []
-    with pytest.raises(Cancelled):
-        Registry().load("phoneme").recognize(
-            hello.samples, hello.rate, 24, progress=seen.append, cancel=lambda: len(seen) >= 3
-        )
-    assert 0.1 < seen[-1] < 0.9
-    # the decoder is usable afterwards
-    assert Registry().load("phoneme").recognize(hello.samples, hello.rate, 24)
-
-
 def test_a_broken_config_is_reported_with_its_file_and_line(tmp_path):
     pkg = tmp_path / "brokencfg"
     pkg.mkdir()
