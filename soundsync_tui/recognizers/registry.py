@@ -12,6 +12,7 @@ import importlib.resources
 import traceback
 from collections.abc import Iterable
 from importlib.metadata import EntryPoint, entry_points
+from pathlib import Path
 
 from .base import Cancelled, Recognizer, RecognizerError, Result, Spec
 from .config import ConfigError, parse_config
@@ -58,6 +59,44 @@ class Registry:
             raise UnknownRecognizer(f"no recognizer named {name!r} (installed: {installed})")
         return ep
 
+    @staticmethod
+    def _package(ep: EntryPoint) -> str:
+        """The package holding an entry point's module (its files sit beside it)."""
+        module = ep.value.split(":")[0].strip()
+        return module.rpartition(".")[0] or module
+
+    def resource_path(self, name: str, filename: str) -> Path | None:
+        """A file shipped beside recognizer ``name``'s module (a target's standard
+        image, named in its ``.config``), found without importing the recognizer's
+        module (only its package, as for reading the ``.config``).
+
+        Parameters
+        ----------
+        name : str
+            An installed recognizer.
+        filename : str
+            A plain file name: no folders, no ``..``.
+
+        Returns
+        -------
+        Path or None
+            The file, or None when the name is not a plain file name, the package
+            cannot be found, or no such file is there (or it is not on disk, as in
+            a zipped install).
+
+        Raises
+        ------
+        UnknownRecognizer
+        """
+        ep = self._entry(name)
+        if not filename or "/" in filename or "\\" in filename or filename in (".", ".."):
+            return None
+        try:
+            path = Path(str(importlib.resources.files(self._package(ep)) / filename))
+        except Exception:  # noqa: BLE001 - a broken plug-in must not crash us
+            return None
+        return path if path.is_file() else None
+
     def spec(self, name: str) -> Spec:
         """Settings and targets of ``name``, from its ``.config`` file.
 
@@ -68,9 +107,8 @@ class Registry:
         if name not in self._specs:
             ep = self._entry(name)
             module = ep.value.split(":")[0]
-            package, _, _ = module.rpartition(".")
             try:
-                res = importlib.resources.files(package or module) / f"{name}.config"
+                res = importlib.resources.files(self._package(ep)) / f"{name}.config"
                 text = res.read_text(encoding="utf-8")
             except Exception as exc:  # noqa: BLE001 - a broken plug-in must not crash us
                 raise RecognizerFailed(
