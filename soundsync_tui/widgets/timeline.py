@@ -4,6 +4,7 @@ version, the playhead and selection laid over at render time)."""
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass
 
 from rich.segment import Segment
@@ -246,9 +247,9 @@ class Timeline(Widget, can_focus=True):
         key = (self._cache[y][0], width, gtext, gstyle, (sel.start, sel.stop) if sel else None)
         base = self._strips.get(y)
         if base is None or base[0] != key:
-            base = (key, self._strip(row, gtext, gstyle, sel, width))
+            base = (key, *self._strip(row, gtext, gstyle, sel, width))
             self._strips[y] = base
-        strip = base[1]
+        _, strip, starts, segments = base
         if play is None:
             return strip
         a, b = GUTTER + play.start, min(GUTTER + play.stop, width)
@@ -259,17 +260,39 @@ class Timeline(Widget, can_focus=True):
         over = self._overlaid.get(y)
         if over is not None and over[0] == (key, a, b):
             return over[1]
-        chars, styles = row.chars, row.styles
-        mid = [Segment(chars[c - GUTTER], STYLES[styles[c - GUTTER]] + PLAYHEAD)
-               for c in range(a, b) if c - GUTTER < len(chars)]
-        joined = Strip.join([strip.crop(0, a), Strip(mid), strip.crop(b, width)])
+        joined = Strip(self._overlay(row, starts, segments, a, b), width)
         self._overlaid[y] = ((key, a, b), joined)
         return joined
 
-    def _strip(self, row, gtext: str, gstyle, sel, width: int) -> Strip:
-        segments = [Segment(gtext[:width], gstyle)]
+    @staticmethod
+    def _overlay(row, starts: list[int], segments: list[Segment], a: int, b: int) -> list[Segment]:
+        """The row's segments with columns ``a:b`` in the playhead's style: the
+        runs before and after are reused, the two runs it cuts are split (every
+        cell is one character wide, see :func:`timeline_draw.safe_char`)."""
         chars, styles = row.chars, row.styles
-        run_text, run_style = [], None
+        i = bisect_right(starts, a) - 1
+        j = bisect_right(starts, b - 1) - 1
+        out = segments[:i]
+        if a > starts[i]:
+            seg = segments[i]
+            out.append(Segment(seg.text[: a - starts[i]], seg.style))
+        n = len(chars)
+        out += [Segment(chars[c - GUTTER], STYLES[styles[c - GUTTER]] + PLAYHEAD)
+                if c - GUTTER < n else Segment(" ", PLAYHEAD) for c in range(a, b)]
+        seg = segments[j]
+        end = starts[j] + len(seg.text)
+        if b < end:
+            out.append(Segment(seg.text[b - starts[j]:], seg.style))
+        out += segments[j + 1:]
+        return out
+
+    def _strip(self, row, gtext: str, gstyle, sel, width: int):
+        """The row's Strip, with the first column of each of its segments and the
+        segments themselves (for :meth:`_overlay`)."""
+        segments = [Segment(gtext[:width], gstyle)]
+        starts = [0]
+        chars, styles = row.chars, row.styles
+        run_text, run_style, run_start = [], None, GUTTER
         for col in range(min(len(chars), width - GUTTER)):
             st = STYLES[styles[col]]
             if sel is not None and col in sel:
@@ -277,11 +300,20 @@ class Timeline(Widget, can_focus=True):
             if st is not run_style and st != run_style:
                 if run_text:
                     segments.append(Segment("".join(run_text), run_style))
-                run_text, run_style = [], st
+                    starts.append(run_start)
+                run_text, run_style, run_start = [], st, GUTTER + col
             run_text.append(chars[col])
         if run_text:
             segments.append(Segment("".join(run_text), run_style))
-        return Strip(segments, width).adjust_cell_length(width)
+            starts.append(run_start)
+        used = min(width, len(gtext)) + max(0, min(len(chars), width - GUTTER))
+        strip = Strip(segments, used).adjust_cell_length(width)
+        if len(strip) != len(segments):  # padded (or cut) to the width
+            segments = list(strip)
+            starts = [0]
+            for seg in segments[:-1]:
+                starts.append(starts[-1] + len(seg.text))
+        return strip, starts, segments
 
     def on_resize(self, event: events.Resize) -> None:
         if self.view.width != self.time_width():
