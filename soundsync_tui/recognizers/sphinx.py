@@ -106,9 +106,11 @@ def _normaliser():
     return _decoder("allphone", (("beam", 1e-2), ("pbeam", 1e-2), ("wbeam", 1e-2)))
 
 
-def utterance_cmn(pcm: bytes) -> str:
+@lru_cache(maxsize=4)
+def _utterance_cmn(pcm: bytes) -> str:
     """The cepstral mean of ``pcm`` taken as one whole utterance (PocketSphinx's
-    batch normalisation), as ``Decoder.set_cmn`` takes it."""
+    batch normalisation), as ``Decoder.set_cmn`` takes it.  Kept for the last few
+    sounds (dialog decodes each piece three times).  Call with ``_lock`` held."""
     decoder = _normaliser()
     decoder.reinit_feat()
     decoder.set_cmn(_initial_cmn[id(decoder)])
@@ -132,7 +134,7 @@ def _decode(decoder, pcm: bytes, tick=None) -> None:
     The feature extraction starts afresh every time, so a sound's result does not
     depend on what was decoded before.
     """
-    mean = utterance_cmn(pcm)
+    mean = _utterance_cmn(pcm)
     decoder.reinit_feat()
     decoder.start_utt()
     try:
