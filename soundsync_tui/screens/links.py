@@ -225,19 +225,14 @@ def target_image(registry, recognizer: str, target) -> Path | None:
     """The standard image file of ``target`` (named in the recognizer's ``.config``,
     beside its module), or None when it has none or the file is not there.  The
     name must stay beside the config (no folders, no ``..``)."""
-    import importlib.resources
+    from ..recognizers.registry import UnknownRecognizer
 
     name = getattr(target, "image", None)
     if not name or "/" in name or "\\" in name or name in (".", ".."):
         return None
-    ep = getattr(registry, "_eps", {}).get(recognizer)
-    if ep is None:
-        return None
-    module = ep.value.split(":")[0]
-    package = module.rpartition(".")[0] or module
     try:
-        res = importlib.resources.files(package) / name
-        path = Path(str(res))
+        return registry.resource_path(recognizer, name)
+    except UnknownRecognizer:
+        return None
     except Exception:  # noqa: BLE001 - a broken plug-in must not take the screen down
         return None
-    return path if path.is_file() else None
