@@ -50,6 +50,41 @@ class RowKind:
     index: int = 0
 
 
+class _Frame:
+    """What the lines of one render share: the rows, the width, the view's part
+    of the row cache keys, the playhead's and the selection's columns."""
+
+    __slots__ = ("rows", "width", "view_key", "play", "sel", "all_lanes", "lane", "keys")
+
+    def __init__(self, tl: Timeline):
+        s, v = tl.session, tl.view
+        self.width = tl.size.width
+        if self.width > 0 and v.width != max(1, self.width - GUTTER):
+            v.resize(max(1, self.width - GUTTER), s.length)
+        self.rows = tl.rows()
+        self.view_key = (v.version, v.width, s.length, len(s.lane_names))
+        self.play = tl._frame_cols(s.playhead, s.playhead)
+        self.sel = self.all_lanes = None
+        if s.selection is not None:
+            a, b = s.selection.normalized()
+            self.sel, self.all_lanes = tl._frame_cols(a, b), s.selection.all_lanes
+        self.lane = s.lane
+        self.keys: dict = {}
+
+    def row_key(self, tl: Timeline, kind: RowKind) -> tuple:
+        k = (kind.kind if kind.kind in ("wave", "marks", "labels", "ticks") else "lane", kind.lane)
+        hit = self.keys.get(k)
+        if hit is None:
+            hit = self.keys[k] = self.view_key + (tl._content_key(kind),)
+        return hit
+
+    def selection(self, s, kind: RowKind) -> range | None:
+        if self.sel is None:
+            return None
+        in_lane = self.all_lanes or kind.lane == self.lane or kind.kind in ("labels", "ticks")
+        return self.sel if in_lane else None
+
+
 class Timeline(Widget, can_focus=True):
     """Draws a :class:`~soundsync_tui.session.Session` through a
     :class:`~soundsync_tui.viewport.Viewport`."""
@@ -92,6 +127,8 @@ class Timeline(Widget, can_focus=True):
         self._rows: tuple | None = None
         self._last: tuple = (None, None)
         self._overlaid: dict[int, tuple[tuple, Strip]] = {}
+        self._gutters: dict[int, tuple[tuple, tuple[str, Style]]] = {}
+        self._frame: _Frame | None = None
         self._drag_from: tuple[int, int | None, bool, bool] | None = None
 
     # -- layout --------------------------------------------------------------
@@ -142,12 +179,16 @@ class Timeline(Widget, can_focus=True):
         self._cache.clear()
         self._strips.clear()
         self._overlaid.clear()
+        self._gutters.clear()
         self.refresh()
 
     # -- drawing --------------------------------------------------------------
-    def _row(self, y: int, kind: RowKind) -> D.Row:
+    def _row(self, y: int, kind: RowKind, frame: _Frame | None = None) -> D.Row:
         s, v = self.session, self.view
-        key = (v.version, v.width, s.length, len(s.lane_names), self._content_key(kind))
+        if frame is None:
+            key = (v.version, v.width, s.length, len(s.lane_names), self._content_key(kind))
+        else:
+            key = frame.row_key(self, kind)
         hit = self._cache.get(y)
         if hit is not None and hit[0] == key:
             return hit[1]
@@ -191,6 +232,18 @@ class Timeline(Widget, can_focus=True):
             return ("lane", kind.lane, id(kt.events), len(kt.events), last, id(ks))
         return (kind.kind, s.fps)
 
+    def _gutter_of(self, y: int, kind: RowKind) -> tuple[str, Style]:
+        """:meth:`_gutter`, kept per row while the lane, fps and lane name stay."""
+        s = self.session
+        name = s.lane_names[kind.lane] if kind.kind == "events" else None
+        key = (kind.kind, kind.lane, kind.index, s.lane, s.fps, name)
+        hit = self._gutters.get(y)
+        if hit is not None and hit[0] == key:
+            return hit[1]
+        out = self._gutter(kind)
+        self._gutters[y] = (key, out)
+        return out
+
     def _gutter(self, kind: RowKind) -> tuple[str, Style]:
         s = self.session
         text = ""
@@ -221,6 +274,14 @@ class Timeline(Widget, can_focus=True):
                 sel = self._frame_cols(a, b)
         return play, sel
 
+    def render_lines(self, crop: Region) -> list[Strip]:
+        """What every line depends on is worked out once per render, not per line."""
+        self._frame = _Frame(self)
+        try:
+            return super().render_lines(crop)
+        finally:
+            self._frame = None
+
     def _frame_cols(self, a: int, b: int) -> range | None:
         v = self.view
         c0 = int((a - v.first) // v.fpc)
@@ -233,16 +294,14 @@ class Timeline(Widget, can_focus=True):
         return range(c0, c1 + 1)
 
     def render_line(self, y: int) -> Strip:
-        rows = self.rows()
-        width = self.size.width
+        frame = self._frame or _Frame(self)
+        rows, width = frame.rows, frame.width
         if y >= len(rows) or width <= 0:
             return Strip.blank(width)
-        if self.view.width != self.time_width():
-            self.view.resize(self.time_width(), self.session.length)
         kind = rows[y]
-        row = self._row(y, kind)
-        gtext, gstyle = self._gutter(kind)
-        play, sel = self._overlay_columns(kind)
+        row = self._row(y, kind, frame)
+        gtext, gstyle = self._gutter_of(y, kind)
+        play, sel = frame.play, frame.selection(self.session, kind)
         # the row with its gutter and selection is cached; the playhead is laid over
         key = (self._cache[y][0], width, gtext, gstyle, (sel.start, sel.stop) if sel else None)
         base = self._strips.get(y)
