@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from rich.segment import Segment
 from rich.style import Style
 from textual import events
+from textual.filter import ANSIToTruecolor
 from textual.geometry import Region
 from textual.message import Message
 from textual.strip import Strip
@@ -273,6 +274,11 @@ class Timeline(Widget, can_focus=True):
             if in_lane:
                 sel = self._frame_cols(a, b)
         return play, sel
+
+    def get_line_filters(self):
+        """The app's filters without the ANSI-to-truecolor one: every style here is
+        truecolor already (the filter would rebuild each segment of each line)."""
+        return [f for f in super().get_line_filters() if not isinstance(f, ANSIToTruecolor)]
 
     def render_lines(self, crop: Region) -> list[Strip]:
         """What every line depends on is worked out once per render, not per line."""
