@@ -126,7 +126,7 @@ class Timeline(Widget, can_focus=True):
         self._cache: dict[int, tuple[tuple, D.Row]] = {}
         self._strips: dict[int, tuple[tuple, Strip]] = {}
         self._rows: tuple | None = None
-        self._last: tuple = (None, None)
+        self._last: tuple = (None, None, None)
         self._overlaid: dict[int, tuple[tuple, Strip]] = {}
         self._gutters: dict[int, tuple[tuple, tuple[str, Style]]] = {}
         self._frame: _Frame | None = None
@@ -156,25 +156,42 @@ class Timeline(Widget, can_focus=True):
         return max(1, self.size.width - GUTTER)
 
     def _state(self) -> tuple:
+        """What all the lines depend on (the document's version apart)."""
         s, v = self.session, self.view
         sel = s.selection.normalized() + (s.selection.all_lanes,) if s.selection else None
-        return (v.version, v.width, s.version, sel, s.lane, self.wave_version, self.size)
+        return (v.version, v.width, sel, s.lane, self.wave_version, self.size)
 
     def update(self) -> None:
-        """Redraw after an action: when only the playhead moved, just the columns
-        it left and the columns it reached (the compositor then works on those)."""
+        """Redraw after an action: after an edit, the rows it changed; when the
+        playhead moved, the columns it left and the columns it reached (the
+        compositor then works on those)."""
+        s = self.session
         state = self._state()
-        play = self._frame_cols(self.session.playhead, self.session.playhead)
-        old_state, old_play = self._last
-        self._last = (state, play)
+        play = self._frame_cols(s.playhead, s.playhead)
+        old_state, old_play, old_doc = self._last
+        self._last = (state, play, s.version)
         if state != old_state or old_play is None or play is None:
             self.refresh()
             return
-        if (old_play.start, old_play.stop) == (play.start, play.stop):
-            return  # the playhead stays in its column: nothing to draw
-        height = self.size.height
-        for cols in {(old_play.start, old_play.stop), (play.start, play.stop)}:
-            self.refresh(Region(GUTTER + cols[0], 0, cols[1] - cols[0], height))
+        regions = []
+        if s.version != old_doc:
+            regions += [Region(0, y, self.size.width, 1) for y in self._changed_rows()]
+        if (old_play.start, old_play.stop) != (play.start, play.stop):
+            height = self.size.height
+            for cols in {(old_play.start, old_play.stop), (play.start, play.stop)}:
+                regions.append(Region(GUTTER + cols[0], 0, cols[1] - cols[0], height))
+        if regions:
+            self.refresh(*regions)
+
+    def _changed_rows(self) -> list[int]:
+        """The rows whose drawing is out of date."""
+        frame = _Frame(self)
+        out = []
+        for y, kind in enumerate(frame.rows):
+            hit = self._cache.get(y)
+            if hit is None or hit[0] != frame.row_key(self, kind):
+                out.append(y)  # not drawn yet (scrolled out of view), or stale
+        return out
 
     def refresh_all(self) -> None:
         self._cache.clear()
