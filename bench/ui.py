@@ -202,6 +202,11 @@ def main() -> int:
         shutil.copytree(ROOT / "soundsync_tui" / "demo" / "frog", demo)
         (tmp / "bare.py").write_text(BARE)
         (tmp / "floor.py").write_text(FLOOR)
+        # an installed package has its bytecode compiled (pip does it at install
+        # time, as it has for Textual); this checkout is editable and this machine
+        # sets PYTHONDONTWRITEBYTECODE=1, which would have the editor compile each
+        # of its modules from source at every start (~30 ms here)
+        subprocess.run([py, "-m", "compileall", "-q", str(ROOT / "soundsync_tui")], check=True)
         runs = 3 if quick else 11
         # interleaved, so a change in the machine's load hits both alike
         bare_t, editor_t = [], []

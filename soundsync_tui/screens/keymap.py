@@ -3,7 +3,6 @@ user's keymap file), a description (footer, help screen, command palette)."""
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 
 from textual.binding import Binding
@@ -95,6 +94,8 @@ def load_user_keymap(path: Path | None = None) -> tuple[dict[str, str], list[str
     path = path or config_path()
     if not path.is_file():
         return {}, []
+    import tomllib  # only when there is a keymap file (it takes a while to import)
+
     problems = []
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
