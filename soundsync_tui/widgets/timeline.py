@@ -4,10 +4,8 @@ version, the playhead and selection laid over at render time)."""
 
 from __future__ import annotations
 
-from bisect import bisect_right
 from dataclasses import dataclass
 
-from rich.segment import Segment
 from rich.style import Style
 from textual import events
 from textual.filter import ANSIToTruecolor
@@ -18,30 +16,7 @@ from textual.widget import Widget
 
 from ..session import MARK_LANE
 from . import timeline_draw as D
-
-GUTTER = 9
-
-STYLES = {
-    "bg": Style(color="#808080", bgcolor="#101418"),
-    "grid": Style(color="#3a4048", bgcolor="#101418"),
-    "ruler": Style(color="#c0c8d0", bgcolor="#101418"),
-    "second": Style(color="#f0d060", bgcolor="#101418", bold=True),
-    "seconds": Style(color="#f0d060", bgcolor="#101418"),
-    "peak": Style(color="#2e7d6b", bgcolor="#101418"),
-    "rms": Style(color="#5fe0b8", bgcolor="#101418"),
-    "status": Style(color="#e0e0e0", bgcolor="#101418", italic=True),
-    "mark": Style(color="#ffcc66", bgcolor="#101418", bold=True),
-    "unknown": Style(color="#ff5050", bgcolor="#101418", bold=True),
-    "crowded": Style(color="#8fa8c8", bgcolor="#101418"),
-    "gutter": Style(color="#a0a8b0", bgcolor="#1c2128"),
-    "gutter_current": Style(color="#101418", bgcolor="#7fb4ff", bold=True),
-}
-_KEY_COLOURS = ["#7fb4ff", "#ff9f6b", "#b8e986", "#e58fff", "#ffd866", "#6be0ff", "#ff6b9f",
-                "#c0c0ff"]
-for _i, _c in enumerate(_KEY_COLOURS):
-    STYLES[f"key{_i}"] = Style(color=_c, bgcolor="#101418", bold=True)
-PLAYHEAD = Style(bgcolor="#e8e8e8", color="#101418")
-SELECTION = Style(bgcolor="#2a3f66")
+from .timeline_draw import GUTTER, PLAYHEAD, SELECTION, STYLES  # noqa: F401 - used by others
 
 
 @dataclass
@@ -329,7 +304,7 @@ class Timeline(Widget, can_focus=True):
         key = (self._cache[y][0], width, gtext, gstyle, (sel.start, sel.stop) if sel else None)
         base = self._strips.get(y)
         if base is None or base[0] != key:
-            base = (key, *self._strip(row, gtext, gstyle, sel, width))
+            base = (key, *D.row_strip(row, gtext, gstyle, sel, width))
             self._strips[y] = base
         _, strip, starts, segments = base
         if play is None:
@@ -342,60 +317,9 @@ class Timeline(Widget, can_focus=True):
         over = self._overlaid.get(y)
         if over is not None and over[0] == (key, a, b):
             return over[1]
-        joined = Strip(self._overlay(row, starts, segments, a, b), width)
+        joined = Strip(D.overlay_segments(row, starts, segments, a, b), width)
         self._overlaid[y] = ((key, a, b), joined)
         return joined
-
-    @staticmethod
-    def _overlay(row, starts: list[int], segments: list[Segment], a: int, b: int) -> list[Segment]:
-        """The row's segments with columns ``a:b`` in the playhead's style: the
-        runs before and after are reused, the two runs it cuts are split (every
-        cell is one character wide, see :func:`timeline_draw.safe_char`)."""
-        chars, styles = row.chars, row.styles
-        i = bisect_right(starts, a) - 1
-        j = bisect_right(starts, b - 1) - 1
-        out = segments[:i]
-        if a > starts[i]:
-            seg = segments[i]
-            out.append(Segment(seg.text[: a - starts[i]], seg.style))
-        n = len(chars)
-        out += [Segment(chars[c - GUTTER], STYLES[styles[c - GUTTER]] + PLAYHEAD)
-                if c - GUTTER < n else Segment(" ", PLAYHEAD) for c in range(a, b)]
-        seg = segments[j]
-        end = starts[j] + len(seg.text)
-        if b < end:
-            out.append(Segment(seg.text[b - starts[j]:], seg.style))
-        out += segments[j + 1:]
-        return out
-
-    def _strip(self, row, gtext: str, gstyle, sel, width: int):
-        """The row's Strip, with the first column of each of its segments and the
-        segments themselves (for :meth:`_overlay`)."""
-        segments = [Segment(gtext[:width], gstyle)]
-        starts = [0]
-        chars, styles = row.chars, row.styles
-        run_text, run_style, run_start = [], None, GUTTER
-        for col in range(min(len(chars), width - GUTTER)):
-            st = STYLES[styles[col]]
-            if sel is not None and col in sel:
-                st = st + SELECTION
-            if st is not run_style and st != run_style:
-                if run_text:
-                    segments.append(Segment("".join(run_text), run_style))
-                    starts.append(run_start)
-                run_text, run_style, run_start = [], st, GUTTER + col
-            run_text.append(chars[col])
-        if run_text:
-            segments.append(Segment("".join(run_text), run_style))
-            starts.append(run_start)
-        used = min(width, len(gtext)) + max(0, min(len(chars), width - GUTTER))
-        strip = Strip(segments, used).adjust_cell_length(width)
-        if len(strip) != len(segments):  # padded (or cut) to the width
-            segments = list(strip)
-            starts = [0]
-            for seg in segments[:-1]:
-                starts.append(starts[-1] + len(seg.text))
-        return strip, starts, segments
 
     def on_resize(self, event: events.Resize) -> None:
         if self.view.width != self.time_width():

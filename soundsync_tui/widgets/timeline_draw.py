@@ -1,7 +1,8 @@
 """Drawing the timeline rows as cells: characters and style names per column.
 
 Pure functions of the session, the viewport and the waveform columns; the
-widget turns the cells into Strips and caches them.  Text from files is
+cells become Strips here too (:func:`row_strip`, :func:`overlay_segments`),
+which the widget caches.  Text from files is
 sanitised (:func:`safe_char`).
 """
 
@@ -10,6 +11,10 @@ from __future__ import annotations
 import math
 import unicodedata
 from bisect import bisect_left, bisect_right
+
+from rich.segment import Segment
+from rich.style import Style
+from textual.strip import Strip
 
 from ..model.curves import weights_at
 from ..model.timing import format_frame
@@ -237,3 +242,80 @@ def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tupl
             curve.chars[col] = levels[level]
             curve.styles[col] = key_style(keyset, target.key) if per_key else "crowded"
     return events_row, curve
+
+
+# -- from cells to Strips ------------------------------------------------------
+GUTTER = 9  # the lane names' columns, left of the time columns
+
+STYLES = {
+    "bg": Style(color="#808080", bgcolor="#101418"),
+    "grid": Style(color="#3a4048", bgcolor="#101418"),
+    "ruler": Style(color="#c0c8d0", bgcolor="#101418"),
+    "second": Style(color="#f0d060", bgcolor="#101418", bold=True),
+    "seconds": Style(color="#f0d060", bgcolor="#101418"),
+    "peak": Style(color="#2e7d6b", bgcolor="#101418"),
+    "rms": Style(color="#5fe0b8", bgcolor="#101418"),
+    "status": Style(color="#e0e0e0", bgcolor="#101418", italic=True),
+    "mark": Style(color="#ffcc66", bgcolor="#101418", bold=True),
+    "unknown": Style(color="#ff5050", bgcolor="#101418", bold=True),
+    "crowded": Style(color="#8fa8c8", bgcolor="#101418"),
+    "gutter": Style(color="#a0a8b0", bgcolor="#1c2128"),
+    "gutter_current": Style(color="#101418", bgcolor="#7fb4ff", bold=True),
+}
+_KEY_COLOURS = ["#7fb4ff", "#ff9f6b", "#b8e986", "#e58fff", "#ffd866", "#6be0ff", "#ff6b9f",
+                "#c0c0ff"]
+for _i, _c in enumerate(_KEY_COLOURS):
+    STYLES[f"key{_i}"] = Style(color=_c, bgcolor="#101418", bold=True)
+PLAYHEAD = Style(bgcolor="#e8e8e8", color="#101418")
+SELECTION = Style(bgcolor="#2a3f66")
+
+
+def overlay_segments(row, starts: list[int], segments: list[Segment], a: int, b: int) -> list[Segment]:
+    """The row's segments with columns ``a:b`` in the playhead's style: the
+    runs before and after are reused, the two runs it cuts are split (every
+    cell is one character wide, see :func:`safe_char`)."""
+    chars, styles = row.chars, row.styles
+    i = bisect_right(starts, a) - 1
+    j = bisect_right(starts, b - 1) - 1
+    out = segments[:i]
+    if a > starts[i]:
+        seg = segments[i]
+        out.append(Segment(seg.text[: a - starts[i]], seg.style))
+    n = len(chars)
+    out += [Segment(chars[c - GUTTER], STYLES[styles[c - GUTTER]] + PLAYHEAD)
+            if c - GUTTER < n else Segment(" ", PLAYHEAD) for c in range(a, b)]
+    seg = segments[j]
+    end = starts[j] + len(seg.text)
+    if b < end:
+        out.append(Segment(seg.text[b - starts[j]:], seg.style))
+    out += segments[j + 1:]
+    return out
+
+def row_strip(row, gtext: str, gstyle, sel, width: int):
+    """The row's Strip, with the first column of each of its segments and the
+    segments themselves (for :func:`overlay_segments`)."""
+    segments = [Segment(gtext[:width], gstyle)]
+    starts = [0]
+    chars, styles = row.chars, row.styles
+    run_text, run_style, run_start = [], None, GUTTER
+    for col in range(min(len(chars), width - GUTTER)):
+        st = STYLES[styles[col]]
+        if sel is not None and col in sel:
+            st = st + SELECTION
+        if st is not run_style and st != run_style:
+            if run_text:
+                segments.append(Segment("".join(run_text), run_style))
+                starts.append(run_start)
+            run_text, run_style, run_start = [], st, GUTTER + col
+        run_text.append(chars[col])
+    if run_text:
+        segments.append(Segment("".join(run_text), run_style))
+        starts.append(run_start)
+    used = min(width, len(gtext)) + max(0, min(len(chars), width - GUTTER))
+    strip = Strip(segments, used).adjust_cell_length(width)
+    if len(strip) != len(segments):  # padded (or cut) to the width
+        segments = list(strip)
+        starts = [0]
+        for seg in segments[:-1]:
+            starts.append(starts[-1] + len(seg.text))
+    return strip, starts, segments
