@@ -36,7 +36,10 @@ class _Frame:
         s, v = tl.session, tl.view
         self.width = tl.size.width
         if self.width > 0 and v.width != max(1, self.width - GUTTER):
+            # drawn at a new width before the resize event came: the waveform's
+            # columns must be fetched again for it, as on_resize would ask
             v.resize(max(1, self.width - GUTTER), s.length)
+            tl.post_message(tl.Resized())
         self.rows = tl.rows()
         self.view_key = (v.version, v.width, s.length, len(s.lane_names))
         self.play = tl._frame_cols(s.playhead, s.playhead)

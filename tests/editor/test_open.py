@@ -172,3 +172,19 @@ async def test_diagnostics_follow_edits_and_jump(demo):
         await app.workers.wait_for_complete()
         await pilot.pause()
         assert panel.items == []
+
+
+async def test_waveform_fits_the_width_after_the_side_panel_arrives(demo):
+    """The palette is mounted after the first frame and narrows the lanes; the
+    waveform's columns must follow (they once stayed at the old width)."""
+    services = load_session([str(demo), "--no-audio"])
+    app = make_app(services)
+    async with app.run_test(size=(200, 50)) as pilot:
+        await _ready(pilot)
+        await pilot.pause(0.2)
+        tl = app.screen.timeline
+        assert tl.wave_status is None
+        assert len(tl.wave_columns[0]) == services.viewport.width == tl.time_width()
+        await pilot.resize_terminal(160, 50)
+        await pilot.pause(0.2)
+        assert len(tl.wave_columns[0]) == services.viewport.width == tl.time_width()
