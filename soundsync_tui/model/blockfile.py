@@ -199,17 +199,7 @@ class Document:
     def sample_lines(self, per_block: int = 50):
         """Lines in file order, at most ``per_block`` children of each block,
         without turning blocks kept as text into lines (for style guesses)."""
-        stack = [iter(self.children)]
-        while stack:
-            node = next(stack[-1], None)
-            if node is None:
-                stack.pop()
-            elif node.__class__ is Line:
-                yield node
-            else:
-                yield node.begin
-                tail = (node.end,) if node.end is not None else ()
-                stack.append(chain(node.peek(per_block), tail))
+        return _walk(self.children, lambda block: block.peek(per_block))
 
     def indent_unit(self) -> str:
         for node in self.children:
@@ -261,6 +251,12 @@ def classify(tokens: list[str]) -> int:
 
 def iter_lines(children):
     """Every line under ``children`` in file order (iterative: any depth)."""
+    return _walk(children, lambda block: block.children)
+
+
+def _walk(children, kids):
+    """The lines under ``children`` in file order, a block's own lines taken from
+    ``kids(block)``; a stack instead of recursion, so any depth is safe."""
     stack = [iter(children)]
     while stack:
         node = next(stack[-1], None)
@@ -271,7 +267,7 @@ def iter_lines(children):
         else:
             yield node.begin
             tail = (node.end,) if node.end is not None else ()
-            stack.append(chain(node.children, tail))
+            stack.append(chain(kids(node), tail))
 
 
 def dump(doc: Document) -> str:
