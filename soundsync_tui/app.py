@@ -83,7 +83,7 @@ class Services:
         from .loading import LoadError, load_session
 
         try:
-            services = load_session([path], base=self)
+            services = load_session([path])
         except LoadError as exc:
             self.session.message = str(exc)
             screen.changed(follow=False)

@@ -10,7 +10,7 @@ from .model import timing
 from .model.keyset import load_keyset
 from .model.project import NameEscapes, Project
 from .model.track import load_track, new_track
-from .model.validate import find_keyset_for
+from .model.validate import find_keyset_for, looks_like_keyset
 from .session import Session
 
 SOUND_MAGIC = (b"RIFF", b"FORM", b"fLaC", b"OggS", b"ID3", b"\xff\xfb", b"\xff\xf3", b"\xff\xf2",
@@ -55,12 +55,12 @@ def sniff(path: Path) -> str:
         return "sound"
     if b"\x00" in head[:512]:
         return "sound"
-    if b"begin keyset" in head or b"begin shapeset" in head or head.lstrip().startswith(b"wire"):
+    if looks_like_keyset(head):
         return "keyset"
     return "track"
 
 
-def load_session(argv, base=None, make_player=None):
+def load_session(argv, make_player=None):
     """Parse ``argv`` (editor options) and build the app's services."""
     from .app import Services
 

@@ -133,7 +133,7 @@ def find_keyset_for(track: TrackFile, project: Project, *, nogeom: bool = True) 
             data = path.read_bytes()
         except OSError:
             continue
-        if not _looks_like_keyset(data):
+        if not looks_like_keyset(data):
             continue
         ks = load_keyset(path, nogeom=nogeom)
         names = set(ks.sets) | set(ks.rejected)
@@ -143,7 +143,8 @@ def find_keyset_for(track: TrackFile, project: Project, *, nogeom: bool = True) 
     return best
 
 
-def _looks_like_keyset(data: bytes) -> bool:
+def looks_like_keyset(data: bytes) -> bool:
+    """Whether the start of a file reads as a keyset file (else a track)."""
     head = data[:4096]
     return b"begin keyset" in head or b"begin shapeset" in head or head.lstrip().startswith(b"wire")
 
