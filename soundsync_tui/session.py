@@ -334,21 +334,18 @@ class Session:
 
     # -- history and files ------------------------------------------------------
     def undo(self) -> bool:
-        edit = self.history.undo()
-        if edit is None:
-            self.message = "nothing to undo"
-            return False
-        self.version += 1
-        self.message = f"undo {edit.label}"
-        return True
+        return self._history_step(self.history.undo, "undo")
 
     def redo(self) -> bool:
-        edit = self.history.redo()
+        return self._history_step(self.history.redo, "redo")
+
+    def _history_step(self, step, word: str) -> bool:
+        edit = step()
         if edit is None:
-            self.message = "nothing to redo"
+            self.message = f"nothing to {word}"
             return False
         self.version += 1
-        self.message = f"redo {edit.label}"
+        self.message = f"{word} {edit.label}"
         return True
 
     def replace_track(self, track: TrackFile) -> None:
