@@ -3,11 +3,17 @@
 Matches become events of the keytracks their targets are linked to; marks go to
 the marktrack.  ``replace`` clears the range first (the model's ReplaceRange);
 ``merge`` inserts the new events among the old ones (a Compound of InsertEvent).
+
+A run over a frame range gets only that range's samples, and with them the whole
+sound's loudest frame RMS (:func:`reference_level`, ``job.reference`` in the
+recognizer), so loudness is judged against the sound, not the selection.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
+
+import numpy as np
 
 from soundsync_tui.model import Compound, InsertEvent, InsertMark, Link, ReplaceRange, TrackFile
 
@@ -35,7 +41,9 @@ def plan_events(
     if smooth not in SMOOTH_TYPES:
         raise RecognizerError(f"smooth must be one of {', '.join(SMOOTH_TYPES)}, not {smooth!r}")
     by_target = {lk.target: lk for lk in links}
-    plan: dict[str, list[tuple[int, str, str, float]]] = {lk.keyset: [] for lk in by_target.values()}
+    plan: dict[str, list[tuple[int, str, str, float]]] = {
+        lk.keyset: [] for lk in by_target.values()
+    }
     held: dict[str, tuple] = {}
     for m in sorted(result.matches, key=lambda m: m.frame):
         lk = by_target.get(m.target)
@@ -95,8 +103,17 @@ def result_edit(
     edits = []
     if mode == "replace":
         for i, (keyset, events) in enumerate(plan.items()):
-            edits.append(ReplaceRange(track, keyset, start, end, events,
-                                      new_marks if (with_marks and i == 0) else None, label=label))
+            edits.append(
+                ReplaceRange(
+                    track,
+                    keyset,
+                    start,
+                    end,
+                    events,
+                    new_marks if (with_marks and i == 0) else None,
+                    label=label,
+                )
+            )
     else:
         for keyset, events in plan.items():
             edits += [InsertEvent(track, keyset, f, k, s, v) for f, k, s, v in events]
@@ -119,7 +136,10 @@ def apply_result(track, result, links, start, end, history=None, **options):
 
 def options_from(settings) -> dict:
     """``smooth`` and ``value`` apply options from a recognizer's resolved settings."""
-    return {"smooth": str(settings.get("smooth", "linear")), "value": float(settings.get("value", 1.0))}
+    return {
+        "smooth": str(settings.get("smooth", "linear")),
+        "value": float(settings.get("value", 1.0)),
+    }
 
 
 def recognize_range(
@@ -170,8 +190,128 @@ def recognize_range(
     piece = samples[a:b]
     if len(piece) == 0:
         raise RecognizerError(f"frames {start}..{end} are past the end of the sound")
-    result = run_isolated(recognizer, piece, rate, track.fps, settings, progress, cancel, text=text)
+    reference = None if len(piece) == len(samples) else reference_level(samples, rate, track.fps)
+    result = run_isolated(
+        recognizer,
+        piece,
+        rate,
+        track.fps,
+        settings,
+        progress,
+        cancel,
+        text=text,
+        reference=reference,
+    )
     values = recognizer.spec.resolve(settings)
-    edit = apply_result(track, result, links, start, end, history, mode=mode, offset=start,
-                        label=f"recognize {name}", **options_from(values))
+    edit = apply_result(
+        track,
+        result,
+        links,
+        start,
+        end,
+        history,
+        mode=mode,
+        offset=start,
+        label=f"recognize {name}",
+        **options_from(values),
+    )
     return edit, result
+
+
+def _peak_of_frames(x, first: int, count: int, a: int, total: int, rate: int, fps: float) -> float:
+    """The loudest RMS of frames ``first..first+count-1``, whose samples ``x`` start at
+    sample ``a`` of a sound of ``total`` samples (as :func:`signal.frame_rms` frames it)."""
+    from soundsync_tui.model.timing import frame_to_sample
+
+    from .signal import as_mono
+
+    x = as_mono(x)
+    edges = np.array([frame_to_sample(f, fps, rate) for f in range(first, first + count + 1)])
+    edges = np.clip(edges, 0, total) - a
+    edges = np.clip(edges, 0, len(x))
+    sq = np.concatenate([[0.0], np.cumsum(x.astype(np.float64) ** 2)])
+    counts = np.maximum(edges[1:] - edges[:-1], 1)
+    rms = np.sqrt((sq[edges[1:]] - sq[edges[:-1]]) / counts).astype(np.float32)
+    return float(rms.max()) if len(rms) else 0.0
+
+
+def peak_frame_rms(
+    read: Callable[[int, int], object],
+    total: int,
+    rate: int,
+    fps: float,
+    cancel: Callable[[], bool] | None = None,
+    *,
+    block: int = 1 << 20,
+) -> float:
+    """The RMS of the loudest frame (at ``fps``, channels mixed) of a sound of ``total``
+    samples, read a block at a time with ``read(start, end)``; what a run over part of
+    the sound passes as its ``reference``.
+
+    Raises
+    ------
+    Cancelled
+        When ``cancel()`` turns true between blocks.
+    """
+    from soundsync_tui.model.timing import frame_to_sample, frames_in
+
+    from .base import Cancelled
+
+    n = frames_in(total, fps, rate)
+    step = max(1, int(block * fps / rate))
+    peak = 0.0
+    for first in range(0, n, step):
+        if cancel is not None and cancel():
+            raise Cancelled("recognition cancelled")
+        count = min(step, n - first)
+        a = min(total, frame_to_sample(first, fps, rate))
+        b = min(total, frame_to_sample(first + count, fps, rate))
+        x = read(a, b)
+        peak = max(peak, _peak_of_frames(x, first, count, a, total, rate, fps))
+    return peak
+
+
+def reference_level(samples, rate: int, fps: float) -> float:
+    """:func:`peak_frame_rms` of samples in memory (the whole sound)."""
+    return peak_frame_rms(lambda a, b: samples[a:b], len(samples), rate, fps)
+
+
+def run_on_sound_file(
+    recognizer,
+    path,
+    start: int,
+    end: int,
+    fps: float,
+    settings=None,
+    progress=None,
+    cancel=None,
+    *,
+    text: str | None = None,
+):
+    """Run ``recognizer`` (isolated) on frames ``start..end`` of the sound file ``path``
+    with the whole sound's loudest frame as its reference: what the editor's recognizer
+    screen does in its worker.  Frame 0 of the result is ``start``.
+
+    Raises
+    ------
+    SoundError, OSError
+        When the sound cannot be read.
+    RecognizerError, Cancelled
+    """
+    from soundsync_tui.audio.source import open_sound
+    from soundsync_tui.model.timing import frame_to_sample
+
+    from .base import Cancelled
+    from .registry import run_isolated
+
+    with open_sound(path) as src:
+        rate = src.rate
+        a, b = frame_to_sample(start, fps, rate), frame_to_sample(end + 1, fps, rate)
+        samples = src.read(a, b)
+        whole = a <= 0 and b >= src.frames
+        reference = None if whole else peak_frame_rms(src.read, src.frames, rate, fps, cancel)
+    if cancel is not None and cancel():
+        raise Cancelled("recognition cancelled")
+    return run_isolated(
+        recognizer, samples, rate, fps, settings, progress, cancel, text=text, reference=reference
+    )

@@ -213,10 +213,15 @@ class Recognizer:
         cancel: Cancel | None = None,
         *,
         text: str | None = None,
+        reference: float | None = None,
     ) -> list[Match]:
         """Analyse ``samples`` (any channel count, ``(n,)`` or ``(n, channels)``) at
-        ``rate`` Hz and return matches at ``fps``.  See :meth:`analyse` for marks."""
-        return self.analyse(samples, rate, fps, settings, progress, cancel, text=text).matches
+        ``rate`` Hz and return matches at ``fps``.  See :meth:`analyse` for marks
+        and ``reference``."""
+        extra = {} if reference is None else {"reference": reference}  # old overrides
+        return self.analyse(
+            samples, rate, fps, settings, progress, cancel, text=text, **extra
+        ).matches
 
     def analyse(
         self,
@@ -228,8 +233,16 @@ class Recognizer:
         cancel: Cancel | None = None,
         *,
         text: str | None = None,
+        reference: float | None = None,
     ) -> Result:
-        """Like :meth:`recognize` but returns the full :class:`Result` (events and marks)."""
+        """Like :meth:`recognize` but returns the full :class:`Result` (events and marks).
+
+        ``reference`` is the RMS of the loudest frame (at ``fps``, channels mixed, in
+        [-1, 1] units) of the whole sound when ``samples`` are only part of it (a
+        selection); recognizers that judge loudness read it as ``job.reference`` so a
+        quiet selection is not measured against its own loudest frame.  None: the
+        samples are the whole sound.
+        """
         from soundsync_tui.model.timing import check_fps
 
         from .signal import as_mono
@@ -240,9 +253,16 @@ class Recognizer:
             raise RecognizerError(str(exc)) from None
         if not isinstance(rate, int | np.integer) or rate <= 0:
             raise RecognizerError(f"sample rate must be a positive whole number, not {rate!r}")
+        if reference is not None:
+            try:
+                reference = float(reference)
+            except (TypeError, ValueError):
+                raise RecognizerError(f"reference must be a number, not {reference!r}") from None
+            if not math.isfinite(reference) or reference < 0:
+                raise RecognizerError(f"reference must be a level >= 0, not {reference!r}")
         values = self.spec.resolve(settings)
         mono = as_mono(samples)
-        job = _Job(progress, cancel)
+        job = _Job(progress, cancel, reference)
         result = self.run(mono, int(rate), fps, values, job, text=text)
         _check_result(self.spec.name, result, {t.name for t in self.spec.active_targets(values)})
         job.report(1.0)
@@ -274,11 +294,15 @@ def _check_result(name: str, result, targets: set[str]) -> None:
 
 
 class _Job:
-    """Progress and cancellation for one run."""
+    """Progress and cancellation for one run; ``reference`` is the whole sound's
+    loudest frame RMS when the run covers only part of it (else None)."""
 
-    def __init__(self, progress: Progress | None, cancel: Cancel | None) -> None:
+    def __init__(
+        self, progress: Progress | None, cancel: Cancel | None, reference: float | None = None
+    ) -> None:
         self._progress = progress
         self._cancel = cancel
+        self.reference = reference
 
     def report(self, fraction: float) -> None:
         if self._progress is not None:

@@ -9,6 +9,7 @@ fails to import, or raises while it runs, is reported and isolated.
 from __future__ import annotations
 
 import importlib.resources
+import inspect
 import traceback
 from collections.abc import Iterable
 from importlib.metadata import EntryPoint, entry_points
@@ -153,13 +154,29 @@ class Registry:
         return instance
 
 
-def run_isolated(recognizer: Recognizer, samples, rate, fps, settings=None, progress=None,
-                 cancel=None, *, text=None) -> Result:
+def run_isolated(
+    recognizer: Recognizer,
+    samples,
+    rate,
+    fps,
+    settings=None,
+    progress=None,
+    cancel=None,
+    *,
+    text=None,
+    reference=None,
+) -> Result:
     """Run ``recognizer.analyse``; an unexpected exception becomes ``RecognizerFailed``
     naming the recognizer and the place it raised, so a broken plug-in cannot take the
-    caller down."""
+    caller down.  ``reference`` (the whole sound's loudest frame RMS, for a run over
+    part of it) is passed on unless the plug-in overrides ``analyse`` without it."""
+    extra = (
+        {"reference": reference} if reference is not None and _takes_reference(recognizer) else {}
+    )
     try:
-        return recognizer.analyse(samples, rate, fps, settings, progress, cancel, text=text)
+        return recognizer.analyse(
+            samples, rate, fps, settings, progress, cancel, text=text, **extra
+        )
     except (RecognizerError, Cancelled):
         raise
     except Exception as exc:  # noqa: BLE001
@@ -167,6 +184,19 @@ def run_isolated(recognizer: Recognizer, samples, rate, fps, settings=None, prog
         raise RecognizerFailed(
             f"recognizer {recognizer.spec.name!r} raised {exc!r} at {where.filename}:{where.lineno}"
         ) from exc
+
+
+def _takes_reference(recognizer: Recognizer) -> bool:
+    """Whether ``recognizer.analyse`` accepts ``reference=`` (a plug-in written
+    before it existed may override ``analyse`` without it)."""
+    analyse = getattr(type(recognizer), "analyse", None)
+    if analyse is Recognizer.analyse:
+        return True
+    try:
+        params = inspect.signature(recognizer.analyse).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    return any(p.name == "reference" or p.kind is p.VAR_KEYWORD for p in params)
 
 
 _default: Registry | None = None

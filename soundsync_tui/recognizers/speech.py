@@ -16,10 +16,19 @@ from .signal import frame_rms
 FILLER = {"rhubarb": "B", "preston": "etc"}
 
 
-def loudness_db(mono: np.ndarray, rate: int, fps: float) -> np.ndarray:
-    """Per-frame RMS in dB below the loudest frame (0 = loudest)."""
+def loudness_db(
+    mono: np.ndarray, rate: int, fps: float, reference: float | None = None
+) -> np.ndarray:
+    """Per-frame RMS in dB below the loudest frame (0 = loudest).
+
+    ``reference``: the RMS of the whole sound's loudest frame when ``mono`` is only
+    part of it (``job.reference``); the loudest of it and of ``mono``'s own frames is
+    0 dB.  None (the default): ``mono``'s own loudest frame.
+    """
     rms = frame_rms(mono, rate, fps).astype(np.float64)
     peak = float(rms.max()) if len(rms) else 0.0
+    if reference is not None:
+        peak = max(peak, float(reference))
     if peak <= 0:
         return np.full(len(rms), -120.0)
     return 20 * np.log10(np.maximum(rms, 1e-12) / peak)

@@ -1,4 +1,8 @@
-"""The volume recognizer: RMS loudness per frame -> closed / half / extreme."""
+"""The volume recognizer: RMS loudness per frame -> closed / half / extreme.
+
+Loudness is measured below the whole sound's loudest frame (``job.reference``
+when the run covers a selection), so a quiet selection stays quiet.
+"""
 
 from __future__ import annotations
 
@@ -34,7 +38,7 @@ class VolumeRecognizer(Recognizer):
 
     def run(self, mono, rate, fps, settings, job, *, text=None) -> Result:
         job.step(0.0)
-        db = loudness_db(mono, rate, fps)
+        db = loudness_db(mono, rate, fps, job.reference)  # the whole sound's loudest frame
         lo, hi = float(settings["half_db"]), float(settings["extreme_db"])
         lo, hi = min(lo, hi), max(lo, hi)
         lv = levels(db, (lo, hi), float(settings["hysteresis_db"]), int(settings["min_hold"]))

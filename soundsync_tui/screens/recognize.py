@@ -28,10 +28,9 @@ from textual.worker import Worker, WorkerState
 from ..audio.source import SoundError, open_sound
 from ..images.labels import printable
 from ..model.edits import Compound, SetRecognizerConfig
-from ..model.timing import frame_to_sample
-from ..recognizers.base import Cancelled, RecognizerError
+from ..recognizers.base import RecognizerError
 from ..recognizers.links import check_links, uninstalled
-from ..recognizers.registry import default_registry, run_isolated
+from ..recognizers.registry import default_registry
 from .links import LinkDialog, target_image
 from .recognize_settings import RecognizerState, SettingsPane, load_state
 
@@ -350,20 +349,18 @@ class RecognizeScreen(ModalScreen):
                                       group="recognize", exit_on_error=False)
 
     def _work(self, name, values, texts, links, start, end, text, path, fps, cancel):
-        """In the worker thread: read the range of the sound and run the recognizer."""
+        """In the worker thread: run the recognizer on the range of the sound (loudness
+        judged against the whole sound's loudest frame)."""
+        from ..recognizers.apply import run_on_sound_file
+
         recognizer = self.registry.load(name)
-        with open_sound(path) as src:
-            rate = src.rate
-            samples = src.read(frame_to_sample(start, fps, rate),
-                               frame_to_sample(end + 1, fps, rate))
-        if cancel.is_set():
-            raise Cancelled("recognition cancelled")
 
         def progress(fraction: float) -> None:
             self.fraction = fraction if math.isfinite(fraction) else 0.0
 
-        return run_isolated(recognizer, samples, rate, fps, values, progress, cancel.is_set,
-                            text=text)
+        return run_on_sound_file(
+            recognizer, path, start, end, fps, values, progress, cancel.is_set, text=text
+        )
 
     def _show_progress(self) -> None:
         if self.running:

@@ -78,12 +78,15 @@ async def run(pilot, screen):
 
 def expected_volume(sound, start, end, fps=24.0):
     """What the volume recognizer proposes for frames start..end of ``sound``,
-    read here with soundfile (not through the screen's reading code)."""
+    read here with soundfile (not through the screen's reading code); loudness is
+    judged against the whole sound's loudest frame."""
     from soundsync_tui.recognizers.registry import default_registry
+    from soundsync_tui.recognizers.signal import as_mono, frame_rms
 
     data, rate = sf.read(sound, dtype="float32", always_2d=True)
     a, b = frame_to_sample(start, fps, rate), frame_to_sample(end + 1, fps, rate)
-    result = default_registry().load("volume").analyse(data[a:b], rate, fps)
+    reference = float(frame_rms(as_mono(data), rate, fps).max())
+    result = default_registry().load("volume").analyse(data[a:b], rate, fps, reference=reference)
     keys = dict(zip(("closed", "half", "extreme"), ("closed", "open", "wide"), strict=True))
     out = []
     for m in result.matches:

@@ -96,11 +96,15 @@ def test_recognize_range_checks_links_runs_and_applies(hello, keyset_text):
     assert len(inside) >= 4
     assert {e.smooth for e in inside} == {"flat"}
     assert max(e.value for e in inside) <= 0.5
-    # the sound under frames 10..40 was analysed, and its matches moved to frame 10
+    # the sound under frames 10..40 was analysed (loudness against the whole sound's
+    # loudest frame), and its matches moved to frame 10
     from soundsync_tui.model.timing import frame_to_sample
+    from soundsync_tui.recognizers.apply import reference_level
 
     piece = hello.samples[frame_to_sample(10, 24, hello.rate) : frame_to_sample(41, 24, hello.rate)]
-    expected = [(10 + m.frame, m.strength * 0.5) for m in volume.recognize(piece, hello.rate, 24)]
+    ref = reference_level(hello.samples, hello.rate, 24)
+    expected = [(10 + m.frame, m.strength * 0.5)
+                for m in volume.recognize(piece, hello.rate, 24, reference=ref)]
     assert [(e.frame, e.value) for e in inside] == [
         (f, pytest.approx(v, abs=1e-3)) for f, v in expected if f <= 40
     ]
