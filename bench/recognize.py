@@ -11,8 +11,9 @@ runs the recognizers on one core, and prints:
 - ``phoneme_accuracy_24fps``, ``dialog_accuracy_24fps``: frames whose shape
   matches the truth at that frame or a neighbouring one (exact figures too);
 - baselines measured in the same run: a plain PocketSphinx allphone pass with a
-  one-shape-per-phone table, and a loudness-only rule (volume: closed -> X,
-  half -> B, extreme -> C);
+  one-shape-per-phone table, the phoneme recognizer's ``best_path`` decoding (its
+  rules on PocketSphinx's one best phone sequence), and a loudness-only rule
+  (volume: closed -> X, half -> B, extreme -> C);
 - the confusion table of the dialog recognizer.
 """
 
@@ -41,7 +42,9 @@ def plain_allphone(u, fps):
     """Baseline: allphone with PocketSphinx's defaults, one shape per phone, no rules."""
     segs = sphinx.recognise_phones(sphinx.prepare(u.samples, u.rate))
     shapes = phone_shapes([s.phone for s in segs], RHUBARB, "X")
-    return [Match(max(0, int(round(s.start * fps))), sh) for s, sh in zip(segs, shapes, strict=True)]
+    return [
+        Match(max(0, int(round(s.start * fps))), sh) for s, sh in zip(segs, shapes, strict=True)
+    ]
 
 
 def garbled(text: str) -> str:
@@ -63,8 +66,10 @@ def main() -> None:
     utts = [synthesize(t, voice=VOICES[i % len(VOICES)]) for i, t in enumerate(texts)]
     synth = time.perf_counter() - t0
     audio = sum(u.duration for u in utts)
-    print(f"corpus: {len(utts)} sentences, {audio:.1f} s of espeak-ng speech "
-          f"(voices {', '.join(VOICES)}), synthesised in {synth:.2f} s; {fps:g} fps")
+    print(
+        f"corpus: {len(utts)} sentences, {audio:.1f} s of espeak-ng speech "
+        f"(voices {', '.join(VOICES)}), synthesised in {synth:.2f} s; {fps:g} fps"
+    )
 
     registry = Registry()
     runs = {
@@ -75,6 +80,9 @@ def main() -> None:
             for m in registry.load("volume").recognize(u.samples, u.rate, fps)
         ],
         "baseline_allphone": lambda u: plain_allphone(u, fps),
+        "phoneme_best_path": lambda u: registry.load("phoneme").recognize(
+            u.samples, u.rate, fps, {"decoding": "best_path"}
+        ),
         "dialog_garbled": lambda u: registry.load("dialog").recognize(
             u.samples, u.rate, fps, text=garbled(u.text)
         ),
@@ -98,9 +106,12 @@ def main() -> None:
     print()
     for name in ("phoneme", "dialog", "volume"):
         print(f"{name}_rtf {figures[name][0]:.1f}")
-    print("(rtf: seconds of audio per second of this process's CPU time, i.e. one core; "
-          "wall-clock: " + ", ".join(f"{n} {figures[n][2]:.1f}" for n in ("phoneme", "dialog", "volume"))
-          + ")")
+    print(
+        "(rtf: seconds of audio per second of this process's CPU time, i.e. one core; "
+        "wall-clock: "
+        + ", ".join(f"{n} {figures[n][2]:.1f}" for n in ("phoneme", "dialog", "volume"))
+        + ")"
+    )
     for name in ("phoneme", "dialog"):
         s = scores[name]
         print(f"{name}_accuracy_{f}fps {s.accuracy:.3f}")
@@ -115,24 +126,39 @@ def main() -> None:
             marks_hit += any(
                 m.char == word[0] and abs(m.frame - start * fps) <= 1 for m in result.marks
             )
-    print(f"dialog_marks_within_1_frame {marks_hit / max(1, marks_total):.3f}  "
-          f"(word starts as espeak-ng reports them, {marks_total} words)")
+    print(
+        f"dialog_marks_within_1_frame {marks_hit / max(1, marks_total):.3f}  "
+        f"(word starts as espeak-ng reports them, {marks_total} words)"
+    )
     long_text = " ".join(texts)
     long_utt = synthesize(long_text)
     for name in ("phoneme", "dialog"):
         t = time.process_time()
-        matches = registry.load(name).recognize(long_utt.samples, long_utt.rate, fps, text=long_text)
+        matches = registry.load(name).recognize(
+            long_utt.samples, long_utt.rate, fps, text=long_text
+        )
         spent = time.process_time() - t
         s = score_matches(long_utt, matches, fps)
-        print(f"{name}_accuracy_{f}fps_one_long_sound {s.accuracy:.3f}  "
-              f"({long_utt.duration:.0f} s in one file, voice en-us, rtf {long_utt.duration / spent:.1f})")
+        print(
+            f"{name}_accuracy_{f}fps_one_long_sound {s.accuracy:.3f}  "
+            f"({long_utt.duration:.0f} s in one file, voice en-us, rtf {long_utt.duration / spent:.1f})"
+        )
     print()
     print("baselines (same run):")
     b = scores["baseline_allphone"]
-    print(f"  plain allphone, one shape per phone: accuracy {b.accuracy:.3f} "
-          f"(exact {b.exact_accuracy:.3f}), rtf {figures['baseline_allphone'][0]:.1f}")
+    print(
+        f"  plain allphone, one shape per phone: accuracy {b.accuracy:.3f} "
+        f"(exact {b.exact_accuracy:.3f}), rtf {figures['baseline_allphone'][0]:.1f}"
+    )
+    p = scores["phoneme_best_path"]
+    print(
+        f"  phoneme with decoding best_path (one best phone sequence): accuracy {p.accuracy:.3f} "
+        f"(exact {p.exact_accuracy:.3f}), rtf {figures['phoneme_best_path'][0]:.1f}"
+    )
     v = scores["volume"]
-    print(f"  loudness only (volume -> X/B/C): accuracy {v.accuracy:.3f} (exact {v.exact_accuracy:.3f})")
+    print(
+        f"  loudness only (volume -> X/B/C): accuracy {v.accuracy:.3f} (exact {v.exact_accuracy:.3f})"
+    )
     for name in ("phoneme", "dialog"):
         gain = scores[name].accuracy - b.accuracy
         print(f"  {name} vs plain allphone: {gain:+.3f}")

@@ -7,12 +7,17 @@ Decoders are made once per process and configuration, and reused.
 from __future__ import annotations
 
 import math
+import os
+import shutil
+import tempfile
 import threading
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
+from . import sphinx_model
 from .base import RecognizerError
 from .shapes import normalise_phone
 from .signal import resample, to_pcm16
@@ -180,6 +185,50 @@ def recognise_phones(pcm: bytes, tick=None, **options) -> list[PhoneSegment]:
 
 
 _LOG_BASE = math.log(1.0001)  # Segment.ascore is 1.0001 ** score
+
+
+def model_dir() -> str:
+    """The en-us acoustic model's directory."""
+    return f"{_model_path()}/en-us/en-us"
+
+
+def phone_lm_path() -> str:
+    return f"{_model_path()}/en-us/en-us-phone.lm.bin"
+
+
+@lru_cache(maxsize=4)
+def _score_dir(pid: int) -> str:
+    """A folder name of this process's own for the senone log: made afresh for
+    each decode and removed after it (so a pool worker that ends without running
+    exit handlers leaves nothing behind)."""
+    path = tempfile.mkdtemp(prefix="soundsync-senones-")
+    os.rmdir(path)
+    return path
+
+
+def senone_scores(pcm: bytes, tick=None, **options) -> np.ndarray:
+    """The acoustic model's per-frame senone scores over ``pcm`` (from
+    :func:`prepare`), as :func:`sphinx_model.read_senone_log` returns them; frame
+    ``t`` is centred at ``t * FRAME + SHIFT`` seconds.
+
+    PocketSphinx scores the senones while it runs its allphone search and logs
+    them to a file (``senlogdir``), which is read back and removed.  ``tick`` as
+    for :func:`recognise_phones`.
+    """
+    if not pcm:
+        return np.zeros((0, 0), dtype=np.int32)
+    folder = _score_dir(os.getpid())
+    decoder = _decoder("allphone", tuple(sorted({**options, "senlogdir": folder}.items())))
+    with _lock:
+        os.mkdir(folder, 0o700)
+        try:
+            _decode(decoder, pcm, tick)
+            logs = [e.path for e in os.scandir(folder) if e.name.endswith(".sen")]
+            if len(logs) != 1:
+                raise RecognizerError("PocketSphinx wrote no senone scores")
+            return sphinx_model.read_senone_log(Path(logs[0]))
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
 
 
 def has_word(word: str, **options) -> bool:

@@ -30,8 +30,12 @@ def run(name, utts, settings=None, shape_set="rhubarb", text=lambda u: u.text):
 
 def test_phoneme_accuracy_floor(corpus):
     s = run("phoneme", corpus)
-    assert s.accuracy >= 0.70
-    assert s.exact_accuracy >= 0.55
+    assert s.accuracy >= 0.74
+    assert s.exact_accuracy >= 0.60
+    # the one-best-path decoding stays available, a little less accurate
+    best = run("phoneme", corpus, {"decoding": "best_path"})
+    assert best.accuracy >= 0.70
+    assert best.exact_accuracy >= 0.55
 
 
 def test_dialog_accuracy_floor_and_beats_phoneme(corpus):

@@ -1,0 +1,180 @@
+"""Phone posteriors: the model readers, the senone log, the phone-loop HMM and its
+forward-backward pass, and shapes per animation frame."""
+
+import os
+import struct
+
+import numpy as np
+import pytest
+from scipy.special import logsumexp
+
+from soundsync_tui.recognizers import sphinx, sphinx_model
+from soundsync_tui.recognizers.base import Cancelled
+from soundsync_tui.recognizers.phone_loop import LoopSettings, PhoneLoop, bigram
+from soundsync_tui.recognizers.registry import Registry
+from soundsync_tui.recognizers.shape_posteriors import frame_posteriors, most_probable
+from soundsync_tui.recognizers.shapes import RHUBARB_SHAPES
+
+
+@pytest.fixture(scope="module")
+def phones():
+    return sphinx_model.base_phones(sphinx.model_dir())
+
+
+def test_the_model_definition_lists_the_base_phones_with_their_senones(phones):
+    assert len(phones.names) == 42
+    assert {"SIL", "AA", "M", "HH", "ZH", "+NSN+"} <= set(phones.names)
+    assert phones.senones.shape == (42, 3)
+    # the base phones' senones are the first ids, each phone its own three
+    assert sorted(phones.senones.ravel().tolist()) == list(range(126))
+    assert phones.tmat.tolist() == list(range(42))
+
+
+def test_transition_matrices_are_left_to_right_probabilities():
+    t = sphinx_model.transition_matrices(sphinx.model_dir())
+    assert t.shape == (42, 3, 4)
+    assert np.allclose(t.sum(axis=2), 1.0)
+    for j in range(3):  # a state stays or moves on by one, never back or by two
+        assert np.all(t[:, j, :j] == 0) and np.all(t[:, j, j + 2 :] == 0)
+        assert np.all(t[:, j, j] > 0) and np.all(t[:, j, j + 1] > 0)
+
+
+def _senone_log(path, n_sen, frames):
+    head = f"s3\nversion 0.1\nn_sen {n_sen}\nlogbase 1.000100\nendhdr\n".encode()
+    body = struct.pack("<I", 0x11223344)
+    for frame in frames:
+        if isinstance(frame, dict):  # sparse: ids as steps, then scores
+            ids = sorted(frame)
+            steps = np.diff([0, *ids]).astype(np.uint8)
+            body += struct.pack("<h", len(ids)) + steps.tobytes()
+            body += np.array([frame[i] for i in ids], dtype="<i2").tobytes()
+        else:
+            body += struct.pack("<h", n_sen) + np.asarray(frame, dtype="<i2").tobytes()
+    path.write_bytes(head + body)
+
+
+def test_senone_logs_are_read_dense_and_sparse(tmp_path):
+    p = tmp_path / "u.sen"
+    _senone_log(p, 6, [[0, 5, 7, 1, 2, 3], {0: 4, 2: 0, 5: 9}, [9, 8, 7, 6, 5, 0]])
+    s = sphinx_model.read_senone_log(p)
+    m = sphinx_model.MISSING
+    assert s.tolist() == [[0, 5, 7, 1, 2, 3], [4, m, 0, m, m, 9], [9, 8, 7, 6, 5, 0]]
+    p.write_bytes(b"no header here")
+    with pytest.raises(Exception, match="endhdr"):
+        sphinx_model.read_senone_log(p)
+
+
+def test_pocketsphinx_scores_every_base_phone_senone_of_real_speech(hello):
+    pcm = sphinx.prepare(hello.samples, hello.rate)
+    scores = sphinx.senone_scores(pcm)
+    frames = len(pcm) // 2 // 160  # 10 ms each (the last few, in the padding, are not scored)
+    assert frames - 6 <= len(scores) <= frames
+    phones = sphinx_model.base_phones(sphinx.model_dir())
+    speech = [i for i, n in enumerate(phones.names) if not n.startswith("+")]
+    ci = scores[:, phones.senones[speech].ravel()]
+    assert (ci.min(axis=1) == 0).mean() > 0.9  # the best senone of a frame is mostly a base phone's
+    assert (ci >= 0).all() and (ci < sphinx_model.MISSING).mean() > 0.95
+    # the same sound gives the same scores; the log's folder is gone afterwards
+    assert np.array_equal(sphinx.senone_scores(pcm), scores)
+    assert not os.path.exists(sphinx._score_dir(os.getpid()))
+
+
+def test_a_cancelled_scoring_leaves_nothing_behind(hello):
+    pcm = sphinx.prepare(hello.samples, hello.rate)
+
+    def tick(f):
+        if f > 0.3:
+            raise Cancelled()
+
+    with pytest.raises(Cancelled):
+        sphinx.senone_scores(pcm, tick)
+    assert not os.path.exists(sphinx._score_dir(os.getpid()))
+    assert len(sphinx.senone_scores(pcm)) > 0  # and the next decode works
+
+
+def _reference_posteriors(loop, scores):
+    """Forward-backward in the log domain, state by state: the textbook recursion."""
+    like = -scores[:, loop.columns].astype(float) * loop.scale
+    with np.errstate(divide="ignore"):
+        lt, ls, le = np.log(loop.trans), np.log(loop.start), np.log(loop.end)
+    t, n = like.shape
+    a = np.empty((t, n))
+    b = np.empty((t, n))
+    a[0] = ls + like[0]
+    for f in range(1, t):
+        a[f] = logsumexp(a[f - 1][:, None] + lt, axis=0) + like[f]
+    b[-1] = le
+    for f in range(t - 2, -1, -1):
+        b[f] = logsumexp(lt + (like[f + 1] + b[f + 1])[None, :], axis=1)
+    g = a + b
+    g = np.exp(g - logsumexp(g, axis=1, keepdims=True))
+    return g.reshape(t, -1, 3).sum(axis=2)
+
+
+def test_the_scaled_forward_backward_equals_the_log_domain_recursion(phones):
+    folder = sphinx.model_dir()
+    lm = bigram(sphinx.phone_lm_path(), phones.names)
+    loop = PhoneLoop(phones, sphinx_model.transition_matrices(folder), lm, LoopSettings())
+    rng = np.random.default_rng(3)
+    scores = rng.integers(0, 300, size=(40, 126)).astype(np.int32)
+    post = loop.posteriors(scores)
+    assert post.shape == (40, 42)
+    assert np.allclose(post.sum(axis=1), 1.0)
+    assert np.allclose(post, _reference_posteriors(loop, scores), atol=1e-9)
+
+
+def test_posteriors_follow_the_phone_the_sound_favours(phones):
+    loop = PhoneLoop(
+        phones,
+        sphinx_model.transition_matrices(sphinx.model_dir()),
+        bigram(sphinx.phone_lm_path(), phones.names),
+        LoopSettings(),
+    )
+    m, aa = phones.names.index("M"), phones.names.index("AA")
+    scores = np.full((60, 126), 200, dtype=np.int32)
+    scores[:30, phones.senones[m]] = 0
+    scores[30:, phones.senones[aa]] = 0
+    post = loop.posteriors(scores)
+    assert (post[2:28].argmax(axis=1) == m).all()
+    assert (post[32:].argmax(axis=1) == aa).all()
+
+    calls = []
+
+    def cancel():
+        calls.append(1)
+        if len(calls) == 2:
+            raise Cancelled()
+
+    with pytest.raises(Cancelled):
+        loop.posteriors(np.zeros((500, 126), dtype=np.int32), cancel)
+
+
+def test_frame_posteriors_sum_per_animation_frame_and_hh_takes_the_next_shape():
+    names = ("SIL", "HH", "AA", "M")
+    post = np.zeros((20, 4))
+    post[:4, 0] = 1  # silence
+    post[4:8, 1] = 1  # HH, then AA (shape D)
+    post[8:16, 2] = 1
+    post[16:, 3] = 1  # M (shape A)
+    times = np.arange(20) * 0.01 + 0.005
+    frames = frame_posteriors(post, names, "rhubarb", times, 100, 22)
+    assert frames.shape == (22, len(RHUBARB_SHAPES))
+    assert most_probable(frames, "rhubarb")[:20] == list("XXXX" + "DDDD" + "DDDDDDDD" + "AAAA")
+    assert frames[20:].sum() == 0 and most_probable(frames, "rhubarb")[20:] == ["X", "X"]
+    # at 25 fps four 10 ms frames make one animation frame; times before 0 are dropped
+    frames = frame_posteriors(post, names, "rhubarb", times - 0.02, 25, 5)
+    assert frames.sum() == pytest.approx(18)
+    assert np.allclose(frames.sum(axis=1), [4, 4, 4, 4, 2])
+
+
+def test_both_decodings_recognise_real_speech(hello):
+    from soundsync_tui.recognizers.evaluation.scoring import score_matches
+
+    rec = Registry().load("phoneme")
+    post = rec.recognize(hello.samples, hello.rate, 24)
+    best = rec.recognize(hello.samples, hello.rate, 24, {"decoding": "best_path"})
+    assert post != best
+    for matches in (post, best):
+        assert score_matches(hello, matches, 24).accuracy >= 0.6
+    with pytest.raises(Exception, match="decoding"):
+        rec.recognize(hello.samples, hello.rate, 24, {"decoding": "guess"})
