@@ -34,9 +34,16 @@ __all__ = ["ShiftRange", "ChangeFps", "ReplaceRange", "SetRecognizerConfig"]
 class ShiftRange(Edit):
     """Shift every event and mark with ``start <= frame <= end`` by ``delta``."""
 
-    def __init__(self, track: TrackFile, delta: float, start: float | None = None,
-                 end: float | None = None, *, keytracks: list[str] | None = None,
-                 marks: bool = True):
+    def __init__(
+        self,
+        track: TrackFile,
+        delta: float,
+        start: float | None = None,
+        end: float | None = None,
+        *,
+        keytracks: list[str] | None = None,
+        marks: bool = True,
+    ):
         super().__init__()
         self.track, self.delta = track, delta
         self.start = -math.inf if start is None else start
@@ -64,8 +71,9 @@ class ChangeFps(Edit):
     sync moves) or the moments in the sound (``keep="time"``: every frame is
     retimed; rounded to whole frames unless ``whole_frames`` is false)."""
 
-    def __init__(self, track: TrackFile, fps: float, keep: str = "frames", *,
-                 whole_frames: bool = True):
+    def __init__(
+        self, track: TrackFile, fps: float, keep: str = "frames", *, whole_frames: bool = True
+    ):
         super().__init__()
         if keep not in ("frames", "time"):
             raise EditError("keep must be 'frames' or 'time'")
@@ -110,7 +118,8 @@ class ChangeFps(Edit):
                 except EditError as exc:
                     raise EditError(
                         f"keytrack '{kt.name}': two events would land on one frame ({exc}); "
-                        "keep fractional frames instead to keep every event") from None
+                        "keep fractional frames instead to keep every event"
+                    ) from None
         if track.marks:
             changes = [(m, {"frame": self._retime(m.frame, ratio)}) for m in track.marks]
             changes = [(m, f) for m, f in changes if f["frame"] != m.frame]
@@ -123,12 +132,22 @@ class ReplaceRange(Edit):
     ``events`` ((frame, key, smooth, value) tuples), and, when ``marks`` is given,
     every mark there by ``marks`` ((frame, char)).  What recognizers apply."""
 
-    def __init__(self, track: TrackFile, keytrack: str, start: float, end: float,
-                 events, marks=None, label: str = "replace range"):
+    def __init__(
+        self,
+        track: TrackFile,
+        keytrack: str,
+        start: float,
+        end: float,
+        events,
+        marks=None,
+        label: str = "replace range",
+    ):
         super().__init__()
         self.track, self.keytrack, self.start, self.end = track, keytrack, start, end
-        self.new_events = [Event(_check_frame(f), _check_key(k), _check_smooth(s), _check_value(v))
-                           for f, k, s, v in events]
+        self.new_events = [
+            Event(_check_frame(f), _check_key(k), _check_smooth(s), _check_value(v))
+            for f, k, s, v in events
+        ]
         self.new_marks = None if marks is None else [(_check_frame(f), c) for f, c in marks]
         for _, c in self.new_marks or ():
             if mark_problem(c):
@@ -176,25 +195,38 @@ class SetRecognizerConfig(Edit):
                 existing.setdefault((t[0], t[1]), child)
         indent, sep = block_style(doc, block.children, block)
         keep = set()
-        last = None
         for tokens in wanted:
             line = existing.get((tokens[0], tokens[1]))
             if line is not None and id(line) not in keep:
                 keep.add(id(line))
                 if line.tokens != tokens:
                     self.step(_Rewrite(line, line.with_tokens_from(2, tokens[2:], sep)))
-                last = line
                 continue
             new = Line(indent + sep.join(tokens), doc.eol())
-            if last is not None:
-                index = next(i for i, c in enumerate(block.children) if c is last) + 1
-            else:
-                index = len(block.children)
-            self.step(_Insert(block.children, index, [new]))
-            last = new
+            self.step(_Insert(block.children, _place(block.children, tokens[0]), [new]))
         for line in existing.values():
             if id(line) not in keep:
                 self.step(_Remove(block.children, line))
         config = RecognizerConfig(self.name, dict(self.settings), list(self.links), block)
         configs = [r for r in self.file.recognizers if r.name != self.name] + [config]
         self.step(_SetAttr(self.file, "recognizers", configs))
+
+
+def _place(children: list, word: str) -> int:
+    """Where a new ``set`` or ``link`` line goes in a recognizer block: a ``set`` after
+    the last ``set`` (else before the first ``link``), a ``link`` after the last
+    ``link`` (else after the last ``set``); else at the end of the block."""
+
+    def lines_of(kind):
+        return [
+            i for i, c in enumerate(children) if (getattr(c, "tokens", None) or [None])[0] == kind
+        ]
+
+    sets, links = lines_of("set"), lines_of("link")
+    if word == "set":
+        if sets:
+            return sets[-1] + 1
+        return links[0] if links else len(children)
+    if links:
+        return links[-1] + 1
+    return sets[-1] + 1 if sets else len(children)
