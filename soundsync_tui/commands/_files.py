@@ -1,5 +1,5 @@
 """Shared by the quick-edit commands: reading a file as keyset or track (by
-content), finding its project and keyset, parsing frames, saving, and printing
+content, with the editor's rule), finding its project and keyset, parsing frames, saving, and printing
 text from files safely."""
 
 from __future__ import annotations
@@ -8,16 +8,13 @@ import sys
 from pathlib import Path
 
 from soundsync_tui.model import timing
-from soundsync_tui.model.blockfile import STATEMENT, Block, Document, parse
+from soundsync_tui.model.blockfile import Document, parse
 from soundsync_tui.model.diagnostics import Diagnostic, printable
 from soundsync_tui.model.keyset import KeysetFile, load_keyset, read_keyset
 from soundsync_tui.model.numbers import parse_number
 from soundsync_tui.model.project import Project
 from soundsync_tui.model.track import TrackFile, read_track
-from soundsync_tui.model.validate import find_keyset_for
-
-_TRACK_WORDS = {"keytrack", "marktrack", "sound", "fps"}
-_KEYSET_WORDS = {"keyset", "shapeset", "wire"}
+from soundsync_tui.model.validate import find_keyset_for, looks_like_keyset
 
 
 class FileProblem(Exception):
@@ -36,62 +33,54 @@ def fail(command: str, message: str) -> int:
     return 1
 
 
-def kind_of(doc: Document) -> str:
-    """``"track"`` or ``"keyset"``, judged by the file's top-level content (a file
-    with neither kind of content counts as a track when its name says so)."""
-    track = keyset = 0
-    for node in doc.children:
-        if node.__class__ is Block:
-            word = node.kind_name
-        elif node.kind == STATEMENT:
-            word = node.tokens[0]
-        else:
-            continue
-        if word in _TRACK_WORDS:
-            track += 1
-        elif word in _KEYSET_WORDS:
-            keyset += 1
-    if track == keyset:
-        return "keyset" if doc.path.endswith((".keyset", ".ks")) else "track"
-    return "track" if track > keyset else "keyset"
+def kind_of(data: bytes) -> str:
+    """``"track"`` or ``"keyset"`` for a file's bytes: the editor's rule
+    (:func:`~soundsync_tui.model.validate.looks_like_keyset`), so the commands and
+    the editor never disagree about a file."""
+    return "keyset" if looks_like_keyset(data) else "track"
 
 
-def read_doc(path) -> Document:
-    """Parse the file at ``path``; :class:`FileProblem` when it cannot be read."""
+def _read_bytes(path) -> bytes:
     p = Path(path)
     try:
-        data = p.read_bytes()
+        return p.read_bytes()
     except IsADirectoryError:
         raise FileProblem(f"{path}: is a folder, not a file") from None
     except FileNotFoundError:
         raise FileProblem(f"{path}: no such file") from None
     except OSError as exc:
         raise FileProblem(f"{path}: cannot be read ({exc.strerror or exc})") from None
-    return parse(data, str(path))
+
+
+def read_doc(path) -> Document:
+    """Parse the file at ``path``; :class:`FileProblem` when it cannot be read."""
+    return parse(_read_bytes(path), str(path))
 
 
 def read_any(path, *, nogeom: bool = True) -> KeysetFile | TrackFile:
     """The file at ``path`` as a keyset or track file, recognised by content."""
-    doc = read_doc(path)
-    if kind_of(doc) == "keyset":
+    data = _read_bytes(path)
+    doc = parse(data, str(path))
+    if kind_of(data) == "keyset":
         return read_keyset(doc, nogeom=nogeom)
     return read_track(doc)
 
 
 def read_track_file(path) -> TrackFile:
     """The track file at ``path`` (:class:`FileProblem` when it is not one)."""
-    doc = read_doc(path)
-    if kind_of(doc) != "track":
+    data = _read_bytes(path)
+    if kind_of(data) != "track":
         raise FileProblem(f"{path}: is a keyset file, not a track file")
-    return read_track(doc)
+    return read_track(parse(data, str(path)))
 
 
 def project_for(path, explicit=None) -> Project:
     return Project.find(path, explicit)
 
 
-def keyset_for(track: TrackFile, keyset_path=None, project: Project | None = None,
-               *, nogeom: bool = True) -> KeysetFile | None:
+def keyset_for(
+    track: TrackFile, keyset_path=None, project: Project | None = None, *, nogeom: bool = True
+) -> KeysetFile | None:
     """The keyset file given with ``--keyset``, else the one found beside the
     track or in its project (:func:`~soundsync_tui.model.validate.find_keyset_for`)."""
     if keyset_path is not None:
