@@ -4,6 +4,7 @@ player.  Wiring only: the logic is in the session and the screens."""
 
 from __future__ import annotations
 
+import asyncio
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -57,9 +58,16 @@ class Services:
 
         lane_changed(screen, self.session)
 
-    def on_change(self, session) -> None:
+    def on_change(self, session, screen=None) -> None:
         if self.recovery is not None:
-            self.recovery.changed(session)
+            delay = self.recovery.changed(session)
+            if screen is not None:
+                screen.app.recovery_due(delay)
+
+    def quitting(self) -> None:
+        """A clean quit (saved, or unsaved edits given up): no recovery copy kept."""
+        if self.recovery is not None:
+            self.recovery.quit()
 
     def save(self, screen) -> bool:
         s = self.session
@@ -92,6 +100,10 @@ class Services:
             self.session.message = "save first: there are unsaved changes"
             screen.changed(follow=False)
             return
+        if self.recovery is not None:  # the same copy keeper follows the opened track
+            self.recovery.session = services.session
+            services.recovery = self.recovery
+            screen.app.recovery_due(None)
         screen.app.replace_editor(services)
 
     def jump_to(self, screen, diagnostic) -> None:
@@ -136,8 +148,45 @@ class SoundSyncApp(App):
         if self.services.fps_question is not None:
             self.call_after_refresh(self._ask_fps)
         recovery = self.services.recovery
+        if recovery is not None:
+            loop = asyncio.get_running_loop()
+            # SIGTERM: the copy is written in the handler, then the app exits as on a
+            # quit, so the driver restores the terminal modes.
+            recovery.on_term = lambda: loop.call_soon_threadsafe(self.exit)
         if recovery is not None and recovery.pending() is not None:
             self.call_after_refresh(self._ask_restore)
+
+    _recovery_timer = None
+
+    def recovery_due(self, delay: float | None) -> None:
+        """After an edit: the recovery copy is due in ``delay`` seconds (None: not due)."""
+        if self._recovery_timer is not None:
+            self._recovery_timer.stop()
+            self._recovery_timer = None
+        if delay is not None:
+            self._recovery_timer = self.set_timer(delay, self._write_recovery)
+
+    def _write_recovery(self) -> None:
+        """The bytes are taken here, on the app's thread; the file is written in a worker."""
+        self._recovery_timer = None
+        recovery = self.services.recovery
+        taken = recovery.take(self.services.session) if recovery is not None else None
+        if taken is None:
+            return
+
+        def work() -> None:
+            try:
+                recovery.write_taken(taken)
+            except OSError as exc:
+                self.call_from_thread(self._recovery_failed, exc)
+
+        self.run_worker(work, thread=True, group="recovery")
+
+    def _recovery_failed(self, exc: OSError) -> None:
+        self.services.session.message = f"cannot write the recovery copy: {exc}"
+        for screen in self.screen_stack:
+            if isinstance(screen, EditorScreen):
+                screen.changed(follow=False)
 
     def _ask_restore(self) -> None:
         from .model.blockfile import dump_bytes
@@ -153,6 +202,7 @@ class SoundSyncApp(App):
         def done(choice):
             if choice == "restore":
                 session.replace_track(parse_track(data, session.track.path))
+                recovery.restored()
                 session.message = "restored the recovery copy (not saved yet)"
                 self.replace_editor(self.services)
             elif choice == "discard":

@@ -1,6 +1,18 @@
-"""Recovery copies: when the SSH link drops (SIGHUP) or the editor is
-terminated with unsaved edits, the track is written to the user state folder;
-the next start on that file offers to restore it.  No Textual import."""
+"""Recovery copies of unsaved edits, in the user state folder; the next start
+on that file offers to restore them.  No Textual import.
+
+A copy is written
+
+* a few seconds after the edits stop (:data:`IDLE_DELAY`), and at least every
+  :data:`LONGEST_DELAY` seconds during continuous editing: the editor asks
+  :meth:`Recovery.changed` after each edit and gets a delay back, takes the
+  bytes with :meth:`Recovery.take` on its own thread when the delay is over,
+  and writes them with :meth:`Recovery.write_taken` in a worker thread;
+* when the SSH link drops (SIGHUP) or the editor is terminated (SIGTERM),
+  from the signal handler (:meth:`Recovery.guard`).
+
+It is removed when the track is saved, when the edits are undone back to the
+saved state, and on a clean quit.  kill -9 leaves the last periodic copy."""
 
 from __future__ import annotations
 
@@ -8,16 +20,23 @@ import contextlib
 import hashlib
 import os
 import signal
+import threading
+import time
 from pathlib import Path
 
 from .model.blockfile import dump_bytes
 from .model.save import atomic_write
 
+IDLE_DELAY = 5.0  # seconds after the last edit
+LONGEST_DELAY = 30.0  # seconds from the first unwritten edit, however fast the keys come
+
 
 def recovery_dir() -> Path:
     from platformdirs import user_state_dir
 
-    return Path(os.environ.get("SOUNDSYNC_TUI_STATE") or user_state_dir("soundsync-tui")) / "recovery"
+    return (
+        Path(os.environ.get("SOUNDSYNC_TUI_STATE") or user_state_dir("soundsync-tui")) / "recovery"
+    )
 
 
 def recovery_file(track_path: str) -> Path:
@@ -26,13 +45,37 @@ def recovery_file(track_path: str) -> Path:
 
 
 class Recovery:
-    def __init__(self, track_path: str):
-        self.path = recovery_file(track_path)
+    def __init__(
+        self,
+        track_path: str,
+        *,
+        idle: float = IDLE_DELAY,
+        longest: float = LONGEST_DELAY,
+        clock=time.monotonic,
+    ):
+        self._track_path = track_path
         self.session = None
+        self.idle, self.longest, self.clock = idle, longest, clock
+        self.on_term = None  # set by the running app: ask it to exit (from the signal handler)
+        self._first_unwritten: float | None = None  # clock time of the oldest edit not in the copy
+        self._generation = 0  # bumped by discard: a write taken before it is dropped
+        self._taken = self._stored = 0  # numbers of copies taken / last written (in order)
+        self._written: set[Path] = set()  # copies this run wrote (not an earlier run's)
+        self._closed = False
+        self._lock = threading.RLock()
 
     @classmethod
-    def for_session(cls, session) -> Recovery:
-        return cls(session.track.path)
+    def for_session(cls, session, **kw) -> Recovery:
+        rec = cls(session.track.path, **kw)
+        rec.session = session
+        return rec
+
+    @property
+    def path(self) -> Path:
+        """Keyed by the track's path as it is now (save-as moves it)."""
+        return recovery_file(
+            self.session.track.path if self.session is not None else self._track_path
+        )
 
     def pending(self) -> bytes | None:
         try:
@@ -41,42 +84,117 @@ class Recovery:
             return None
 
     def when(self) -> str:
-        import time
-
         try:
             return time.strftime("%Y-%m-%d %H:%M", time.localtime(self.path.stat().st_mtime))
         except OSError:
             return "earlier"
 
-    def write(self, session) -> Path | None:
-        if not session.dirty:
+    # -- periodic copies --------------------------------------------------------------
+    def changed(self, session) -> float | None:
+        """After an edit (on the editing thread): the seconds until a copy is due,
+        or None when none is (no unsaved edits: this run's copy is removed)."""
+        self.session = session
+        if self._closed:
             return None
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write(self.path, dump_bytes(session.track.doc))
-        return self.path
+        if not session.dirty:
+            self._first_unwritten = None
+            if self._written:
+                self.discard()
+            return None
+        now = self.clock()
+        if self._first_unwritten is None:
+            self._first_unwritten = now
+        return max(0.0, min(now + self.idle, self._first_unwritten + self.longest) - now)
+
+    def take(self, session=None):
+        """The copy to write, taken on the editing thread (the document is not read
+        by another thread while it may change), or None when there is nothing to write."""
+        session = session or self.session
+        if session is None or self._closed or not session.dirty:
+            return None
+        self._first_unwritten = None
+        self._taken += 1
+        return self.path, dump_bytes(session.track.doc), self._generation, self._taken
+
+    def write_taken(self, taken) -> Path | None:
+        """Write what :meth:`take` returned (any thread), unless the copy was
+        discarded since (saved, undone, quit) or a later copy was written first."""
+        path, data, generation, number = taken
+        with self._lock:
+            if generation != self._generation or self._closed or number <= self._stored:
+                return None
+            path.parent.mkdir(parents=True, exist_ok=True)
+            atomic_write(path, data)
+            self._stored = number
+            self._written.add(path)
+            return path
+
+    # -- now ----------------------------------------------------------------------
+    def write(self, session) -> Path | None:
+        """Write the copy now (signal handlers, tests)."""
+        with self._lock:
+            taken = self.take(session)
+            return self.write_taken(taken) if taken is not None else None
 
     def discard(self) -> None:
-        with contextlib.suppress(OSError):
-            self.path.unlink()
+        with self._lock:
+            self._generation += 1
+            self._first_unwritten = None
+            for path in {self.path, *self._written}:
+                with contextlib.suppress(OSError):
+                    path.unlink()
+            self._written.clear()
 
-    def changed(self, session) -> None:
-        self.session = session
+    def restored(self) -> None:
+        """The pending copy was restored into this run: it is this run's copy now."""
+        self._written.add(self.path)
 
     def saved(self, session) -> None:
+        self.session = session
         self.discard()
 
+    def quit(self) -> None:
+        """A clean quit: this run's copy is removed, none is written after.  A copy
+        left by an earlier run that the user did not restore is kept."""
+        with self._lock:
+            self._closed = True
+            self._generation += 1
+            for path in self._written:
+                with contextlib.suppress(OSError):
+                    path.unlink()
+            self._written.clear()
+
+    # -- signals ------------------------------------------------------------------
     @contextlib.contextmanager
     def guard(self, session):
-        """Write a recovery copy on SIGHUP/SIGTERM while ``session`` has unsaved edits."""
-        self.session = session
+        """Write a recovery copy on SIGHUP/SIGTERM while ``session`` has unsaved edits.
+
+        SIGHUP (the terminal is gone) then ends the process at once.  SIGTERM asks
+        the running app to exit through :attr:`on_term` (so the terminal modes are
+        restored) and is re-raised once the app has returned; without a running
+        app, or on a second SIGTERM, the process ends at once."""
+        if self.session is None:
+            self.session = session
         old = {}
+        terminated = []
+
+        def die(signum):
+            signal.signal(signum, old.get(signum, signal.SIG_DFL))
+            os.kill(os.getpid(), signum)
 
         def handler(signum, frame):
             try:
                 self.write(self.session)
-            finally:
-                signal.signal(signum, old.get(signum, signal.SIG_DFL))
-                os.kill(os.getpid(), signum)
+            except Exception:  # noqa: BLE001 - dying anyway; the copy is best effort
+                pass
+            if signum == signal.SIGTERM and not terminated and self.on_term is not None:
+                terminated.append(signum)
+                try:
+                    self.on_term()
+                    return
+                except Exception:  # noqa: BLE001 - the app is gone: end as before
+                    pass
+            die(signum)
 
         for sig in (signal.SIGHUP, signal.SIGTERM):
             try:
@@ -86,6 +204,9 @@ class Recovery:
         try:
             yield self
         finally:
+            self.on_term = None
             for sig, h in old.items():
                 with contextlib.suppress(ValueError, OSError):
                     signal.signal(sig, h)
+            if terminated:
+                die(terminated[0])

@@ -123,7 +123,7 @@ class EditorScreen(Screen):
         s.update_selection()
         if doc:
             self.view.set_length(s.length)
-            self.services.on_change(s)
+            self.services.on_change(s, self)
         self.timeline.update()
         self.query_one(InfoBar).refresh()
         self.services.show_pose(self, s.playhead)
@@ -430,22 +430,24 @@ class EditorScreen(Screen):
         from .dialogs import Choice
 
         if not self.session.dirty:
-            self.playback.close()
-            self.app.exit()
+            self._quit()
             return
 
         def done(choice):
             if choice == "save":
                 if self.services.save(self):
-                    self.playback.close()
-                    self.app.exit()
+                    self._quit()
             elif choice == "discard":
-                self.playback.close()
-                self.app.exit()
+                self._quit()
 
         self.app.push_screen(Choice("There are unsaved changes. Save them before quitting?",
                                     [("save", "Save"), ("discard", "Quit without saving"),
                                      ("cancel", "Cancel")]), done)
+
+    def _quit(self) -> None:
+        self.playback.close()
+        self.services.quitting()
+        self.app.exit()
 
     # -- mouse and panels ------------------------------------------------------------
     @on(Timeline.Clicked)
