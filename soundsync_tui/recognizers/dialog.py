@@ -64,7 +64,9 @@ def dictionary_words(words: list[tuple[str, str]]) -> tuple[list[tuple[str, str]
             dropped.append(written)
     notes = []
     if guessed:
-        notes.append("words not in the dictionary, pronounced from their spelling: " + " ".join(guessed))
+        notes.append(
+            "words not in the dictionary, pronounced from their spelling: " + " ".join(guessed)
+        )
     if dropped:
         notes.append("words that cannot be pronounced, left out: " + " ".join(dropped))
     return known, notes
@@ -128,8 +130,9 @@ def _within(word: sphinx.WordSegment, lo: float, hi: float) -> sphinx.WordSegmen
     return sphinx.WordSegment(word.word, start, end, word.phones, word.score)
 
 
-def _onset(word: sphinx.WordSegment, db: np.ndarray, quiet: float, fps: float,
-           leading: bool = False) -> int:
+def _onset(
+    word: sphinx.WordSegment, db: np.ndarray, quiet: float, fps: float, leading: bool = False
+) -> int:
     """The frame a word is first heard: its aligned start, moved past a pause the
     alignment gave it (alignment prefers words to pauses): past the first quiet run
     in the word's first half, else to its first loud frame.  For the ``leading``
@@ -164,9 +167,13 @@ class DialogRecognizer(PhonemeRecognizer):
         free = free_phones(mono, rate, settings, job, 0.02, 0.38)
         groups = self._groups(mono, rate, settings, known, job) if known else None
         if not groups:
-            notes.append("the text could not be aligned to the sound; shapes follow the sound alone")
+            notes.append(
+                "the text could not be aligned to the sound; shapes follow the sound alone"
+            )
             phones = [(p.phone, p.start, p.end) for p in free]
-            return Result(shapes_from_phones(phones, mono, rate, fps, settings), [], notes)
+            return Result(
+                shapes_from_phones(phones, mono, rate, fps, settings, job.reference), [], notes
+            )
         job.step(0.5)
         reference = _frame_scores(free, int(len(mono) / rate / sphinx.FRAME) + 200)
         limit = float(settings.get("mismatch", 0.0))
@@ -192,10 +199,12 @@ class DialogRecognizer(PhonemeRecognizer):
                 else:
                     phones += [(p.phone, p.start, p.end) for p in w.phones]
             pairs += [(word, seg, lo, hi) for word, seg in zip(words, spoken, strict=True)]
-        matches = shapes_from_phones(phones, mono, rate, fps, settings)
+        matches = shapes_from_phones(phones, mono, rate, fps, settings, job.reference)
         if lost:
-            notes.append("parts of the text could not be aligned; shapes there follow the sound: "
-                         + " ".join(lost))
+            notes.append(
+                "parts of the text could not be aligned; shapes there follow the sound: "
+                + " ".join(lost)
+            )
         if doubtful:
             notes.append(
                 "words that do not seem to match the sound (shapes there follow the sound): "
@@ -203,7 +212,7 @@ class DialogRecognizer(PhonemeRecognizer):
             )
         marks = []
         if settings.get("marks", "on") == "on":
-            db = loudness_db(mono, rate, fps)
+            db = loudness_db(mono, rate, fps, job.reference)
             quiet = float(settings["silence_db"])
             piece = None
             for (written, _), seg, lo, hi in pairs:

@@ -90,12 +90,19 @@ class PhoneLoop:
 
     def posteriors(self, scores: np.ndarray, cancel=None) -> np.ndarray:
         """``(frames, phones)`` posteriors (rows sum to 1) from per-frame senone
-        scores as :func:`sphinx_model.read_senone_log` returns them.  ``cancel()``
-        is called every second of frames and may raise."""
-        frames = len(scores)
+        scores as :func:`sphinx_model.read_senone_log` returns them (indexed by
+        senone id).  ``cancel()`` is called every second of frames and may raise."""
         k = len(self.phones.names)
+        states = self.state_posteriors(scores, cancel)[:, self.columns]
+        return states.reshape(len(scores), k, 3).sum(axis=2)
+
+    def state_posteriors(self, scores: np.ndarray, cancel=None) -> np.ndarray:
+        """``(frames, senones)``: the probability of being in each base phone state
+        (columns by senone id up to the last base phone senone, as ``scores``)."""
+        frames = len(scores)
+        out = np.zeros((frames, int(self.columns.max()) + 1))
         if frames == 0:
-            return np.zeros((0, k))
+            return out
         like = np.exp(-scores[:, self.columns].astype(np.float64) * self.scale)
         alpha = np.empty_like(like)
         a = self.start * like[0]
@@ -115,4 +122,5 @@ class PhoneLoop:
             b /= b.sum()
             post[f] *= b
         post /= post.sum(axis=1, keepdims=True)
-        return post.reshape(frames, k, 3).sum(axis=2)
+        out[:, self.columns] = post
+        return out

@@ -2,9 +2,12 @@
 
 Two decodings (the ``decoding`` setting):
 
-- ``posterior`` (the default): the acoustic model's senone scores drive a phone
-  loop whose forward-backward pass gives each 10 ms the probability of every phone
+- ``posterior`` (the default): the acoustic model's senone scores (computed here,
+  :mod:`.gmm_scoring`, on PocketSphinx's features) drive a phone loop whose
+  forward-backward pass gives each 10 ms the probability of every phone
   (:mod:`.phone_loop`); each animation frame takes the shape most probably seen.
+  With ``adaptation on`` (the default) a first pass adapts the model's means to
+  the voice (unsupervised MLLR) and the sound is scored again.
 - ``best_path``: PocketSphinx's allphone search, one best phone sequence, each frame
   the shape of the phone covering most of it.
 """
@@ -19,6 +22,7 @@ from soundsync_tui.model.timing import frames_in
 
 from . import sphinx, sphinx_model
 from .base import Recognizer, Result
+from .gmm_scoring import Scorer, as_scores, features
 from .phone_loop import LoopSettings, PhoneLoop, bigram
 from .pieces import cut_points
 from .rules import Rules
@@ -61,6 +65,32 @@ def _loop(settings: LoopSettings) -> PhoneLoop:
     return PhoneLoop(phones, sphinx_model.transition_matrices(folder), lm, settings)
 
 
+@lru_cache(maxsize=1)
+def _scorer() -> Scorer:
+    return Scorer(sphinx_model.acoustic_model(sphinx.model_dir()))
+
+
+ADAPTATION_PRIOR = 75.0  # frames' worth of evidence that the voice needs no transform
+
+
+def phone_posteriors(pcm: bytes, loop: PhoneLoop, adapt: bool, tick, check) -> np.ndarray:
+    """``(frames, phones)`` posteriors of one piece: features, senone scores, and
+    (``adapt``) a second scoring with the model adapted to this voice.  ``tick``
+    gets the fraction done; ``check`` may raise to cancel."""
+    scorer = _scorer()
+    feats = features(sphinx.cepstra(pcm))
+    first = 0.4 if adapt else 0.8
+    scored = scorer.score(feats, tick=lambda f: tick(first * f))
+    if adapt and len(feats[0]):
+        states = loop.state_posteriors(as_scores(scored.loglik), check)
+        means = scorer.adapted_means(feats, scored, states, ADAPTATION_PRIOR)
+        tick(0.5)
+        scored = scorer.score(feats, means, tick=lambda f: tick(0.5 + 0.4 * f))
+    post = loop.posteriors(as_scores(scored.loglik), check)
+    tick(1.0)
+    return post
+
+
 def shape_probabilities(mono, rate, fps, settings, job, start: float, span: float) -> np.ndarray:
     """``(frames, shapes)``: how probably each animation frame shows each shape (of
     the ``shapes`` setting), from the phone posteriors, piece by piece."""
@@ -70,22 +100,16 @@ def shape_probabilities(mono, rate, fps, settings, job, start: float, span: floa
             language_weight=float(settings["language_weight"]),
         )
     )
+    adapt = str(settings.get("adaptation", "on")) == "on"
     shape_set = Rules.from_settings(settings).shape_set
     n = frames_in(len(mono), fps, rate)
-    out = None
+    names = loop.phones.names
+    out = frame_posteriors(np.zeros((0, len(names))), names, shape_set, np.zeros(0), fps, n)
     for a, _b, pcm, tick in _pieces(mono, rate, settings, job, start, span):
-        scores = sphinx.senone_scores(pcm, tick)
-        post = loop.posteriors(scores, job.check)
+        post = phone_posteriors(pcm, loop, adapt, tick, job.check)
         times = a / rate + np.arange(len(post)) * sphinx.FRAME + sphinx.SHIFT
-        part = frame_posteriors(post, loop.phones.names, shape_set, times, fps, n)
-        out = part if out is None else out + part
-    return (
-        out
-        if out is not None
-        else frame_posteriors(
-            np.zeros((0, len(loop.phones.names))), loop.phones.names, shape_set, np.zeros(0), fps, n
-        )
-    )
+        out += frame_posteriors(post, names, shape_set, times, fps, n)
+    return out
 
 
 class PhonemeRecognizer(Recognizer):
@@ -98,7 +122,7 @@ class PhonemeRecognizer(Recognizer):
         if str(settings.get("decoding", "posterior")) == "best_path":
             segs = free_phones(mono, rate, settings, job, 0.05, 0.85)
             phones = [(s.phone, s.start, s.end) for s in segs]
-            return Result(shapes_from_phones(phones, mono, rate, fps, settings))
+            return Result(shapes_from_phones(phones, mono, rate, fps, settings, job.reference))
         probs = shape_probabilities(mono, rate, fps, settings, job, 0.05, 0.85)
         frames = most_probable(probs, Rules.from_settings(settings).shape_set)
-        return Result(shapes_from_frames(frames, mono, rate, fps, settings))
+        return Result(shapes_from_frames(frames, mono, rate, fps, settings, job.reference))

@@ -40,24 +40,31 @@ def shapes_from_phones(
     rate: int,
     fps: float,
     settings: Mapping[str, object],
+    reference: float | None = None,
 ) -> list[Match]:
     """Timed phones to matches: per-frame shapes, corrected by loudness (quiet frames
     are pauses; a recognised pause over sound is speech), then the animation rules."""
     rules = Rules.from_settings(settings)
     n = frames_in(len(mono), fps, rate)
     frames = frame_shapes(segments, fps, n, rules.shape_set)
-    return shapes_from_frames(frames, mono, rate, fps, settings)
+    return shapes_from_frames(frames, mono, rate, fps, settings, reference)
 
 
 def shapes_from_frames(
-    frames: list[str], mono: np.ndarray, rate: int, fps: float, settings: Mapping[str, object]
+    frames: list[str],
+    mono: np.ndarray,
+    rate: int,
+    fps: float,
+    settings: Mapping[str, object],
+    reference: float | None = None,
 ) -> list[Match]:
     """Per-frame shapes to matches: corrected by loudness (quiet frames are pauses;
-    a pause over sound is speech), then the animation rules."""
+    a pause over sound is speech; ``reference`` as for :func:`loudness_db`), then
+    the animation rules."""
     rules = Rules.from_settings(settings)
     frames = list(frames)
     rest, filler = REST[rules.shape_set], FILLER[rules.shape_set]
-    db = loudness_db(mono, rate, fps)
+    db = loudness_db(mono, rate, fps, reference)
     threshold = float(settings.get("silence_db", -38.0))
     for f in range(min(len(frames), len(db))):
         if db[f] < threshold:

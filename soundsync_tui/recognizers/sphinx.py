@@ -177,7 +177,9 @@ def recognise_phones(pcm: bytes, tick=None, **options) -> list[PhoneSegment]:
         segs = [(s.word, s.start_frame, s.end_frame, s.ascore) for s in decoder.seg()]
     return [
         PhoneSegment(
-            normalise_phone(w), a * FRAME + SHIFT, (b + 1) * FRAME + SHIFT,
+            normalise_phone(w),
+            a * FRAME + SHIFT,
+            (b + 1) * FRAME + SHIFT,
             math.log(max(p, 1e-300)) / _LOG_BASE,
         )
         for w, a, b, p in segs
@@ -231,6 +233,33 @@ def senone_scores(pcm: bytes, tick=None, **options) -> np.ndarray:
             shutil.rmtree(folder, ignore_errors=True)
 
 
+def cepstra(pcm: bytes) -> np.ndarray:
+    """PocketSphinx's front end over ``pcm`` (from :func:`prepare`): ``(frames, 13)``
+    cepstra before normalisation, frame ``t`` centred at ``t * FRAME + SHIFT``
+    seconds.  Only the features are computed (no search); PocketSphinx logs them to
+    a file (``mfclogdir``), which is read back and removed."""
+    if not pcm:
+        return np.zeros((0, 13))
+    folder = _score_dir(os.getpid())
+    options = (("beam", 1e-2), ("mfclogdir", folder), ("pbeam", 1e-2), ("wbeam", 1e-2))
+    decoder = _decoder("allphone", options)
+    with _lock:
+        os.mkdir(folder, 0o700)
+        try:
+            decoder.reinit_feat()
+            decoder.start_utt()
+            try:
+                decoder.process_raw(pcm, no_search=True, full_utt=True)
+            finally:
+                decoder.end_utt()
+            logs = [e.path for e in os.scandir(folder) if e.name.endswith(".mfc")]
+            if len(logs) != 1:
+                raise RecognizerError("PocketSphinx wrote no features")
+            return sphinx_model.read_cepstra(Path(logs[0]))
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
+
+
 def has_word(word: str, **options) -> bool:
     """Whether the pronouncing dictionary knows ``word``."""
     decoder = _decoder("align", tuple(sorted(options.items())))
@@ -238,7 +267,9 @@ def has_word(word: str, **options) -> bool:
         return decoder.lookup_word(word) is not None
 
 
-def word_times(pcm: bytes, words: list[str], tick=None, **options) -> list[tuple[str, float, float]]:
+def word_times(
+    pcm: bytes, words: list[str], tick=None, **options
+) -> list[tuple[str, float, float]]:
     """Word-level forced alignment only (the first pass of :func:`align_words`):
     ``(word, start, end)`` of the words and pauses, or an empty list when it fails
     (``tick`` as for :func:`recognise_phones`)."""

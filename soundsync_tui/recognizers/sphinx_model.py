@@ -121,3 +121,91 @@ def base_phones(model_dir: str) -> BasePhones:
 @lru_cache(maxsize=2)
 def transition_matrices(model_dir: str) -> np.ndarray:
     return read_transition_matrices(Path(model_dir) / "transition_matrices")
+
+
+def read_gaussians(path: Path) -> np.ndarray:
+    """Means or variances: ``(codebooks, streams, densities, dims)`` float64 (all
+    streams must have the same width)."""
+    data = path.read_bytes()
+    at = _header_end(data, str(path))
+    if struct.unpack_from("<I", data, at)[0] != _BYTE_ORDER:
+        raise RecognizerError(f"{path}: unexpected byte order")
+    at += 4
+    n_cb, n_feat, n_dens = struct.unpack_from("<3i", data, at)
+    widths = struct.unpack_from(f"<{n_feat}i", data, at + 12)
+    (total,) = struct.unpack_from("<i", data, at + 12 + 4 * n_feat)
+    if len(set(widths)) != 1 or total != n_cb * n_dens * sum(widths):
+        raise RecognizerError(f"{path}: unexpected layout {n_cb} {n_feat} {n_dens} {widths}")
+    values = np.frombuffer(data, dtype="<f4", count=total, offset=at + 16 + 4 * n_feat)
+    return values.reshape(n_cb, n_feat, n_dens, widths[0]).astype(np.float64)
+
+
+def read_mixture_weights(path: Path) -> np.ndarray:
+    """A PTM model's mixture weights (``sendump``): ``(streams, densities, senones)``
+    probabilities (stored as 8-bit negative logs in ``SCORE_UNIT`` steps)."""
+    data = path.read_bytes()
+    at = 0
+    features = 0
+    clusters = 0
+    while True:  # length-prefixed strings up to an empty one
+        (n,) = struct.unpack_from("<i", data, at)
+        at += 4
+        if n == 0:
+            break
+        text = data[at : at + n].rstrip(b"\0").decode("ascii", "replace")
+        at += n
+        key, _, value = text.partition(" ")
+        if key == "feature_count":
+            features = int(value)
+        elif key == "cluster_count":
+            clusters = int(value)
+    n_dens, n_sen = struct.unpack_from("<2i", data, at)
+    at += 8
+    if clusters or not features or len(data) - at != features * n_dens * n_sen:
+        raise RecognizerError(f"{path}: unexpected mixture-weight layout")
+    codes = np.frombuffer(data, dtype=np.uint8, offset=at).reshape(features, n_dens, n_sen)
+    return np.exp(-SCORE_UNIT * codes.astype(np.float64))
+
+
+def read_cepstra(path: Path, width: int = 13) -> np.ndarray:
+    """A Sphinx cepstrum file (as ``mfclogdir`` writes): a float count, then the
+    floats, big- or little-endian; ``(frames, width)`` float64."""
+    data = path.read_bytes()
+    for order in (">", "<"):
+        (count,) = struct.unpack_from(order + "i", data, 0) if len(data) >= 4 else (-1,)
+        if count >= 0 and 4 + 4 * count == len(data) and count % width == 0:
+            values = np.frombuffer(data, dtype=order + "f4", count=count, offset=4)
+            return values.reshape(-1, width).astype(np.float64)
+    raise RecognizerError(f"{path}: not a cepstrum file")
+
+
+@dataclass(frozen=True)
+class AcousticModel:
+    """What scoring the base phones' senones needs: per stream (c, delta, delta-delta)
+    the codebooks' Gaussians and the base senones' mixture weights."""
+
+    means: np.ndarray  # (codebooks, streams, densities, dims)
+    variances: np.ndarray  # same shape, floored
+    weights: np.ndarray  # (streams, densities, base senones)
+    phones: BasePhones
+
+
+VARIANCE_FLOOR = 1e-4  # PocketSphinx's default -varfloor
+
+
+@lru_cache(maxsize=2)
+def acoustic_model(model_dir: str) -> AcousticModel:
+    folder = Path(model_dir)
+    params = (folder / "feat.params").read_text(encoding="ascii", errors="replace").split()
+    want = {"-feat": "1s_c_d_dd", "-svspec": "0-12/13-25/26-38", "-model": "ptm"}
+    for key, value in want.items():
+        if key in params and params[params.index(key) + 1] != value:
+            raise RecognizerError(f"{folder}: {key} is not {value}; only that model is supported")
+    phones = base_phones(model_dir)
+    means = read_gaussians(folder / "means")
+    variances = np.maximum(read_gaussians(folder / "variances"), VARIANCE_FLOOR)
+    n_ci_sen = phones.senones.size
+    weights = read_mixture_weights(folder / "sendump")[:, :, :n_ci_sen]
+    if means.shape[0] != len(phones.names) or phones.senones.max() >= n_ci_sen:
+        raise RecognizerError(f"{folder}: one codebook per base phone expected")
+    return AcousticModel(means, variances, weights, phones)

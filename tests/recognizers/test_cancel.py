@@ -89,9 +89,17 @@ def test_the_recognizers_stop_midway_through_a_long_line(long_line, name, after)
     c = Canceller(after=after)
     rec = Registry().load(name)
     with pytest.raises(Cancelled):
-        rec.recognize(long_line.samples, long_line.rate, 24, progress=c.report,
-                      cancel=c.flag.is_set, text=long_line.text)
-    assert len(c.reports) == after and c.reports[-1] < 0.1
+        rec.recognize(
+            long_line.samples,
+            long_line.rate,
+            24,
+            progress=c.report,
+            cancel=c.flag.is_set,
+            text=long_line.text,
+        )
+    # stopped at the first report after the cancel, early in the work (phoneme
+    # reports every 2 s of sound scored, dialog every half second decoded)
+    assert len(c.reports) == after and c.reports[-1] < 0.15
 
 
 def test_the_result_does_not_depend_on_the_step(long_line, monkeypatch):
