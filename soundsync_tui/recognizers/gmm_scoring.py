@@ -23,7 +23,6 @@ import numpy as np
 
 from .sphinx_model import SCORE_UNIT, AcousticModel
 
-
 CHUNK = 200  # frames scored at a time (2 s): the steps at which a cancel is seen
 
 
