@@ -29,7 +29,12 @@ import time  # noqa: E402
 
 from soundsync_tui.recognizers import sphinx  # noqa: E402
 from soundsync_tui.recognizers.base import Match  # noqa: E402
-from soundsync_tui.recognizers.evaluation.corpus import HARVARD, VOICES  # noqa: E402
+from soundsync_tui.recognizers.evaluation.corpus import (  # noqa: E402
+    HARVARD,
+    HARVARD_TUNING,
+    TUNING_VOICES,
+    VOICES,
+)
 from soundsync_tui.recognizers.evaluation.espeak import synthesize  # noqa: E402
 from soundsync_tui.recognizers.evaluation.scoring import Score, score_matches  # noqa: E402
 from soundsync_tui.recognizers.registry import Registry  # noqa: E402
@@ -59,16 +64,25 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sentences", type=int, default=len(HARVARD))
     parser.add_argument("--fps", type=float, default=24.0)
+    parser.add_argument(
+        "--corpus",
+        choices=("benchmark", "tuning"),
+        default="benchmark",
+        help="tuning: the sentences and voices the settings were chosen on",
+    )
     args = parser.parse_args()
     fps = args.fps
-    texts = HARVARD[: args.sentences]
+    sentences, voices = (
+        (HARVARD, VOICES) if args.corpus == "benchmark" else (HARVARD_TUNING, TUNING_VOICES)
+    )
+    texts = sentences[: args.sentences]
     t0 = time.perf_counter()
-    utts = [synthesize(t, voice=VOICES[i % len(VOICES)]) for i, t in enumerate(texts)]
+    utts = [synthesize(t, voice=voices[i % len(voices)]) for i, t in enumerate(texts)]
     synth = time.perf_counter() - t0
     audio = sum(u.duration for u in utts)
     print(
         f"corpus: {len(utts)} sentences, {audio:.1f} s of espeak-ng speech "
-        f"(voices {', '.join(VOICES)}), synthesised in {synth:.2f} s; {fps:g} fps"
+        f"(voices {', '.join(voices)}), synthesised in {synth:.2f} s; {fps:g} fps"
     )
 
     registry = Registry()

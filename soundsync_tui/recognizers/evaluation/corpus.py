@@ -36,3 +36,42 @@ HARVARD = (
 )
 
 VOICES = ("en-us", "en-us+m3", "en-us+f2")
+
+# A second set (Harvard lists 3-5) and other voices, kept apart from the first: the
+# recognizers' tuned settings (phoneme: acoustic scale, language weight, insertion
+# bonus, adaptation prior) were chosen on this set, and the benchmark reports the
+# first (``python bench/recognize.py --corpus tuning`` scores this one).
+HARVARD_TUNING = (
+    "The wrist was badly strained and hung limp.",
+    "The stray cat gave birth to kittens.",
+    "The young girl gave no clear response.",
+    "The meal was cooked before the bell rang.",
+    "What joy there is in living.",
+    "A king ruled the state in the early days.",
+    "The ship was torn apart on the sharp reef.",
+    "Sickness kept him home the third week.",
+    "The wide road shimmered in the hot sun.",
+    "The lazy cow lay in the cool grass.",
+    "Lift the square stone over the fence.",
+    "The rope will bind the seven books at once.",
+    "Hop over the fence and plunge in.",
+    "The friendly gang left the drug store.",
+    "Mesh wire keeps chicks inside.",
+    "The frosty air passed through the coat.",
+    "The crooked maze failed to fool the mouse.",
+    "Adding fast leads to wrong sums.",
+    "The show was a flop from the very start.",
+    "A saw is a tool used for making boards.",
+    "The wagon moved on well oiled wheels.",
+    "March the soldiers past the next hill.",
+    "A cup of sugar makes sweet fudge.",
+    "Place a rosebush near the porch steps.",
+    "Both lost their lives in the raging storm.",
+    "We talked of the side show in the circus.",
+    "Use a pencil to write the first draft.",
+    "He ran half way to the hardware store.",
+    "The clock struck to mark the third period.",
+    "A small creek cut across the field.",
+)
+
+TUNING_VOICES = ("en-us+m1", "en-us+f3", "en-us+m7")
