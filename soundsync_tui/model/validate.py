@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from .diagnostics import Diagnostic, Reporter
@@ -30,17 +31,23 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
     if keysets is None:
         if track.keytracks:
             kt = track.keytracks[0]
-            rep.warning(kt.block.begin.lineno, 1, "no-keyset",
-                        "no keyset file was found for this track, so its keys are not checked "
-                        "(give one with --keyset)")
+            rep.warning(
+                kt.block.begin.lineno,
+                1,
+                "no-keyset",
+                "no keyset file was found for this track, so its keys are not checked "
+                "(give one with --keyset)",
+            )
         return rep.finish()
     for kt in track.keytracks:
         ks = keysets.sets.get(kt.name)
         begin = kt.block.begin
         if ks is None:
             if kt.name in keysets.rejected:
-                why = (f"keyset '{kt.name}' is defined more than once in {keysets.path} "
-                       "and is not loaded")
+                why = (
+                    f"keyset '{kt.name}' is defined more than once in {keysets.path} "
+                    "and is not loaded"
+                )
             else:
                 known = ", ".join(keysets.sets) or "none"
                 why = f"keytrack '{kt.name}' names no keyset of {keysets.path} (it has: {known})"
@@ -52,9 +59,13 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
             continue
         for ev in kt.events:
             if ev.key in unknown:
-                rep.error(ev.line.lineno, ev.line.column(2), "unknown-key",
-                          f"key '{ev.key}' is not in {ks.kind} '{ks.name}' "
-                          f"(its keys: {', '.join(ks.key_names)})")
+                rep.error(
+                    ev.line.lineno,
+                    ev.line.column(2),
+                    "unknown-key",
+                    f"key '{ev.key}' is not in {ks.kind} '{ks.name}' "
+                    f"(its keys: {', '.join(ks.key_names)})",
+                )
     for config in track.recognizers:
         _check_links(config, keysets, rep)
     return rep.finish()
@@ -76,9 +87,13 @@ def _check_links(config, keysets: KeysetFile, rep: Reporter) -> None:
         if not t or t[0] != "link" or len(t) != 4:
             continue
         if keysets.find_key(t[2], t[3]) is None:
-            rep.error(child.lineno, child.column(2), "recognizer-link",
-                      f"recognizer '{config.name}' links target '{t[1]}' to {t[2]}.{t[3]}, "
-                      "which is not a key of the keyset file")
+            rep.error(
+                child.lineno,
+                child.column(2),
+                "recognizer-link",
+                f"recognizer '{config.name}' links target '{t[1]}' to {t[2]}.{t[3]}, "
+                "which is not a key of the keyset file",
+            )
 
 
 def check_project_files(file, project: Project) -> list[Diagnostic]:
@@ -106,26 +121,38 @@ def check_project_files(file, project: Project) -> list[Diagnostic]:
                 except NameEscapes:
                     continue  # already an error of the file itself
                 if not is_file(path):
-                    rep.warning(key.line.lineno, key.line.column(3), "image-not-found",
-                                f"image '{key.image}' of key '{key.name}' is not in {project.pix}")
+                    rep.warning(
+                        key.line.lineno,
+                        key.line.column(3),
+                        "image-not-found",
+                        f"image '{key.image}' of key '{key.name}' is not in {project.pix}",
+                    )
     elif isinstance(file, TrackFile) and file.sound and file.sound_line is not None:
         try:
             path = project.sound_path(file.sound, file.path)
         except NameEscapes:
             return rep.finish()
         if not is_file(path):
-            rep.warning(file.sound_line.lineno, file.sound_line.column(1), "sound-not-found",
-                        f"sound file '{file.sound}' is neither next to the track nor in "
-                        f"{project.root / 'sound'}")
+            rep.warning(
+                file.sound_line.lineno,
+                file.sound_line.column(1),
+                "sound-not-found",
+                f"sound file '{file.sound}' is neither next to the track nor in "
+                f"{project.root / 'sound'}",
+            )
     return rep.finish()
 
 
-def find_keyset_for(track: TrackFile, project: Project, *, nogeom: bool = True) -> KeysetFile | None:
+def find_keyset_for(
+    track: TrackFile, project: Project, *, nogeom: bool = True
+) -> KeysetFile | None:
     """The keyset file beside the track or in the project that holds the keysets
     its keytracks name (the one holding most of them)."""
     wanted = {kt.name for kt in track.keytracks}
     best, best_score = None, 0
-    track_path = Path(track.path).resolve() if track.path and not track.path.startswith("<") else None
+    track_path = (
+        Path(track.path).resolve() if track.path and not track.path.startswith("<") else None
+    )
     for path in project.keyset_candidates(track_path):
         if track_path is not None and path == track_path:
             continue
@@ -143,10 +170,42 @@ def find_keyset_for(track: TrackFile, project: Project, *, nogeom: bool = True) 
     return best
 
 
+HEAD_BYTES = 4096
+_BLANKS = re.compile(rb"[ \t]+")
+_KEYSET_BLOCKS = (b"keyset", b"shapeset")
+
+
 def looks_like_keyset(data: bytes) -> bool:
-    """Whether the start of a file reads as a keyset file (else a track)."""
-    head = data[:4096]
-    return b"begin keyset" in head or b"begin shapeset" in head or head.lstrip().startswith(b"wire")
+    """Whether the start of a file reads as a keyset file (else a track).
+
+    Only the first :data:`HEAD_BYTES` bytes are looked at (a line cut there is
+    left out, so the whole file and its first 4 KB read the same way). A keyset
+    file's first statement is ``wire``, or one of its lines begins a ``keyset``
+    or ``shapeset`` block. Lines are read as the model reads them
+    (FORMAT-NOTES §1, §3): tokens split by spaces or tabs, LF or CRLF, a UTF-8
+    byte order mark before the first line, and a line whose first token starts
+    with ``#`` a comment (the format has no comments after tokens), so
+    ``# begin keyset mouth`` in a track's comment does not make it a keyset.
+    """
+    head = data[:HEAD_BYTES]
+    if len(head) == HEAD_BYTES and not head.endswith(b"\n"):
+        head = head[: head.rfind(b"\n") + 1]
+    if b"begin" not in head and b"wire" not in head:
+        return False
+    if head.startswith(b"\xef\xbb\xbf"):
+        head = head[3:]
+    first = True
+    for line in head.split(b"\n"):
+        tokens = _BLANKS.split(line.removesuffix(b"\r").strip(b" \t"), 2)
+        word = tokens[0]
+        if not word or word.startswith(b"#"):
+            continue
+        if first and word == b"wire":
+            return True
+        first = False
+        if word == b"begin" and len(tokens) > 1 and tokens[1] in _KEYSET_BLOCKS:
+            return True
+    return False
 
 
 def fresh_diagnostics(file) -> list[Diagnostic]:
