@@ -46,7 +46,7 @@ class EditorScreen(Screen):
     # -- layout ------------------------------------------------------------------
     def compose(self) -> ComposeResult:
         s = self.services
-        yield InfoBar(self.session, self.view, id="info")
+        yield InfoBar(self.session, self.view, ascii_only=s.ascii_only, id="info")
         with Horizontal(id="main"):
             with Vertical(id="lanes"):
                 yield Timeline(self.session, self.view, ascii_only=s.ascii_only, id="timeline")
