@@ -413,13 +413,13 @@ class EditorScreen(Screen):
         self.services.save(self)
 
     def action_open(self) -> None:
-        from .dialogs import TextPrompt
+        from .file_picker import FilePicker
 
         def done(path):
             if path:
                 self.services.open_path(self, path)
 
-        self.app.push_screen(TextPrompt("open a track, keyset or sound file", "path"), done)
+        self.app.push_screen(FilePicker.for_track(self.session.track.path), done)
 
     def action_help(self) -> None:
         from .help import HelpScreen

@@ -383,14 +383,14 @@ class FilePicker(ModalScreen):
                     cursor = i
                     break
         self.entries.set_entries(entries, cursor)
-        # the kinds dict is the one the sniffing thread fills (set_entries made it)
         folders = sum(e.group == "folder" for e in entries)
         files = len(entries) - folders - (1 if entries and entries[0].group == "up" else 0)
         text = f"{folders} folders, {files} files"
         if hidden:
-            text += f" ({hidden} hidden)"
-        self._hint = f"{text} · {HINT}"
-        self._status(self._hint)
+            text += f", {hidden} hidden"
+        self.query_one("#folder", Label).update(Text(f"{shown_path(folder)}  ({text})"))
+        self._hint = HINT
+        self._status(HINT)
 
     def _failed(self, folder: Path, reason: str) -> None:
         if folder != self.folder:
