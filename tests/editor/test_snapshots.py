@@ -1,7 +1,9 @@
 """SVG snapshots of the editor's workflows (under tests/snapshots/editor/).
 
-The project is the demo's keyset, track and images with a synthetic sound
-(tone bursts), so the waveform is the same on every machine."""
+The demo opened is the demo as it ships (its espeak-ng sound and the track made
+from it); the workflows use the demo's keyset, images and classic hand-made track
+with a synthetic sound (tone bursts), so their data stay put when the demo is
+regenerated."""
 
 from __future__ import annotations
 
@@ -30,23 +32,24 @@ async def settle(pilot):
 
 class TestOpenDemo:
     """The demo opened: information bar with file, fps, timecode 00:00:00:00 and
-    frame 0; the ruler with frame numbers and seconds; the waveform of three tone
-    bursts; the mark lane (R, I, f); the head and foot lanes with their events,
-    smoothing glyphs, values and curves; the playhead on frame 0; the footer."""
+    frame 0; the ruler with frame numbers and seconds; the waveform of the spoken
+    line; the mark lane with each word's initial at its start (R, I, a, t, f...);
+    the head and foot lanes with their events, smoothing glyphs, values and curves;
+    the playhead on frame 0; the footer."""
 
-    def test_80x24(self, project, snap_compare):
-        assert snap_compare(app_for(project / "frog.track"), terminal_size=(80, 24),
+    def test_80x24(self, shipped, snap_compare):
+        assert snap_compare(app_for(shipped / "frog.track"), terminal_size=(80, 24),
                             run_before=settle)
 
-    def test_200x50(self, project, snap_compare):
+    def test_200x50(self, shipped, snap_compare):
         """At 200x50 the palette and the pose preview show beside the lanes and the
         diagnostics panel says there are no problems."""
-        assert snap_compare(app_for(project / "frog.track"), terminal_size=(200, 50),
+        assert snap_compare(app_for(shipped / "frog.track"), terminal_size=(200, 50),
                             run_before=settle)
 
-    def test_ascii(self, project, snap_compare):
+    def test_ascii(self, shipped, snap_compare):
         """--ascii: the same screen drawn with ASCII characters only."""
-        assert snap_compare(app_for(project / "frog.track", "--ascii", "--no-images"),
+        assert snap_compare(app_for(shipped / "frog.track", "--ascii", "--no-images"),
                             terminal_size=(100, 30), run_before=settle)
 
 
