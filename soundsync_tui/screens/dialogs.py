@@ -1,5 +1,6 @@
 """Small modal dialogs: go to, edit an event, choose a key, confirm quit,
-fps choice, open a file.  Every text from a file is shown as Rich ``Text``."""
+fps choice.  Every text from a file is shown as Rich ``Text`` (the ctrl+o
+file picker is in file_picker.py)."""
 
 from __future__ import annotations
 
@@ -34,7 +35,7 @@ class _Dialog(ModalScreen):
 
 
 class TextPrompt(_Dialog):
-    """One line of text (go to a frame, open a file)."""
+    """One line of text (go to a frame, a reference sequence)."""
 
     DEFAULT_CSS = DIALOG_CSS.format(name="TextPrompt")
 

@@ -14,6 +14,7 @@ folder of many thousand files opens without holding up the keys."""
 from __future__ import annotations
 
 import os
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -112,8 +113,10 @@ def what_is(path: Path) -> str:
     from ..loading import LoadError, sniff
 
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            return "not a file"  # a fifo would block the read
         return sniff(path)
-    except LoadError:
+    except (OSError, LoadError):
         return "unreadable"
 
 
@@ -374,7 +377,7 @@ class FilePicker(ModalScreen):
             pass
 
     def _listed(self, folder: Path, entries: list[Entry], hidden: int) -> None:
-        if folder != self.folder:
+        if folder != self.folder or self not in self.app.screen_stack:
             return
         cursor = 1 if entries and entries[0].group == "up" and len(entries) > 1 else 0
         if self._select_name is not None:
@@ -393,7 +396,7 @@ class FilePicker(ModalScreen):
         self._status(HINT)
 
     def _failed(self, folder: Path, reason: str) -> None:
-        if folder != self.folder:
+        if folder != self.folder or self not in self.app.screen_stack:
             return
         self.entries.set_entries([Entry("..", "up")] if folder.parent != folder else [])
         self._status(f"cannot read this folder: {printable(reason)} (backspace goes up)")
@@ -476,7 +479,20 @@ class FilePicker(ModalScreen):
         elif entry.group == "folder":
             self.load(self.folder / entry.name)
         else:
-            self.dismiss(str(self.folder / entry.name))
+            self._open_file(self.folder / entry.name)
+
+    def _open_file(self, path: Path) -> None:
+        try:
+            regular = stat.S_ISREG(os.stat(path).st_mode)
+        except OSError as exc:
+            self._status(
+                f"cannot open {printable(path.name)}: {printable(exc.strerror or str(exc))}"
+            )
+            return
+        if not regular:
+            self._status(f"{printable(path.name)} is not a regular file")
+            return
+        self.dismiss(str(path))
 
     def on_input_changed(self, event: Input.Changed) -> None:
         """Typing a name highlights the first entry that starts with it."""
@@ -507,7 +523,7 @@ class FilePicker(ModalScreen):
             field.value = ""
             self.load(target)
         elif target.exists():
-            self.dismiss(str(target))
+            self._open_file(target)
         elif (
             "/" not in typed
             and (entry := self.entries.current) is not None

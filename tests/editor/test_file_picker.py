@@ -308,3 +308,19 @@ def test_snapshot_of_the_picker(tmp_path, monkeypatch, snap_compare):
         await pilot.pause()
 
     assert snap_compare(app, terminal_size=(100, 30), run_before=run)
+
+
+async def test_a_fifo_is_named_and_not_opened(demo):
+    os.mkfifo(demo.parent / "pipe.track")  # reading it would block
+    app, services = make(demo)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        picker = await _open_picker(pilot)
+        picker.entries.cursor = _names(picker).index("pipe.track")
+        await _ready(pilot)
+        row = [line for line in screen_text(app).splitlines() if "pipe.track" in line]
+        assert "not a file" in row[0]
+        await pilot.press("enter")
+        await _ready(pilot)
+        assert app.screen is picker and "not a regular file" in screen_text(app)
+        assert services.session.track.path == str(demo)
