@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 DEMO = Path(__file__).resolve().parents[2] / "soundsync_tui" / "demo" / "frog"
+CLASSIC_TRACK = Path(__file__).resolve().parents[1] / "editor" / "classic_frog.track"
 
 
 def cli(*args, env=None, cwd=None):
@@ -25,6 +26,8 @@ def cli(*args, env=None, cwd=None):
 def project(tmp_path):
     root = tmp_path / "frog"
     shutil.copytree(DEMO, root)
+    # the demo's earlier hand-made track: the frames and keys these tests edit
+    shutil.copyfile(CLASSIC_TRACK, root / "frog.track")
     return root
 
 

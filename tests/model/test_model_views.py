@@ -47,7 +47,8 @@ def test_shapeset_view():
 
 
 def test_demo_track_view_and_lookups():
-    tf = load_track(DEMO / "frog.track")
+    # the demo's earlier hand-made track (the demo's own is checked in tests/demo)
+    tf = load_track(Path(__file__).resolve().parents[1] / "editor" / "classic_frog.track")
     assert tf.sound == "frog.wav" and tf.fps == 24
     assert [m.char for m in tf.marks] == ["R", "I", "f"]
     head = tf.keytrack("head")
