@@ -16,6 +16,8 @@ from soundsync_tui.widgets.palette import KeyPalette
 from soundsync_tui.widgets.preview import PosePreview, dominant_keys
 
 DEMO = DEMO_PIX.parent
+# the demo's earlier hand-made track: the frames and poses these tests show
+CLASSIC_TRACK = DEMO.parents[2] / "tests" / "editor" / "classic_frog.track"
 
 
 class DemoApp(App):
@@ -27,7 +29,7 @@ class DemoApp(App):
         super().__init__()
         self.frame = frame
         self.kf = load_keyset(DEMO / "frog.keyset")
-        self.track = load_track(DEMO / "frog.track")
+        self.track = load_track(CLASSIC_TRACK)
         self.project = Project(DEMO)
 
     def compose(self):

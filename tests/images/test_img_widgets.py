@@ -24,10 +24,12 @@ from soundsync_tui.widgets.palette import KeyPalette, KeyTile
 from soundsync_tui.widgets.preview import ImageView, PosePreview, dominant_keys
 
 DEMO = DEMO_PIX.parent
+# the demo's earlier hand-made track: the frames and poses these tests show
+CLASSIC_TRACK = DEMO.parents[2] / "tests" / "editor" / "classic_frog.track"
 
 
 def demo_files():
-    return load_keyset(DEMO / "frog.keyset"), load_track(DEMO / "frog.track"), Project(DEMO)
+    return load_keyset(DEMO / "frog.keyset"), load_track(CLASSIC_TRACK), Project(DEMO)
 
 
 class PaletteApp(App):
