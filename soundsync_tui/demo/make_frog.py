@@ -11,10 +11,12 @@ run replaces the ``head`` keytrack's events and the marks of its frames
 ``frog.track`` (the ``foot`` keytrack, the order of the blocks) is kept as it
 is, through the lossless model.
 
-The dialog recognizer puts the second "I" (in "and I sing") at the start of
-"and", about 5 frames early; :data:`MARK_FIXES` moves that mark by hand to
-where espeak-ng says the word starts (tests/demo/test_demo_track.py checks
-every mark against espeak-ng's own word timings).
+No mark is moved by hand (:data:`MARK_FIXES` is empty): since the dialog
+recognizer's alignment allows pauses between words, the words after the pause
+in "frog, and I sing" land where espeak-ng says they start (before, "and" and
+"I" were pulled about 5 frames early into the pause and the second "I" was
+moved by hand).  tests/demo/test_demo_track.py checks every mark against
+espeak-ng's own word timings.
 
 Run from the checkout::
 
@@ -61,8 +63,8 @@ LINKS = {
     "X": "closed",
 }
 
-# Word index in TEXT (from 0) -> the frame its mark is moved to by hand.
-MARK_FIXES = {6: 49}  # the second "I": the recognizer says 44 (the start of "and")
+# Word index in TEXT (from 0) -> the frame its mark is moved to by hand (none needed).
+MARK_FIXES: dict[int, int] = {}
 
 SILENCE_DB = -38.0  # as the dialog recognizer's default silence_db
 PAUSE_FRAMES = 3  # quiet frames that make a pause between phrases

@@ -33,7 +33,7 @@ ALIGN_OPTIONS = {
     "wbeam": 1e-60,
     "pbeam": 1e-80,
     "fillprob": 1e-20,
-    "silprob": 1e-20,
+    "silprob": 0.005,  # PocketSphinx's default: a pause may come between words
 }
 
 

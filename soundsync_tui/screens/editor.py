@@ -104,7 +104,10 @@ class EditorScreen(Screen):
 
     def _fit_layout(self, width: int, height: int) -> None:
         side = self.query_one("#side")
-        side.set_class(width < (110 if side.has_class("-images") else 70), "-hidden")
+        # the threshold of the panel it will hold (the images arrive after the first
+        # frame): deciding by what it holds now made it show, then hide, at 70-109
+        images = side.has_class("-images") or self.services.make_palette is not None
+        side.set_class(width < (110 if images else 70), "-hidden")
         self.query_one(DiagnosticsPanel).set_class(height < 20, "-hidden")
         self.timeline.wave_height = 6 if height >= 30 else 4 if height >= 20 else 2
         self.timeline.refresh_all()

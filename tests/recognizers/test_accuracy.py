@@ -98,14 +98,23 @@ def test_other_rates_and_channels(corpus, rate):
 
 
 def test_text_of_another_line_is_mostly_distrusted(corpus):
+    """Text of another line is either distrusted word by word (the words that do not
+    fit follow the sound) or, where the aligner finds no way through it at all,
+    left out piece by piece; either way the animator is told, and fewer marks are
+    made than when the text is trusted."""
     dialog = Registry().load("dialog")
+    distrusted = 0
     for k, u in enumerate(corpus):
         other = corpus[(k + 1) % len(corpus)].text
         result = dialog.analyse(u.samples, u.rate, FPS, text=other)
         trusting = dialog.analyse(u.samples, u.rate, FPS, {"mismatch": "0"}, text=other)
-        assert any(n.startswith("words that do not seem") for n in result.notes)
-        assert len(result.marks) < len(trusting.marks)
+        said = [n for n in result.notes if n.startswith("words that do not seem")]
+        lost = [n for n in result.notes if n.startswith("parts of the text could not be aligned")]
+        assert said or lost
+        distrusted += bool(said)
+        assert len(result.marks) < len(trusting.marks) or (lost and not result.marks)
         assert not any(n.startswith("words that do not seem") for n in trusting.notes)
+    assert distrusted >= len(corpus) // 2
     # with the right text nothing is distrusted
     for u in corpus:
         assert not Registry().load("dialog").analyse(u.samples, u.rate, FPS, text=u.text).notes
