@@ -139,6 +139,15 @@ class SoundSyncApp(App):
     def get_default_screen(self) -> Screen:
         return EditorScreen(self.services)
 
+    async def action_quit(self) -> None:
+        """ctrl+q and the command palette's Quit ask about unsaved changes, as the
+        editor's own quit key does (Textual's default quits at once)."""
+        editor = next((s for s in self.screen_stack if isinstance(s, EditorScreen)), None)
+        if editor is None:
+            self.exit()
+            return
+        editor.action_quit_editor()
+
     def on_mount(self) -> None:
         keymap, problems = load_user_keymap(self.services.keymap_file)
         if keymap:

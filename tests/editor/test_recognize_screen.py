@@ -622,6 +622,9 @@ async def test_targets_follow_options_and_only_active_links_write(demo, plugins)
     app, services = make(demo, "--no-images")
     s = services.session
     async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.pause()  # the editor ready (sound read) before the keys
+        await app.workers.wait_for_complete()
+        await pilot.pause()
         foot = events(s.track, "foot")
         await pilot.press("v", "L", "L", "L", "v")  # 0..30, foot has events at 0, 12, 24
         await pilot.press("R")
