@@ -11,6 +11,7 @@ import os
 import shutil
 import tempfile
 import threading
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -200,7 +201,7 @@ def phone_lm_path() -> str:
 
 @lru_cache(maxsize=4)
 def _score_dir(pid: int) -> str:
-    """A folder name of this process's own for the senone log: made afresh for
+    """A folder name of this process's own for PocketSphinx's logs: made afresh for
     each decode and removed after it (so a pool worker that ends without running
     exit handlers leaves nothing behind)."""
     path = tempfile.mkdtemp(prefix="soundsync-senones-")
@@ -208,10 +209,28 @@ def _score_dir(pid: int) -> str:
     return path
 
 
+@contextmanager
+def _logging_into(folder: str):
+    """The log folder made for one decode and removed after it (call with ``_lock``)."""
+    os.mkdir(folder, 0o700)
+    try:
+        yield
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def _the_log(folder: str, suffix: str, what: str) -> Path:
+    logs = [e.path for e in os.scandir(folder) if e.name.endswith(suffix)]
+    if len(logs) != 1:
+        raise RecognizerError(f"PocketSphinx wrote no {what}")
+    return Path(logs[0])
+
+
 def senone_scores(pcm: bytes, tick=None, **options) -> np.ndarray:
-    """The acoustic model's per-frame senone scores over ``pcm`` (from
+    """PocketSphinx's own per-frame senone scores over ``pcm`` (from
     :func:`prepare`), as :func:`sphinx_model.read_senone_log` returns them; frame
-    ``t`` is centred at ``t * FRAME + SHIFT`` seconds.
+    ``t`` is centred at ``t * FRAME + SHIFT`` seconds.  (The recognizers score the
+    senones themselves, :mod:`.gmm_scoring`; these check that scoring.)
 
     PocketSphinx scores the senones while it runs its allphone search and logs
     them to a file (``senlogdir``), which is read back and removed.  ``tick`` as
@@ -221,16 +240,9 @@ def senone_scores(pcm: bytes, tick=None, **options) -> np.ndarray:
         return np.zeros((0, 0), dtype=np.int32)
     folder = _score_dir(os.getpid())
     decoder = _decoder("allphone", tuple(sorted({**options, "senlogdir": folder}.items())))
-    with _lock:
-        os.mkdir(folder, 0o700)
-        try:
-            _decode(decoder, pcm, tick)
-            logs = [e.path for e in os.scandir(folder) if e.name.endswith(".sen")]
-            if len(logs) != 1:
-                raise RecognizerError("PocketSphinx wrote no senone scores")
-            return sphinx_model.read_senone_log(Path(logs[0]))
-        finally:
-            shutil.rmtree(folder, ignore_errors=True)
+    with _lock, _logging_into(folder):
+        _decode(decoder, pcm, tick)
+        return sphinx_model.read_senone_log(_the_log(folder, ".sen", "senone scores"))
 
 
 def cepstra(pcm: bytes) -> np.ndarray:
@@ -243,21 +255,14 @@ def cepstra(pcm: bytes) -> np.ndarray:
     folder = _score_dir(os.getpid())
     options = (("beam", 1e-2), ("mfclogdir", folder), ("pbeam", 1e-2), ("wbeam", 1e-2))
     decoder = _decoder("allphone", options)
-    with _lock:
-        os.mkdir(folder, 0o700)
+    with _lock, _logging_into(folder):
+        decoder.reinit_feat()
+        decoder.start_utt()
         try:
-            decoder.reinit_feat()
-            decoder.start_utt()
-            try:
-                decoder.process_raw(pcm, no_search=True, full_utt=True)
-            finally:
-                decoder.end_utt()
-            logs = [e.path for e in os.scandir(folder) if e.name.endswith(".mfc")]
-            if len(logs) != 1:
-                raise RecognizerError("PocketSphinx wrote no features")
-            return sphinx_model.read_cepstra(Path(logs[0]))
+            decoder.process_raw(pcm, no_search=True, full_utt=True)
         finally:
-            shutil.rmtree(folder, ignore_errors=True)
+            decoder.end_utt()
+        return sphinx_model.read_cepstra(_the_log(folder, ".mfc", "features"))
 
 
 def has_word(word: str, **options) -> bool:
