@@ -36,6 +36,7 @@ import numpy as np
 from soundsync_tui.audio.source import open_sound
 from soundsync_tui.model import Link, dump_bytes, load_keyset, load_track, parse_track, save
 from soundsync_tui.model.edits import MoveMarks
+from soundsync_tui.model.range_edits import SetRecognizerConfig
 from soundsync_tui.recognizers.apply import recognize_range
 from soundsync_tui.recognizers.registry import default_registry
 from soundsync_tui.recognizers.speech import loudness_db
@@ -65,6 +66,8 @@ LINKS = {
 
 # Word index in TEXT (from 0) -> the frame its mark is moved to by hand (none needed).
 MARK_FIXES: dict[int, int] = {}
+
+LINKED_RECOGNIZERS = ("dialog", "phoneme")  # their mouth-shape targets share LINKS
 
 SILENCE_DB = -38.0  # as the dialog recognizer's default silence_db
 PAUSE_FRAMES = 3  # quiet frames that make a pause between phrases
@@ -134,6 +137,10 @@ def regenerate(track_path: Path = TRACK, keyset_path: Path = KEYSET, sound_path:
         mark = marks[index]
         print(f"mark {mark.char!r} of {words[index]!r}: frame {mark.frame:g} -> {frame}")
         MoveMarks(track, [mark], frame - mark.frame).apply()
+    # the links kept in the track, so the editor's recognizer screen (R) can run
+    # dialog or phoneme on the demo at once
+    for name in LINKED_RECOGNIZERS:
+        SetRecognizerConfig(track, name, {}, links).apply()
     return track
 
 
