@@ -13,8 +13,6 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 
-import numpy as np
-
 from soundsync_tui.model import Compound, InsertEvent, InsertMark, Link, ReplaceRange, TrackFile
 
 from .base import RecognizerError, Result
@@ -218,23 +216,6 @@ def recognize_range(
     return edit, result
 
 
-def _peak_of_frames(x, first: int, count: int, a: int, total: int, rate: int, fps: float) -> float:
-    """The loudest RMS of frames ``first..first+count-1``, whose samples ``x`` start at
-    sample ``a`` of a sound of ``total`` samples (as :func:`signal.frame_rms` frames it)."""
-    from soundsync_tui.model.timing import frame_to_sample
-
-    from .signal import as_mono
-
-    x = as_mono(x)
-    edges = np.array([frame_to_sample(f, fps, rate) for f in range(first, first + count + 1)])
-    edges = np.clip(edges, 0, total) - a
-    edges = np.clip(edges, 0, len(x))
-    sq = np.concatenate([[0.0], np.cumsum(x.astype(np.float64) ** 2)])
-    counts = np.maximum(edges[1:] - edges[:-1], 1)
-    rms = np.sqrt((sq[edges[1:]] - sq[edges[:-1]]) / counts).astype(np.float32)
-    return float(rms.max()) if len(rms) else 0.0
-
-
 def peak_frame_rms(
     read: Callable[[int, int], object],
     total: int,
@@ -256,6 +237,7 @@ def peak_frame_rms(
     from soundsync_tui.model.timing import frame_to_sample, frames_in
 
     from .base import Cancelled
+    from .signal import as_mono, frame_rms
 
     n = frames_in(total, fps, rate)
     step = max(1, int(block * fps / rate))
@@ -266,8 +248,8 @@ def peak_frame_rms(
         count = min(step, n - first)
         a = min(total, frame_to_sample(first, fps, rate))
         b = min(total, frame_to_sample(first + count, fps, rate))
-        x = read(a, b)
-        peak = max(peak, _peak_of_frames(x, first, count, a, total, rate, fps))
+        rms = frame_rms(as_mono(read(a, b)), rate, fps, first, count, a)
+        peak = max(peak, float(rms.max()) if len(rms) else 0.0)
     return peak
 
 

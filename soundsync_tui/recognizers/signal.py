@@ -46,12 +46,18 @@ def resample(x: np.ndarray, rate: int, target: int) -> np.ndarray:
     return resample_poly(x, up, down).astype(np.float32)
 
 
-def frame_rms(x: np.ndarray, rate: int, fps: float) -> np.ndarray:
-    """RMS loudness of each frame (frame ``f`` covers ``f/fps`` to ``(f+1)/fps`` s)."""
-    n = frames_in(len(x), fps, rate)
-    if n == 0:
+def frame_rms(
+    x: np.ndarray, rate: int, fps: float, first: int = 0, count: int | None = None, start: int = 0
+) -> np.ndarray:
+    """RMS loudness of each frame (frame ``f`` covers ``f/fps`` to ``(f+1)/fps`` s).
+
+    By default every frame of ``x``; with ``first``/``count``/``start``, frames
+    ``first .. first + count - 1`` of a longer sound of which ``x`` holds the
+    samples from sample ``start`` on (a block read from a file)."""
+    n = frames_in(len(x), fps, rate) if count is None else count
+    if n <= 0:
         return np.zeros(0, np.float32)
-    edges = np.array([frame_to_sample(f, fps, rate) for f in range(n + 1)])
+    edges = np.array([frame_to_sample(f, fps, rate) for f in range(first, first + n + 1)]) - start
     edges = np.clip(edges, 0, len(x))
     sq = np.concatenate([[0.0], np.cumsum(x.astype(np.float64) ** 2)])
     counts = np.maximum(edges[1:] - edges[:-1], 1)
