@@ -17,8 +17,6 @@ transform towards no change, so a short line cannot move the model far.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from .sphinx_model import SCORE_UNIT, AcousticModel
@@ -35,16 +33,6 @@ def features(cepstra: np.ndarray) -> list[np.ndarray]:
     delta = p[i + 2] - p[i - 2]
     delta2 = (p[i + 3] - p[i - 1]) - (p[i + 1] - p[i - 3])
     return [c, delta, delta2]
-
-
-@dataclass
-class Scored:
-    """One scoring pass: ``loglik`` (frames, base senones) in nats, and what the
-    adaptation needs from it."""
-
-    loglik: np.ndarray
-    dens: list[np.ndarray]  # per stream: (frames, codebooks, 128) densities / frame max
-    mix: list[np.ndarray]  # per stream: (frames, codebooks, 3) mixture sums (same scale)
 
 
 class Scorer:
@@ -71,77 +59,84 @@ class Scorer:
         const = -0.5 * np.log(2 * np.pi * var).sum(-1) - 0.5 * (mu * mu * iv).sum(-1)
         return np.concatenate([-0.5 * iv.T, (mu * iv).T, const[None]]).astype(np.float32)
 
-    def score(
-        self, feats: list[np.ndarray], means: list[np.ndarray] | None = None, tick=None
-    ) -> Scored:
-        """Score every frame, ``CHUNK`` frames at a time (``tick(fraction)`` after
-        each, which may raise to cancel)."""
+    def _stream(self, x: np.ndarray, proj: np.ndarray, stream: int):
+        """For frames ``x`` of one stream: every Gaussian's density over the frame's
+        best in its codebook ``(frames, codebooks, 128)``, that best (log), and each
+        senone's mixture sum on the same scale ``(frames, codebooks, 3)``."""
+        frames = len(x)
+        x = x.astype(np.float32)
+        rows = np.concatenate([x * x, x, np.ones((frames, 1), np.float32)], axis=1)
+        ln = (rows @ proj).reshape(frames, self.codebooks, -1)
+        top = ln.max(axis=2, keepdims=True)
+        dens = np.exp(ln - top, out=ln)
+        sums = np.matmul(dens.transpose(1, 0, 2), self.weights[stream]).transpose(1, 0, 2)
+        return dens, top, sums
+
+    def _chunks(self, feats: list[np.ndarray], tick=None):
         frames = len(feats[0])
-        proj = [self._projection(s, None if means is None else means[s]) for s in range(3)]
-        parts = []
         for a in range(0, max(frames, 1), CHUNK):
-            parts.append(self._score([f[a : a + CHUNK] for f in feats], proj))
+            yield a, [f[a : a + CHUNK] for f in feats]
             if tick is not None:
                 tick(min(1.0, (a + CHUNK) / max(frames, 1)))
-        if len(parts) == 1:
-            return parts[0]
-        return Scored(
-            np.concatenate([p.loglik for p in parts]),
-            [np.concatenate([p.dens[s] for p in parts]) for s in range(3)],
-            [np.concatenate([p.mix[s] for p in parts]) for s in range(3)],
-        )
 
-    def _score(self, feats: list[np.ndarray], proj: list[np.ndarray]) -> Scored:
+    def score(
+        self, feats: list[np.ndarray], means: list[np.ndarray] | None = None, tick=None
+    ) -> np.ndarray:
+        """``(frames, base senones)`` log-likelihoods in nats, ``CHUNK`` frames at a
+        time (``tick(fraction)`` after each, which may raise to cancel)."""
         frames = len(feats[0])
         k = self.codebooks
-        total = np.zeros((frames, k, 3))
-        dens, mix = [], []
-        for s in range(3):
-            x = feats[s].astype(np.float32)
-            rows = np.concatenate([x * x, x, np.ones((frames, 1), np.float32)], axis=1)
-            ln = (rows @ proj[s]).reshape(frames, k, -1)
-            top = ln.max(axis=2, keepdims=True)
-            e = np.exp(ln - top, out=ln)
-            sums = np.matmul(e.transpose(1, 0, 2), self.weights[s]).transpose(1, 0, 2)
-            total += np.log(np.maximum(sums, 1e-30)) + top
-            dens.append(e)
-            mix.append(sums)
+        proj = [self._projection(s, None if means is None else means[s]) for s in range(3)]
         loglik = np.empty((frames, k * 3))
-        loglik[:, self.columns] = total.reshape(frames, k * 3)
-        return Scored(loglik, dens, mix)
+        for a, part in self._chunks(feats, tick):
+            total = np.zeros((len(part[0]), k, 3))
+            for s in range(3):
+                _, top, sums = self._stream(part[s], proj[s], s)
+                total += np.log(np.maximum(sums, 1e-30)) + top
+            loglik[a : a + len(part[0]), self.columns] = total.reshape(-1, k * 3)
+        return loglik
 
     def adapted_means(
-        self, feats: list[np.ndarray], scored: Scored, states: np.ndarray, prior: float
+        self, feats: list[np.ndarray], states: np.ndarray, prior: float
     ) -> list[np.ndarray]:
         """Means moved by the MLLR transform (one per stream) that best explains
-        ``feats`` given ``states`` (frames, base senones) probabilities."""
+        ``feats`` given ``states`` (frames, base senones) probabilities.  The
+        densities are worked out again chunk by chunk, not kept from the scoring."""
         m = self.model
         frames = len(feats[0])
         k = self.codebooks
         gamma = states[:, self.columns].reshape(frames, k, 3)
+        proj = [self._projection(s, None) for s in range(3)]
+        n = k * m.means.shape[2]
+        count = [np.zeros(n) for _ in range(3)]
+        first = [np.zeros((n, 13)) for _ in range(3)]
+        for a, part in self._chunks(feats):
+            g = gamma[a : a + len(part[0])]
+            for s in range(3):
+                dens, _, sums = self._stream(part[s], proj[s], s)
+                # each Gaussian's share of each frame: over the codebook's senones,
+                # the senone's probability times the Gaussian's part of that senone
+                share = (g / np.maximum(sums, 1e-30)).astype(np.float32)
+                occ = dens * np.matmul(
+                    share.transpose(1, 0, 2), self.weights[s].transpose(0, 2, 1)
+                ).transpose(1, 0, 2)
+                occ = occ.reshape(len(g), -1).astype(np.float64)  # (frames, gaussians)
+                count[s] += occ.sum(axis=0)
+                first[s] += occ.T @ part[s]
         out = []
         for s in range(3):
-            # each Gaussian's share of each frame: sum over the codebook's senones of
-            # the senone's probability times the Gaussian's part of that senone
-            share = (gamma / np.maximum(scored.mix[s], 1e-30)).astype(np.float32)
-            occ = scored.dens[s] * np.matmul(
-                share.transpose(1, 0, 2), self.weights[s].transpose(0, 2, 1)
-            ).transpose(1, 0, 2)
-            occ = occ.reshape(frames, -1).astype(np.float64)  # (frames, gaussians)
-            count = occ.sum(axis=0)
-            first = occ.T @ feats[s]  # (gaussians, 13)
             mu = m.means[:, s].reshape(-1, 13)
             var = m.variances[:, s].reshape(-1, 13)
             xi = np.concatenate([np.ones((len(mu), 1)), mu], axis=1)  # (gaussians, 14)
             transform = np.empty((13, 14))
             for d in range(13):
-                w = count / var[:, d]
-                g = (xi * w[:, None]).T @ xi
-                z = xi.T @ (first[:, d] / var[:, d])
+                w = count[s] / var[:, d]
+                gram = (xi * w[:, None]).T @ xi
+                z = xi.T @ (first[s][:, d] / var[:, d])
                 keep = np.zeros(14)
                 keep[d + 1] = 1.0
-                reg = prior / max(frames, 1) * np.diag(np.diag(g))
-                transform[d] = np.linalg.solve(g + reg, z + reg @ keep)
+                reg = prior / max(frames, 1) * np.diag(np.diag(gram))
+                transform[d] = np.linalg.solve(gram + reg, z + reg @ keep)
             out.append((xi @ transform.T).reshape(k, -1, 13))
         return out
 

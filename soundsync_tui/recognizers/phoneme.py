@@ -80,13 +80,13 @@ def phone_posteriors(pcm: bytes, loop: PhoneLoop, adapt: bool, tick, check) -> n
     scorer = _scorer()
     feats = features(sphinx.cepstra(pcm))
     first = 0.4 if adapt else 0.8
-    scored = scorer.score(feats, tick=lambda f: tick(first * f))
+    loglik = scorer.score(feats, tick=lambda f: tick(first * f))
     if adapt and len(feats[0]):
-        states = loop.state_posteriors(as_scores(scored.loglik), check)
-        means = scorer.adapted_means(feats, scored, states, ADAPTATION_PRIOR)
+        states = loop.state_posteriors(as_scores(loglik), check)
+        means = scorer.adapted_means(feats, states, ADAPTATION_PRIOR)
         tick(0.5)
-        scored = scorer.score(feats, means, tick=lambda f: tick(0.5 + 0.4 * f))
-    post = loop.posteriors(as_scores(scored.loglik), check)
+        loglik = scorer.score(feats, means, tick=lambda f: tick(0.5 + 0.4 * f))
+    post = loop.posteriors(as_scores(loglik), check)
     tick(1.0)
     return post
 

@@ -42,7 +42,7 @@ def test_features_are_normalised_cepstra_with_deltas():
 
 def test_our_scores_agree_with_pocketsphinx_on_real_speech(model, spoken):
     pcm, feats = spoken
-    ours = as_scores(Scorer(model).score(feats).loglik)
+    ours = as_scores(Scorer(model).score(feats))
     theirs = sphinx.senone_scores(pcm)[:, :126]
     n = min(len(ours), len(theirs))
     assert abs(len(ours) - len(theirs)) <= 6
@@ -60,10 +60,10 @@ def test_our_scores_agree_with_pocketsphinx_on_real_speech(model, spoken):
 def _adapt(model, feats, prior):
     scorer = Scorer(model)
     loop = phoneme._loop(LoopSettings())
-    scored = scorer.score(feats)
-    states = loop.state_posteriors(as_scores(scored.loglik))
+    loglik = scorer.score(feats)
+    states = loop.state_posteriors(as_scores(loglik))
     assert np.allclose(states.sum(axis=1), 1.0)
-    return scorer, scored, scorer.adapted_means(feats, scored, states, prior)
+    return scorer, loglik, scorer.adapted_means(feats, states, prior)
 
 
 def test_adaptation_follows_a_shifted_voice(model, spoken):
@@ -74,7 +74,7 @@ def test_adaptation_follows_a_shifted_voice(model, spoken):
     moved = (means[0] - model.means[:, 0]).reshape(-1, 13).mean(axis=0)
     assert np.all(moved > 0.4 * sd) and np.all(moved < 2.0 * sd)
     after = scorer.score(shifted, means)
-    assert after.loglik.max(axis=1).mean() > before.loglik.max(axis=1).mean() + 2.0
+    assert after.max(axis=1).mean() > before.max(axis=1).mean() + 2.0
     # against the same voice unshifted: the shifted stream's means moved by about
     # the shift, the streams that were not shifted much less
     _, _, plain = _adapt(model, feats, 1.0)
