@@ -27,6 +27,7 @@ from .phone_loop import LoopSettings, PhoneLoop, bigram
 from .pieces import cut_points
 from .rules import Rules
 from .shape_posteriors import frame_posteriors, most_probable
+from .shapes import SHAPE_SETS
 from .speech import shapes_from_frames, shapes_from_phones
 
 
@@ -104,7 +105,7 @@ def shape_probabilities(mono, rate, fps, settings, job, start: float, span: floa
     shape_set = Rules.from_settings(settings).shape_set
     n = frames_in(len(mono), fps, rate)
     names = loop.phones.names
-    out = frame_posteriors(np.zeros((0, len(names))), names, shape_set, np.zeros(0), fps, n)
+    out = np.zeros((n, len(SHAPE_SETS[shape_set][1])))
     for a, _b, pcm, tick in _pieces(mono, rate, settings, job, start, span):
         post = phone_posteriors(pcm, loop, adapt, tick, job.check)
         times = a / rate + np.arange(len(post)) * sphinx.FRAME + sphinx.SHIFT
