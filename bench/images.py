@@ -107,7 +107,9 @@ def preview_draws(frames: int = 240) -> tuple[float, float]:
     singles = []
     for _ in range(20):
         t0 = time.perf_counter()
-        palette.image_strips(ThumbnailCache().thumbnail(demo_art.DEMO_PIX / "frog.10", 12, 12), 12, 6)
+        palette.image_strips(
+            ThumbnailCache().thumbnail(demo_art.DEMO_PIX / "frog.10", 12, 12), 12, 6
+        )
         singles.append((time.perf_counter() - t0) * 1000.0)
     return statistics.median(results), statistics.median(singles)
 
@@ -134,14 +136,18 @@ def main() -> int:
             warm.append(timed(lambda c=cache: palette_pass(files, c)))
             base.append(timed(lambda: baseline_pass(pngs)))
     med = statistics.median
-    print(f"files: 20 ({SIZE[0]}x{SIZE[1]}, 10 PIX + 10 PNG) -> {CELLS[0]}x{CELLS[1]} cells, "
-          f"median of {args.repeat}")
+    print(
+        f"files: 20 ({SIZE[0]}x{SIZE[1]}, 10 PIX + 10 PNG) -> {CELLS[0]}x{CELLS[1]} cells, "
+        f"median of {args.repeat}"
+    )
     print(f"palette_cold_ms {med(cold):.2f}")
     print(f"palette_warm_ms {med(warm):.3f}")
     print(f"baseline_pillow_ms {med(base):.2f}  (Pillow open+resize of the same images as PNG)")
     print(f"cold/baseline {med(cold) / med(base):.2f}x  warm/baseline {med(warm) / med(base):.3f}x")
     draw, single = preview_draws()
-    print(f"preview_draw_ms {draw:.2f}  (one redraw of the three windows; a frame at 24 fps is 41.7)")
+    print(
+        f"preview_draw_ms {draw:.2f}  (one redraw of the three windows; a frame at 24 fps is 41.7)"
+    )
     print(f"baseline_one_thumbnail_cold_ms {single:.2f}  (decode+resize+cells of one image)")
     return 0
 

@@ -86,7 +86,8 @@ def main() -> int:
         size = path.stat().st_size
         lines = path.read_text().count("\n")
         (floor_s, floor_med), (parse_s, parse_med) = best_pair(
-            lambda: floor(path), lambda: parse_validate(path, keysets))
+            lambda: floor(path), lambda: parse_validate(path, keysets)
+        )
         track = parse_validate(path, keysets)
         assert not [d for d in track.diagnostics if d.severity == "error"]
         before = path.read_text().splitlines()
@@ -111,16 +112,21 @@ def main() -> int:
             times.append(time.perf_counter() - t0)
         save_s = min(times)
         after = path.read_text().splitlines()
-        diff = [d for d in difflib.unified_diff(before, after, lineterm="", n=0)
-                if d[:1] in "+-" and not d.startswith(("+++", "---"))]
+        diff = [
+            d
+            for d in difflib.unified_diff(before, after, lineterm="", n=0)
+            if d[:1] in "+-" and not d.startswith(("+++", "---"))
+        ]
         changed = len([d for d in diff if d.startswith("+")])
     print(f"file_bytes {size}")
     print(f"lines {lines}")
     print(f"floor_s {floor_s:.4f} (median {floor_med:.4f})")
     print(f"parse_validate_s {parse_s:.4f} (median {parse_med:.4f})")
     print(f"parse_lines_per_s {lines / parse_s:,.0f}")
-    print(f"parse_vs_floor_ratio {parse_s / floor_s:.2f}  (goal <= 3; medians "
-          f"{parse_med / floor_med:.2f})")
+    print(
+        f"parse_vs_floor_ratio {parse_s / floor_s:.2f}  (goal <= 3; medians "
+        f"{parse_med / floor_med:.2f})"
+    )
     print(f"first_edit_and_save_ms {first_s * 1000:.1f}  (makes the keytrack's events)")
     print(f"save_one_edit_ms {save_s * 1000:.1f}")
     print(f"changed_lines_after_one_edit {changed}  (must be 1)")

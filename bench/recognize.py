@@ -24,21 +24,21 @@ import os
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import argparse  # noqa: E402
-import time  # noqa: E402
+import argparse
+import time
 
-from soundsync_tui.recognizers import sphinx  # noqa: E402
-from soundsync_tui.recognizers.base import Match  # noqa: E402
-from soundsync_tui.recognizers.evaluation.corpus import (  # noqa: E402
+from soundsync_tui.recognizers import sphinx
+from soundsync_tui.recognizers.base import Match
+from soundsync_tui.recognizers.evaluation.corpus import (
     HARVARD,
     HARVARD_TUNING,
     TUNING_VOICES,
     VOICES,
 )
-from soundsync_tui.recognizers.evaluation.espeak import synthesize  # noqa: E402
-from soundsync_tui.recognizers.evaluation.scoring import Score, score_matches  # noqa: E402
-from soundsync_tui.recognizers.registry import Registry  # noqa: E402
-from soundsync_tui.recognizers.shapes import RHUBARB, phone_shapes  # noqa: E402
+from soundsync_tui.recognizers.evaluation.espeak import synthesize
+from soundsync_tui.recognizers.evaluation.scoring import Score, score_matches
+from soundsync_tui.recognizers.registry import Registry
+from soundsync_tui.recognizers.shapes import RHUBARB, phone_shapes
 
 LOUDNESS_SHAPES = {"closed": "X", "half": "B", "extreme": "C"}
 

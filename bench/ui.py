@@ -66,11 +66,23 @@ class Pty:
         import termios
 
         fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", size[1], size[0], 0, 0))
-        env = dict(os.environ if env is None else env, TERM="xterm-256color", COLUMNS=str(size[0]),
-                   LINES=str(size[1]))
+        env = dict(
+            os.environ if env is None else env,
+            TERM="xterm-256color",
+            COLUMNS=str(size[0]),
+            LINES=str(size[1]),
+        )
         self.t0 = time.perf_counter()
-        self.proc = subprocess.Popen(argv, stdin=slave, stdout=slave, stderr=slave, cwd=cwd,
-                                     env=env, close_fds=True, start_new_session=True)
+        self.proc = subprocess.Popen(
+            argv,
+            stdin=slave,
+            stdout=slave,
+            stderr=slave,
+            cwd=cwd,
+            env=env,
+            close_fds=True,
+            start_new_session=True,
+        )
         os.close(slave)
         self.buf = b""
 
@@ -195,8 +207,13 @@ def main() -> int:
     tmp = Path(tempfile.mkdtemp())
     # cells: the Kitty/Sixel query of textual-image waits for an answer that this
     # pty never gives (a real terminal answers at once); it is measured apart
-    env = dict(os.environ, XDG_CACHE_HOME=str(tmp / "cache"), XDG_STATE_HOME=str(tmp / "state"),
-               XDG_CONFIG_HOME=str(tmp / "config"), SOUNDSYNC_TUI_GRAPHICS="cells")
+    env = dict(
+        os.environ,
+        XDG_CACHE_HOME=str(tmp / "cache"),
+        XDG_STATE_HOME=str(tmp / "state"),
+        XDG_CONFIG_HOME=str(tmp / "config"),
+        SOUNDSYNC_TUI_GRAPHICS="cells",
+    )
     try:
         demo = tmp / "demo"
         shutil.copytree(ROOT / "soundsync_tui" / "demo" / "frog", demo)
@@ -212,13 +229,25 @@ def main() -> int:
         bare_t, editor_t = [], []
         for _ in range(runs):
             bare_t.append(startup([py, str(tmp / "bare.py")], b"READY-0"))
-            editor_t.append(startup([py, "-m", "soundsync_tui", "frog.track", "--no-audio"],
-                                    b"frame 0", cwd=demo, env=env))
+            editor_t.append(
+                startup(
+                    [py, "-m", "soundsync_tui", "frog.track", "--no-audio"],
+                    b"frame 0",
+                    cwd=demo,
+                    env=env,
+                )
+            )
         bare, editor = statistics.median(bare_t), statistics.median(editor_t)
         auto_env = dict(env, SOUNDSYNC_TUI_GRAPHICS="auto")
         auto = statistics.median(
-            startup([py, "-m", "soundsync_tui", "frog.track", "--no-audio"], b"frame 0", cwd=demo,
-                    env=auto_env) for _ in range(max(3, runs // 3)))
+            startup(
+                [py, "-m", "soundsync_tui", "frog.track", "--no-audio"],
+                b"frame 0",
+                cwd=demo,
+                env=auto_env,
+            )
+            for _ in range(max(3, runs // 3))
+        )
         print(f"editor_first_frame_with_graphics_query_ms {auto * 1000:.0f}")
         print(f"bare_first_frame_ms {bare * 1000:.0f}")
         print(f"editor_first_frame_ms {editor * 1000:.0f}")
@@ -226,13 +255,15 @@ def main() -> int:
 
         large = make_large(tmp, 6 if quick else 60)
         n = 10 if quick else 30
-        floor = key_latency([py, str(tmp / "floor.py")], tmp, b"\x1b[C",
-                            lambda i: f"frame {i} row 0".encode(), n)
+        floor = key_latency(
+            [py, str(tmp / "floor.py")], tmp, b"\x1b[C", lambda i: f"frame {i} row 0".encode(), n
+        )
         cmd = [py, "-m", "soundsync_tui", str(large), "--no-audio", "--no-images"]
         right = key_latency(cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env)
         # zoomed in to the closest zoom, every step moves the playhead's columns
-        right_zoomed = key_latency(cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n,
-                                   env=env, setup=b"+" * 40)
+        right_zoomed = key_latency(
+            cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env, setup=b"+" * 40
+        )
         # insert: step one frame (not timed), then time '1' until the info bar
         # says that the event was inserted on that frame
         insert = insert_latency(cmd, tmp, 5 if quick else 15, env=env)
@@ -240,9 +271,11 @@ def main() -> int:
         print(f"editor_right_ms {right * 1000:.1f} (whole file in view)")
         print(f"editor_right_zoomed_ms {right_zoomed * 1000:.1f} (4 columns a frame)")
         print(f"editor_insert_ms {insert * 1000:.1f}")
-        print(f"key_latency_vs_floor_ratio {right / floor:.2f} (right), "
-              f"{right_zoomed / floor:.2f} (right, zoomed in), "
-              f"{insert / floor:.2f} (insert)  (goal <= 2)")
+        print(
+            f"key_latency_vs_floor_ratio {right / floor:.2f} (right), "
+            f"{right_zoomed / floor:.2f} (right, zoomed in), "
+            f"{insert / floor:.2f} (insert)  (goal <= 2)"
+        )
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return 0
@@ -250,5 +283,3 @@ def main() -> int:
 
 if __name__ == "__main__":
     raise SystemExit(main())
-
-

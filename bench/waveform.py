@@ -131,7 +131,9 @@ SCRUB_CHILD = textwrap.dedent(
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--quick", action="store_true", help="1- and 5-minute files instead of 10 and 60")
+    ap.add_argument(
+        "--quick", action="store_true", help="1- and 5-minute files instead of 10 and 60"
+    )
     args = ap.parse_args()
     lengths = (1, 5) if args.quick else (10, 60)
     print(f"files: {', '.join(f'{m} min' for m in lengths)} of 48 kHz stereo 16-bit WAV")
@@ -148,33 +150,48 @@ def main() -> int:
             src = open_sound(path)
             pyr_s = best(lambda s=src: build_pyramid(s), repeat)
             pyr = build_pyramid(src)
-            print(f"\n[{minutes} min: {path.stat().st_size / 1e6:.0f} MB, {pyr.frames} frames, "
-                  f"{len(pyr.levels)} levels]")
+            print(
+                f"\n[{minutes} min: {path.stat().st_size / 1e6:.0f} MB, {pyr.frames} frames, "
+                f"{len(pyr.levels)} levels]"
+            )
             print(f"raw_read_s {raw:.3f}")
             print(f"pyramid_s {pyr_s:.3f}")
             print(f"pyramid_vs_raw_read_ratio {pyr_s / raw:.2f}  (goal <= 2.5)")
-            for name, span in (("whole_file", pyr.frames), ("1_minute", 60 * RATE), ("1_second", RATE)):
+            for name, span in (
+                ("whole_file", pyr.frames),
+                ("1_minute", 60 * RATE),
+                ("1_second", RATE),
+            ):
                 print(f"columns_query_ms[{name}] {query_ms(pyr, span):.3f}  (goal <= 1)")
             cache = tmp / "cache"
             t = time.perf_counter()
             load_or_build_pyramid(path, cache_dir=cache)
             first = time.perf_counter() - t
             second = best(lambda p=path, c=cache: load_or_build_pyramid(p, cache_dir=c), repeat)
-            print(f"open_with_cache_s first {first:.3f} (build + save)  second {second:.4f} (cached)")
+            print(
+                f"open_with_cache_s first {first:.3f} (build + save)  second {second:.4f} (cached)"
+            )
             src.close()
         out = subprocess.run(
             [sys.executable, "-c", RSS_CHILD, str(longest), str(ROOT)],
-            capture_output=True, text=True, check=True,
+            capture_output=True,
+            text=True,
+            check=True,
         )
         rss = json.loads(out.stdout)
         print(f"\n[fresh process building the {lengths[-1]}-minute pyramid]")
         print(f"rss_before_build_mb {rss['before_mb']:.1f}  (python + numpy + soundfile)")
-        print(f"peak_rss_mb {rss['peak_mb']:.1f}  (goal <= 100; the file is "
-              f"{longest.stat().st_size / 1e6:.0f} MB)")
+        print(
+            f"peak_rss_mb {rss['peak_mb']:.1f}  (goal <= 100; the file is "
+            f"{longest.stat().st_size / 1e6:.0f} MB)"
+        )
         home = make_capture_home(tmp / "alsa-home")
         out = subprocess.run(
             [sys.executable, "-c", SCRUB_CHILD, str(ROOT)],
-            capture_output=True, text=True, env=capture_env(home), timeout=120,
+            capture_output=True,
+            text=True,
+            env=capture_env(home),
+            timeout=120,
         )
         res = json.loads(out.stdout or "{}") if out.returncode == 0 else {"error": out.stderr}
         print("\n[scrub through the real PortAudio, ALSA file device paced at 48 kHz]")
@@ -184,10 +201,14 @@ def main() -> int:
             lat = np.array(res["latencies"]) * 1000
             period = res["period"] * 1000
             print(f"callback_period_ms {period:.2f}  (blocksize {res['blocksize']})")
-            print(f"scrub_latency_ms median {np.median(lat):.2f}  p90 {np.percentile(lat, 90):.2f}  "
-                  f"max {lat.max():.2f}  (goal <= {2 * period:.2f}, two periods)")
+            print(
+                f"scrub_latency_ms median {np.median(lat):.2f}  p90 {np.percentile(lat, 90):.2f}  "
+                f"max {lat.max():.2f}  (goal <= {2 * period:.2f}, two periods)"
+            )
             within = np.mean(lat <= 2 * period) * 100
-            print(f"scrubs_within_two_periods {within:.0f}%  of {len(lat)}; underflows {res['underflows']}")
+            print(
+                f"scrubs_within_two_periods {within:.0f}%  of {len(lat)}; underflows {res['underflows']}"
+            )
     return 0
 
 

@@ -72,7 +72,9 @@ class Services:
     def save(self, screen) -> bool:
         s = self.session
         if s.track.path.startswith("<"):
-            s.message = "this track has no file yet: give it a name with ctrl+o… (saved as new.track)"
+            s.message = (
+                "this track has no file yet: give it a name with ctrl+o… (saved as new.track)"
+            )
             target = Path.cwd() / "new.track"
         else:
             target = None
@@ -218,14 +220,19 @@ class SoundSyncApp(App):
                 recovery.discard()
 
         when = recovery.when()
-        self.push_screen(Choice(
-            f"A recovery copy of this track with unsaved edits was written {when} when an "
-            "earlier session ended. Restore it?",
-            [("restore", "Restore"), ("discard", "Discard it"), ("later", "Not now")]), done)
+        self.push_screen(
+            Choice(
+                f"A recovery copy of this track with unsaved edits was written {when} when an "
+                "earlier session ended. Restore it?",
+                [("restore", "Restore"), ("discard", "Discard it"), ("later", "Not now")],
+            ),
+            done,
+        )
 
     def replace_editor(self, services: Services) -> None:
         """A new editor screen (another file, a restored copy), once the dialog
         that asked for it is gone."""
+
         async def swap() -> None:
             self.services = services
             editor = next(s for s in self.screen_stack if isinstance(s, EditorScreen))
@@ -246,11 +253,18 @@ class SoundSyncApp(App):
                 session._do(E.ChangeFps(session.track, asked, choice))
             self.screen.changed(doc=True)
 
-        self.push_screen(Choice(
-            f"The track runs at {file_fps:g} fps, -fps asks for {asked:g}. Keep the frame numbers "
-            "(the sync moves) or retime the events to keep their moment in the sound?",
-            [("frames", "Keep frame numbers"), ("time", "Retime (keep time)"),
-             ("cancel", f"Stay at {file_fps:g} fps")]), done)
+        self.push_screen(
+            Choice(
+                f"The track runs at {file_fps:g} fps, -fps asks for {asked:g}. Keep the frame numbers "
+                "(the sync moves) or retime the events to keep their moment in the sound?",
+                [
+                    ("frames", "Keep frame numbers"),
+                    ("time", "Retime (keep time)"),
+                    ("cancel", f"Stay at {file_fps:g} fps"),
+                ],
+            ),
+            done,
+        )
 
     def get_system_commands(self, screen: Screen) -> Iterable[SystemCommand]:
         yield from super().get_system_commands(screen)

@@ -13,8 +13,19 @@ from .model.track import load_track, new_track
 from .model.validate import find_keyset_for, looks_like_keyset
 from .session import Session
 
-SOUND_MAGIC = (b"RIFF", b"FORM", b"fLaC", b"OggS", b"ID3", b"\xff\xfb", b"\xff\xf3", b"\xff\xf2",
-               b".snd", b"RF64", b"caff")
+SOUND_MAGIC = (
+    b"RIFF",
+    b"FORM",
+    b"fLaC",
+    b"OggS",
+    b"ID3",
+    b"\xff\xfb",
+    b"\xff\xf3",
+    b"\xff\xf2",
+    b".snd",
+    b"RF64",
+    b"caff",
+)
 
 
 class LoadError(Exception):
@@ -25,16 +36,25 @@ def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="soundsync-tui",
         description="Terminal editor for SoundSync lip-sync tracks. Run 'soundsync-tui help' "
-                    "for the quick-edit commands.")
+        "for the quick-edit commands.",
+    )
     p.add_argument("file", nargs="?", help="a track, keyset or sound file")
     p.add_argument("--keyset", help="the keyset file of the track")
     p.add_argument("--project", help="the project folder (default: found from the file)")
     p.add_argument("--sound", help="the sound file (default: the track's sound line)")
     p.add_argument("-fps", "--fps", type=float, help="frame rate of a new track (default 30)")
-    p.add_argument("-nogeom", "--nogeom", action="store_true",
-                   help="images only, no geometry (always the case here)")
-    p.add_argument("-a", "--bell", action="store_true",
-                   help="ring the terminal bell when an event is inserted or deleted")
+    p.add_argument(
+        "-nogeom",
+        "--nogeom",
+        action="store_true",
+        help="images only, no geometry (always the case here)",
+    )
+    p.add_argument(
+        "-a",
+        "--bell",
+        action="store_true",
+        help="ring the terminal bell when an event is inserted or deleted",
+    )
     p.add_argument("-v", "--verbose", action="store_true", help="say more")
     p.add_argument("--ascii", action="store_true", help="pure ASCII drawing")
     p.add_argument("--audio-device", help="output device (name or number)")
@@ -99,7 +119,7 @@ def load_session(argv, make_player=None):
         keysets = load_keyset(kp)
     if track is None:
         fps = asked_fps or timing.DEFAULT_FPS
-        folder = (path.parent if path else Path.cwd())
+        folder = path.parent if path else Path.cwd()
         stem = path.stem if path else "new"
         target = folder / f"{stem}.track"
         n = 2
@@ -124,8 +144,10 @@ def load_session(argv, make_player=None):
     session = Session(track, keysets, project, bell=args.bell)
     session.track_is_new = track_is_new
     if args.verbose:
-        session.message = (f"track {track.path} · keyset {keysets.path if keysets else 'none'} · "
-                           f"sound {sound_path or sound_problem or 'none'} · project {project.root}")
+        session.message = (
+            f"track {track.path} · keyset {keysets.path if keysets else 'none'} · "
+            f"sound {sound_path or sound_problem or 'none'} · project {project.root}"
+        )
     device = args.audio_device
 
     def player_factory():
@@ -140,7 +162,14 @@ def load_session(argv, make_player=None):
 
         return real(device)
 
-    services = Services(session, player_factory=player_factory, sound_path=sound_path, sound_problem=sound_problem,
-                        ascii_only=args.ascii, verbose=args.verbose, images=not args.no_images,
-                        fps_question=fps_question)
+    services = Services(
+        session,
+        player_factory=player_factory,
+        sound_path=sound_path,
+        sound_problem=sound_problem,
+        ascii_only=args.ascii,
+        verbose=args.verbose,
+        images=not args.no_images,
+        fps_question=fps_question,
+    )
     return services

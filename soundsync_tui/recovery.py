@@ -185,14 +185,14 @@ class Recovery:
         def handler(signum, frame):
             try:
                 self.write(self.session)
-            except Exception:  # noqa: BLE001 - dying anyway; the copy is best effort
+            except Exception:  # dying anyway; the copy is best effort
                 pass
             if signum == signal.SIGTERM and not terminated and self.on_term is not None:
                 terminated.append(signum)
                 try:
                     self.on_term()
                     return
-                except Exception:  # noqa: BLE001 - the app is gone: end as before
+                except Exception:  # the app is gone: end as before
                     pass
             die(signum)
 

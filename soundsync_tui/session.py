@@ -39,8 +39,15 @@ class Clip:
 
 
 class Session:
-    def __init__(self, track: TrackFile, keysets: KeysetFile | None, project: Project, *,
-                 sound_frames: int = 0, bell: bool = False):
+    def __init__(
+        self,
+        track: TrackFile,
+        keysets: KeysetFile | None,
+        project: Project,
+        *,
+        sound_frames: int = 0,
+        bell: bool = False,
+    ):
         self.track = track
         self.keysets = keysets
         self.project = project
@@ -138,8 +145,11 @@ class Session:
             self.selecting_from = self.playhead
             self.selection = Selection(self.playhead, self.playhead, all_lanes)
         else:
-            self.selection = Selection(self.selecting_from, self.playhead,
-                                       self.selection.all_lanes if self.selection else all_lanes)
+            self.selection = Selection(
+                self.selecting_from,
+                self.playhead,
+                self.selection.all_lanes if self.selection else all_lanes,
+            )
             self.selecting_from = None
 
     def update_selection(self) -> None:
@@ -177,8 +187,9 @@ class Session:
         """Insert the n-th (1-based) key of the current lane's keyset."""
         ks = self.keyset_of()
         if ks is None:
-            self.message = "no keyset for this lane" if self.lane != MARK_LANE else \
-                "marks are inserted with m"
+            self.message = (
+                "no keyset for this lane" if self.lane != MARK_LANE else "marks are inserted with m"
+            )
             return False
         if not 1 <= n <= len(ks.keys):
             self.message = f"{ks.name} has {len(ks.keys)} keys"
@@ -194,7 +205,9 @@ class Session:
         old_ev = old.event_at(self.playhead) if old else None
         smooth = smooth or (old_ev.smooth if old_ev else "flat")
         value = 1.0 if value is None else value
-        return self._do(E.InsertEvent(self.track, name, self.playhead, key, smooth, value), bell=True)
+        return self._do(
+            E.InsertEvent(self.track, name, self.playhead, key, smooth, value), bell=True
+        )
 
     def _targets(self):
         """Events of the current lane at the playhead or in the selection."""
@@ -247,8 +260,11 @@ class Session:
             ok = self._do(E.MoveEvents(self.track, kt.name, evs, delta))
         if ok:
             if self.selection is not None:
-                self.selection = Selection(self.selection.start + delta, self.selection.end + delta,
-                                           self.selection.all_lanes)
+                self.selection = Selection(
+                    self.selection.start + delta,
+                    self.selection.end + delta,
+                    self.selection.all_lanes,
+                )
             self.move_by(delta)
         return ok
 
@@ -257,8 +273,11 @@ class Session:
         if not evs:
             self.message = "no event here"
             return False
-        nxt = SMOOTH_TYPES[(SMOOTH_TYPES.index(evs[0].smooth) + 1) % 3] \
-            if evs[0].smooth in SMOOTH_TYPES else "flat"
+        nxt = (
+            SMOOTH_TYPES[(SMOOTH_TYPES.index(evs[0].smooth) + 1) % 3]
+            if evs[0].smooth in SMOOTH_TYPES
+            else "flat"
+        )
         return self._do(E.SetEvents(self.track, kt.name, evs, smooth=nxt))
 
     def nudge_value(self, delta: float) -> bool:
@@ -298,13 +317,19 @@ class Session:
     def copy(self) -> bool:
         a, b = self.range()
         clip = Clip()
-        lanes = self.lane_names if (self.selection and self.selection.all_lanes) else \
-            [self.lane_name()] if self.lane != MARK_LANE else []
+        lanes = (
+            self.lane_names
+            if (self.selection and self.selection.all_lanes)
+            else [self.lane_name()]
+            if self.lane != MARK_LANE
+            else []
+        )
         for name in lanes:
             kt = self.track.keytrack(name)
             if kt:
-                clip.events[name] = [(e.frame - a, e.key, e.smooth, e.value)
-                                     for e in kt.events_between(a, b)]
+                clip.events[name] = [
+                    (e.frame - a, e.key, e.smooth, e.value) for e in kt.events_between(a, b)
+                ]
         if self.lane == MARK_LANE or (self.selection and self.selection.all_lanes):
             clip.marks = [(m.frame - a, m.char) for m in self.track.marks_between(a, b)]
         n = sum(len(v) for v in clip.events.values()) + len(clip.marks)
@@ -325,7 +350,9 @@ class Session:
         at = self.playhead
         edits = []
         for name, rows in self.clip.events.items():
-            target = name if len(self.clip.events) > 1 or self.lane_name() is None else self.lane_name()
+            target = (
+                name if len(self.clip.events) > 1 or self.lane_name() is None else self.lane_name()
+            )
             for f, k, s, v in rows:
                 edits.append(E.InsertEvent(self.track, target, at + f, k, s, v))
         for f, c in self.clip.marks:

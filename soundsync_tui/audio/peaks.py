@@ -113,7 +113,9 @@ class Pyramid:
         """
         start, end, n = _check_query(start, end, n)
         if (end - start) >= BASE * n:
-            ends = -(-self.column_edges(start, end, n) // BASE)  # base units; the clipped end rounds up
+            ends = -(
+                -self.column_edges(start, end, n) // BASE
+            )  # base units; the clipped end rounds up
             return self._coarse(ends[:-1], ends[1:])
         nominal = start + (np.arange(n + 1, dtype=np.int64) * (end - start)) // n
         # a column wholly outside the sound is 0; an empty one inside shows the frame under it
@@ -196,7 +198,9 @@ class Pyramid:
             np.minimum(mins, mn, out=mins)
             np.maximum(maxs, mx, out=maxs)
             sums += ss
-        count = (np.minimum(hi * BASE, self.frames) - np.minimum(lo * BASE, self.frames)) * self.channels
+        count = (
+            np.minimum(hi * BASE, self.frames) - np.minimum(lo * BASE, self.frames)
+        ) * self.channels
         out_min = np.where(live, mins / 32768.0, 0.0).astype(np.float32)
         out_max = np.where(live, maxs / 32768.0, 0.0).astype(np.float32)
         out_rms = np.where(live, np.sqrt(sums / np.maximum(count, 1)) / 32768.0, 0.0)

@@ -47,7 +47,7 @@ def _import_sounddevice():
         import sounddevice
     except OSError as exc:  # the PortAudio library is missing
         return None, f"PortAudio not found ({exc}); install it with: apt-get install libportaudio2"
-    except Exception as exc:  # noqa: BLE001 - any failure means no sound, never a crash
+    except Exception as exc:  # any failure means no sound, never a crash
         return None, f"sounddevice failed to load: {exc}"
     return sounddevice, None
 
@@ -61,7 +61,7 @@ def list_devices() -> list[Device]:
         devices = sd.query_devices()
         apis = sd.query_hostapis()
         default = sd.default.device[1]
-    except Exception:  # noqa: BLE001
+    except Exception:
         return []
     out = []
     for i, d in enumerate(devices):
@@ -175,7 +175,7 @@ class RealPlayer:
                 callback=self._callback,
             )
             self._stream.start()
-        except Exception as exc:  # noqa: BLE001 - a device that refuses means silence, not a crash
+        except Exception as exc:  # a device that refuses means silence, not a crash
             self._stream = None
             self._go_silent(f"cannot open {self.device.name} at {rate} Hz: {exc}", buf, rate)
 
@@ -191,7 +191,7 @@ class RealPlayer:
             if status.output_underflow:
                 self.underflows += 1
             self._renderer.render(outdata)
-        except Exception:  # noqa: BLE001
+        except Exception:
             self.callback_errors += 1
             outdata.fill(0)
 

@@ -32,8 +32,18 @@ class Voice:
     writes the voice's samples.
     """
 
-    __slots__ = ("start", "end", "loop", "step", "envelope", "kind", "frame", "done",
-                 "first_output", "requested")
+    __slots__ = (
+        "start",
+        "end",
+        "loop",
+        "step",
+        "envelope",
+        "kind",
+        "frame",
+        "done",
+        "first_output",
+        "requested",
+    )
 
     def __init__(self, start, end, loop=False, step=1.0, envelope=None, kind="play", frame=None):
         self.start = int(start)

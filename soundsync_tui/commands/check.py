@@ -28,10 +28,17 @@ def add_arguments(parser) -> None:
     parser.add_argument("files", nargs="+", metavar="FILE", help="keyset or track files")
     parser.add_argument("--json", action="store_true", help="print one JSON document")
     parser.add_argument("--keyset", metavar="F", help="check tracks against this keyset file")
-    parser.add_argument("--project", metavar="DIR", help="the project folder (default: found "
-                        "by walking up to a folder with pix/ or wire/)")
-    parser.add_argument("-nogeom", "--nogeom", action="store_true",
-                        help="accepted for SoundSync compatibility; always in effect")
+    parser.add_argument(
+        "--project",
+        metavar="DIR",
+        help="the project folder (default: found by walking up to a folder with pix/ or wire/)",
+    )
+    parser.add_argument(
+        "-nogeom",
+        "--nogeom",
+        action="store_true",
+        help="accepted for SoundSync compatibility; always in effect",
+    )
 
 
 def check_file(path: str, keyset_path=None, project_dir=None) -> tuple[str, list[Diagnostic]]:
@@ -71,8 +78,7 @@ def run(args) -> int:
         errors += sum(d.severity == ERROR for d in found)
         warnings += sum(d.severity != ERROR for d in found)
         if args.json:
-            report.append({"path": path, "kind": kind,
-                           "diagnostics": [d.to_json() for d in found]})
+            report.append({"path": path, "kind": kind, "diagnostics": [d.to_json() for d in found]})
         else:
             for d in found:
                 say(format_diagnostic(d))

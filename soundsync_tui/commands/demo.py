@@ -20,10 +20,12 @@ TRACK = "frog.track"
 
 def add_arguments(parser) -> None:
     """Declare the command's options."""
-    parser.add_argument("--fresh", action="store_true",
-                        help="copy the demo again, overwriting the earlier copy")
-    parser.add_argument("--no-edit", action="store_true",
-                        help="only copy the demo and print where it is")
+    parser.add_argument(
+        "--fresh", action="store_true", help="copy the demo again, overwriting the earlier copy"
+    )
+    parser.add_argument(
+        "--no-edit", action="store_true", help="only copy the demo and print where it is"
+    )
 
 
 def demo_folder() -> Path:
@@ -69,8 +71,9 @@ def run(args) -> int:
     try:
         track = install_demo(args.fresh)
     except OSError as exc:
-        return fail("demo", f"cannot copy the demo project to {demo_folder()}: "
-                    f"{exc.strerror or exc}")
+        return fail(
+            "demo", f"cannot copy the demo project to {demo_folder()}: {exc.strerror or exc}"
+        )
     say(f"demo project: {track.parent}")
     if args.no_edit:
         return 0

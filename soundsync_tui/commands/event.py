@@ -37,10 +37,20 @@ def add_arguments(parser) -> None:
     add.add_argument("keytrack", metavar="KEYTRACK")
     add.add_argument("frame", metavar="FRAME")
     add.add_argument("key", metavar="KEY")
-    add.add_argument("smooth", metavar="SMOOTH", nargs="?", default="flat",
-                     help="flat (default), linear or smooth")
-    add.add_argument("value", metavar="VALUE", nargs="?", default="1.0",
-                     help="the key's weight at the event (default 1.0)")
+    add.add_argument(
+        "smooth",
+        metavar="SMOOTH",
+        nargs="?",
+        default="flat",
+        help="flat (default), linear or smooth",
+    )
+    add.add_argument(
+        "value",
+        metavar="VALUE",
+        nargs="?",
+        default="1.0",
+        help="the key's weight at the event (default 1.0)",
+    )
     add.add_argument("--keyset", metavar="F", help="check the key against this keyset file")
     add.add_argument("--project", metavar="DIR", help="the project folder")
     rm = sub.add_parser("rm", help="remove the event on a frame")
@@ -65,8 +75,10 @@ def _check_key(args, track) -> str | None:
         known = ", ".join(keysets.sets) or "none"
         return f"keyset file {keysets.path} has no keyset '{args.keytrack}' (it has: {known})"
     if ks.key(args.key) is None:
-        return (f"key '{args.key}' is not in {ks.kind} '{ks.name}' of {keysets.path} "
-                f"(its keys: {', '.join(ks.key_names)})")
+        return (
+            f"key '{args.key}' is not in {ks.kind} '{ks.name}' of {keysets.path} "
+            f"(its keys: {', '.join(ks.key_names)})"
+        )
     return None
 
 
@@ -81,8 +93,9 @@ def run(args) -> int:
     frame = usage_value(frame_arg, args.frame, track.fps)
     if args.action == "add":
         if args.smooth not in SMOOTH_TYPES:
-            raise UsageError(f"smooth type must be one of {', '.join(SMOOTH_TYPES)}, "
-                             f"not '{args.smooth}'")
+            raise UsageError(
+                f"smooth type must be one of {', '.join(SMOOTH_TYPES)}, not '{args.smooth}'"
+            )
         value = usage_value(number_arg, args.value, "value")
         try:
             problem = _check_key(args, track)
@@ -90,18 +103,23 @@ def run(args) -> int:
             return fail(command, str(exc))
         if problem:
             return fail(command, problem)
-        return apply_and_save(command, track, lambda: InsertEvent(
-            track, args.keytrack, frame, args.key, args.smooth, value))
+        return apply_and_save(
+            command,
+            track,
+            lambda: InsertEvent(track, args.keytrack, frame, args.key, args.smooth, value),
+        )
     kt = track.keytrack(args.keytrack)
     if kt is None:
         names = ", ".join(k.name for k in track.keytracks) or "none"
         return fail(command, f"{args.track}: no keytrack '{args.keytrack}' (it has: {names})")
     event = kt.event_at(frame)
     if event is None:
-        return fail(command, f"{args.track}: keytrack '{args.keytrack}' has no event on "
-                    f"frame {args.frame}")
+        return fail(
+            command, f"{args.track}: keytrack '{args.keytrack}' has no event on frame {args.frame}"
+        )
     if args.action == "rm":
         return apply_and_save(command, track, lambda: DeleteEvents(track, kt.name, [event]))
     new = usage_value(frame_arg, args.newframe, track.fps)
-    return apply_and_save(command, track, lambda: MoveEvents(
-        track, kt.name, [event], new - event.frame))
+    return apply_and_save(
+        command, track, lambda: MoveEvents(track, kt.name, [event], new - event.frame)
+    )

@@ -38,8 +38,9 @@ def run(args) -> int:
         say(format_diagnostic(d), err=True)
     if args.write:
         if structural:
-            return fail("fmt", f"{args.file}: not rewritten: its begin/end lines do not "
-                        "balance (see above)")
+            return fail(
+                "fmt", f"{args.file}: not rewritten: its begin/end lines do not balance (see above)"
+            )
         with open(args.file, "rb") as fh:
             old = fh.read()
         if old != data:

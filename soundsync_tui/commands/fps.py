@@ -18,10 +18,20 @@ def add_arguments(parser) -> None:
     parser.add_argument("track", metavar="TRACK")
     parser.add_argument("rate", metavar="RATE", help="frames per second, e.g. 24 or 30")
     keep = parser.add_mutually_exclusive_group(required=True)
-    keep.add_argument("--keep-time", action="store_const", const="time", dest="keep",
-                      help="retime events to keep their moment in the sound")
-    keep.add_argument("--keep-frames", action="store_const", const="frames", dest="keep",
-                      help="keep the frame numbers (the sync moves)")
+    keep.add_argument(
+        "--keep-time",
+        action="store_const",
+        const="time",
+        dest="keep",
+        help="retime events to keep their moment in the sound",
+    )
+    keep.add_argument(
+        "--keep-frames",
+        action="store_const",
+        const="frames",
+        dest="keep",
+        help="keep the frame numbers (the sync moves)",
+    )
 
 
 def run(args) -> int:

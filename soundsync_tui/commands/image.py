@@ -19,18 +19,28 @@ from soundsync_tui.images.render import image_cells, render_cells, to_ansi
 
 def add_arguments(parser) -> None:
     """Declare the command's options."""
-    parser.add_argument("file", metavar="FILE", help="an image file (PIX, SGI, PNG, JPEG, TIFF, BMP, PPM)")
     parser.add_argument(
-        "--width", type=int, default=None, metavar="N",
+        "file", metavar="FILE", help="an image file (PIX, SGI, PNG, JPEG, TIFF, BMP, PPM)"
+    )
+    parser.add_argument(
+        "--width",
+        type=int,
+        default=None,
+        metavar="N",
         help="width in cells (default: the terminal's width, at most 80)",
     )
     parser.add_argument(
-        "--height", type=int, default=None, metavar="N",
+        "--height",
+        type=int,
+        default=None,
+        metavar="N",
         help="height limit in cells (default: from the image's aspect ratio)",
     )
     parser.add_argument("--ascii", action="store_true", help="pure ASCII, no colour")
     parser.add_argument(
-        "--colors", choices=("truecolor", "256"), default="truecolor",
+        "--colors",
+        choices=("truecolor", "256"),
+        default="truecolor",
         help="colour depth of the half-block cells (default truecolor)",
     )
 

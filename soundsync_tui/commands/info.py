@@ -21,15 +21,20 @@ from ._files import FileProblem, fail, keyset_for, read_any, say
 def add_arguments(parser) -> None:
     """Declare the command's options."""
     parser.add_argument("file", metavar="FILE", help="a keyset or track file")
-    parser.add_argument("--keyset", metavar="F", help="a track's keyset file (default: found "
-                        "beside it or in its project)")
+    parser.add_argument(
+        "--keyset",
+        metavar="F",
+        help="a track's keyset file (default: found beside it or in its project)",
+    )
 
 
 def keyset_summary(ks: KeysetFile) -> list[str]:
     """The lines ``info`` prints for a keyset file."""
     out = [f"{ks.path}: keyset file"]
     if ks.wire is not None:
-        out.append(f"wire {ks.wire.name}, neutral frame {timing.format_frame(ks.wire.neutral_frame)}")
+        out.append(
+            f"wire {ks.wire.name}, neutral frame {timing.format_frame(ks.wire.neutral_frame)}"
+        )
     else:
         out.append("no wire line")
     for s in ks.sets.values():
@@ -43,8 +48,9 @@ def keyset_summary(ks: KeysetFile) -> list[str]:
             image = k.image if k.image is not None else "(no image)"
             out.append(f"  {k.name:<12} {where} {timing.format_frame(number):<6} {image}")
     for name, lines in ks.rejected.items():
-        out.append(f"not loaded: '{name}' is defined more than once (lines "
-                   f"{', '.join(map(str, lines))})")
+        out.append(
+            f"not loaded: '{name}' is defined more than once (lines {', '.join(map(str, lines))})"
+        )
     for r in ks.recognizers:
         out.append(f"recognizer {r.name}: {len(r.settings)} settings, {len(r.links)} links")
     return out
@@ -60,14 +66,22 @@ def track_summary(tf: TrackFile, keysets: KeysetFile | None = None) -> list[str]
     out.append(f"sound {tf.sound}" if tf.sound else "no sound")
     seconds = _sound_seconds(tf)
     if seconds is not None:
-        out.append(f"sound length {math.ceil(seconds * fps - 1e-9)} frames "
-                   f"({timing.timecode(seconds * fps, fps)}, {seconds:.2f} s)")
-    out.append(f"fps {timing.format_frame(fps)}" + ("" if tf.fps_line else " (no fps line: default)"))
-    out.append(f"length {last + 1} frames ({timing.timecode(last, fps)} at the last event or mark, "
-               f"{timing.frame_to_seconds(last, fps):.2f} s)")
+        out.append(
+            f"sound length {math.ceil(seconds * fps - 1e-9)} frames "
+            f"({timing.timecode(seconds * fps, fps)}, {seconds:.2f} s)"
+        )
+    out.append(
+        f"fps {timing.format_frame(fps)}" + ("" if tf.fps_line else " (no fps line: default)")
+    )
+    out.append(
+        f"length {last + 1} frames ({timing.timecode(last, fps)} at the last event or mark, "
+        f"{timing.frame_to_seconds(last, fps):.2f} s)"
+    )
     if tf.marks:
         chars = "".join(m.char for m in tf.marks[:40])
-        out.append(f"marktrack: {len(tf.marks)} marks ({chars}{'...' if len(tf.marks) > 40 else ''})")
+        out.append(
+            f"marktrack: {len(tf.marks)} marks ({chars}{'...' if len(tf.marks) > 40 else ''})"
+        )
     else:
         out.append("marktrack: no marks")
     for kt in tf.keytracks:
@@ -76,15 +90,19 @@ def track_summary(tf: TrackFile, keysets: KeysetFile | None = None) -> list[str]
         if n:
             a, b = kt.frames[0], kt.frames[-1]
             keys = sorted(kt.key_set())
-            line += (f", frames {timing.format_frame(a)}-{timing.format_frame(b)} "
-                     f"({timing.timecode(a, fps)}-{timing.timecode(b, fps)}), "
-                     f"keys {', '.join(keys)}")
+            line += (
+                f", frames {timing.format_frame(a)}-{timing.format_frame(b)} "
+                f"({timing.timecode(a, fps)}-{timing.timecode(b, fps)}), "
+                f"keys {', '.join(keys)}"
+            )
         out.append(line)
         ks = keysets.sets.get(kt.name) if keysets is not None else None
         if ks is not None:
             unused = [k for k in ks.key_names if k not in kt.key_set()]
-            out.append(f"  {ks.kind} {ks.name}: {len(ks.keys)} keys"
-                       + (f", unused {', '.join(unused)}" if unused else ""))
+            out.append(
+                f"  {ks.kind} {ks.name}: {len(ks.keys)} keys"
+                + (f", unused {', '.join(unused)}" if unused else "")
+            )
     for r in tf.recognizers:
         out.append(f"recognizer {r.name}: {len(r.settings)} settings, {len(r.links)} links")
     return out
@@ -104,7 +122,7 @@ def _sound_seconds(tf: TrackFile) -> float | None:
             return None
         info = soundfile.info(str(path))
         return info.frames / info.samplerate if info.samplerate > 0 else None
-    except Exception:  # noqa: BLE001 - an unreadable sound just goes unmentioned here
+    except Exception:  # an unreadable sound just goes unmentioned here
         return None
 
 
@@ -117,8 +135,10 @@ def summary(file, keysets: KeysetFile | None = None) -> list[str]:
     errors = sum(d.severity == ERROR for d in file.diagnostics)
     warnings = len(file.diagnostics) - errors
     if errors or warnings:
-        lines.append(f"{errors} error(s), {warnings} warning(s): "
-                     f"run 'soundsync-tui check {file.path}' to list them")
+        lines.append(
+            f"{errors} error(s), {warnings} warning(s): "
+            f"run 'soundsync-tui check {file.path}' to list them"
+        )
     return lines
 
 

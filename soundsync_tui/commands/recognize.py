@@ -21,27 +21,62 @@ from soundsync_tui.cli import UsageError
 
 def add_arguments(parser) -> None:
     parser.add_argument("sounds", nargs="*", metavar="SOUND", help="sound files to recognize")
-    parser.add_argument("--list", action="store_true",
-                        help="list the installed recognizers with their targets and settings")
-    parser.add_argument("--recognizer", "-r", metavar="NAME",
-                        help="recognizer name (see --list)")
-    parser.add_argument("--keyset", "-k", metavar="F",
-                        help="keyset file (its recognizer block gives links and settings)")
-    parser.add_argument("--link", action="append", default=[], metavar="TARGET=KEYSET.KEY",
-                        help="link a target to a keyshape (repeatable; overrides the keyset file)")
-    parser.add_argument("--set", action="append", default=[], metavar="SETTING=VALUE",
-                        dest="settings", help="a setting (repeatable; overrides the keyset file)")
-    parser.add_argument("--text", metavar="F",
-                        help="transcript for dialog: a text file, or a folder of SOUND-STEM.txt "
-                             "(default: SOUND-STEM.txt beside each sound)")
-    parser.add_argument("-fps", "--fps", type=float, default=None, metavar="N",
-                        help="frame rate of the new tracks (default 30)")
+    parser.add_argument(
+        "--list",
+        action="store_true",
+        help="list the installed recognizers with their targets and settings",
+    )
+    parser.add_argument("--recognizer", "-r", metavar="NAME", help="recognizer name (see --list)")
+    parser.add_argument(
+        "--keyset",
+        "-k",
+        metavar="F",
+        help="keyset file (its recognizer block gives links and settings)",
+    )
+    parser.add_argument(
+        "--link",
+        action="append",
+        default=[],
+        metavar="TARGET=KEYSET.KEY",
+        help="link a target to a keyshape (repeatable; overrides the keyset file)",
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="SETTING=VALUE",
+        dest="settings",
+        help="a setting (repeatable; overrides the keyset file)",
+    )
+    parser.add_argument(
+        "--text",
+        metavar="F",
+        help="transcript for dialog: a text file, or a folder of SOUND-STEM.txt "
+        "(default: SOUND-STEM.txt beside each sound)",
+    )
+    parser.add_argument(
+        "-fps",
+        "--fps",
+        type=float,
+        default=None,
+        metavar="N",
+        help="frame rate of the new tracks (default 30)",
+    )
     out = parser.add_mutually_exclusive_group()
     out.add_argument("-o", "--output", metavar="TRACK", help="the track to write (one sound only)")
-    out.add_argument("--out-dir", metavar="D",
-                     help="folder for the tracks, each named after its sound (default: beside it)")
-    parser.add_argument("-j", "--jobs", type=int, default=1, metavar="N",
-                        help="sounds processed in parallel (default 1; 0 = one per core)")
+    out.add_argument(
+        "--out-dir",
+        metavar="D",
+        help="folder for the tracks, each named after its sound (default: beside it)",
+    )
+    parser.add_argument(
+        "-j",
+        "--jobs",
+        type=int,
+        default=1,
+        metavar="N",
+        help="sounds processed in parallel (default 1; 0 = one per core)",
+    )
     parser.add_argument("--force", action="store_true", help="overwrite existing track files")
 
 
@@ -93,8 +128,11 @@ def run(args) -> int:
     registry = default_registry()
     if args.list:
         return _list(registry)
-    for needed, flag in ((args.sounds, "SOUND"), (args.recognizer, "--recognizer"),
-                         (args.keyset, "--keyset")):
+    for needed, flag in (
+        (args.sounds, "SOUND"),
+        (args.recognizer, "--recognizer"),
+        (args.keyset, "--keyset"),
+    ):
         if not needed:
             raise UsageError(f"{flag} is required (or --list)")
     name = args.recognizer
@@ -118,8 +156,10 @@ def run(args) -> int:
     try:
         keyset = load_keyset(args.keyset, nogeom=False)  # images are not needed here
     except OSError as exc:
-        print(f"{args.keyset}: error: cannot read the keyset file: {_clean(exc.strerror or exc)}",
-              file=sys.stderr)
+        print(
+            f"{args.keyset}: error: cannot read the keyset file: {_clean(exc.strerror or exc)}",
+            file=sys.stderr,
+        )
         return 1
     for d in keyset.diagnostics:
         print(_clean(d), file=sys.stderr)
@@ -216,7 +256,7 @@ def _run_one(job: _Job) -> tuple[bool, str]:
     """Recognize one sound and write its track; never raises."""
     try:
         return _recognize_file(job)
-    except Exception as exc:  # noqa: BLE001 - one bad file must not stop the batch
+    except Exception as exc:  # one bad file must not stop the batch
         return False, f"{_clean(job.sound)}: error: {_clean(exc)}"
 
 
@@ -231,16 +271,24 @@ def _recognize_file(job: _Job) -> tuple[bool, str]:
     out = Path(job.output)
     name = Path(job.sound).name
     if not name.isprintable() or any(c.isspace() for c in name):
-        return False, (f"{_clean(job.sound)}: error: a track file cannot name this sound "
-                       "(names cannot hold spaces or control characters); rename the file")
+        return False, (
+            f"{_clean(job.sound)}: error: a track file cannot name this sound "
+            "(names cannot hold spaces or control characters); rename the file"
+        )
     if out.exists() and not job.force:
-        return False, f"{_clean(job.sound)}: error: {_clean(out)} exists (use --force to replace it)"
+        return (
+            False,
+            f"{_clean(job.sound)}: error: {_clean(out)} exists (use --force to replace it)",
+        )
     text = None
     if job.text_path is not None:
         try:
             text = Path(job.text_path).read_text(encoding="utf-8", errors="replace")
         except OSError as exc:
-            return False, f"{_clean(job.text_path)}: error: cannot read the text: {_clean(exc.strerror)}"
+            return (
+                False,
+                f"{_clean(job.text_path)}: error: cannot read the text: {_clean(exc.strerror)}",
+            )
     t0 = time.perf_counter()
     try:
         with open_sound(job.sound) as src:
@@ -256,8 +304,9 @@ def _recognize_file(job: _Job) -> tuple[bool, str]:
         return False, f"{_clean(job.sound)}: error: {_clean(exc)}"
     track = new_track(job.fps, sound=name, path=str(out))
     n = max(1, frames_in(len(samples), job.fps, rate))
-    edit = result_edit(track, result, job.links, 0, n, label=f"recognize {job.name}",
-                       **options_from(settings))
+    edit = result_edit(
+        track, result, job.links, 0, n, label=f"recognize {job.name}", **options_from(settings)
+    )
     edit.apply()
     SetRecognizerConfig(track, job.name, dict(job.settings), list(job.links)).apply()
     save(track, out)
@@ -265,5 +314,7 @@ def _recognize_file(job: _Job) -> tuple[bool, str]:
     took = time.perf_counter() - t0
     events = sum(len(kt.events) for kt in track.keytracks)
     notes = "".join(f"; note: {_clean(n)}" for n in result.notes)
-    return True, (f"{_clean(job.sound)} -> {_clean(out)}: {events} events, {len(track.marks)} marks, "
-                  f"{seconds:.1f} s of sound in {took:.2f} s{notes}")
+    return True, (
+        f"{_clean(job.sound)} -> {_clean(out)}: {events} events, {len(track.marks)} marks, "
+        f"{seconds:.1f} s of sound in {took:.2f} s{notes}"
+    )

@@ -184,7 +184,9 @@ def decode(
         raise ImageLoadError(path, "empty file")
     fmt = identify(data[:32])
     if fmt is None:
-        raise ImageLoadError(path, "not an image in a supported format (" + ", ".join(SUPPORTED) + ")")
+        raise ImageLoadError(
+            path, "not an image in a supported format (" + ", ".join(SUPPORTED) + ")"
+        )
     if fmt.startswith("refused:"):
         raise ImageLoadError(
             path, f"{fmt[8:]} images are not supported (use " + ", ".join(SUPPORTED) + ")"
@@ -253,7 +255,9 @@ def _to_rgb_image(im: Image.Image) -> Image.Image:
     if im.mode in ("RGBA", "LA", "PA") or (im.mode == "P" and "transparency" in im.info):
         rgba = np.asarray(im.convert("RGBA"), dtype=np.uint16)
         alpha = rgba[:, :, 3:4]
-        return Image.fromarray(((rgba[:, :, :3] * alpha + 127) // 255).astype(np.uint8))  # over black
+        return Image.fromarray(
+            ((rgba[:, :, :3] * alpha + 127) // 255).astype(np.uint8)
+        )  # over black
     return im if im.mode == "RGB" else im.convert("RGB")
 
 

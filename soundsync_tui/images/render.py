@@ -216,9 +216,13 @@ def to_segments(cells: Cells) -> list[list[Segment]]:
 def _sgr(mode: str, fg: int, bg: int) -> str:
     parts = ["0"]
     if fg != DEFAULT:
-        parts.append(f"38;5;{fg}" if mode == "256" else f"38;2;{fg >> 16};{(fg >> 8) & 255};{fg & 255}")
+        parts.append(
+            f"38;5;{fg}" if mode == "256" else f"38;2;{fg >> 16};{(fg >> 8) & 255};{fg & 255}"
+        )
     if bg != DEFAULT:
-        parts.append(f"48;5;{bg}" if mode == "256" else f"48;2;{bg >> 16};{(bg >> 8) & 255};{bg & 255}")
+        parts.append(
+            f"48;5;{bg}" if mode == "256" else f"48;2;{bg >> 16};{(bg >> 8) & 255};{bg & 255}"
+        )
     return "\x1b[" + ";".join(parts) + "m"
 
 

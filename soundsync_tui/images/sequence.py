@@ -57,7 +57,9 @@ class ReferenceSequence:
         return self.start + len(self.paths)
 
 
-def find_sequence(folder: str | Path, name: str, first: int = 1, start: float | None = None) -> ReferenceSequence:
+def find_sequence(
+    folder: str | Path, name: str, first: int = 1, start: float | None = None
+) -> ReferenceSequence:
     """Collect ``name.first``, ``name.first+1`` ... from ``folder`` until one is missing.
 
     Parameters

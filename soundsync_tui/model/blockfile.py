@@ -81,7 +81,7 @@ class Line:
         """The raw text with tokens from ``index`` on replaced by ``texts``: the
         spacing between kept positions is kept, new positions get ``sep``."""
         body = self.raw.rstrip(" \t")
-        trailing = self.raw[len(body):]
+        trailing = self.raw[len(body) :]
         parts = _SEP_RE.split(body)
         start = 2 if parts and parts[0] == "" else 0
         prefix = "".join(parts[:start])
@@ -162,8 +162,15 @@ class Block:
 class Document:
     """A whole file: top-level nodes plus what the parse learnt about it."""
 
-    def __init__(self, children, path: str, diagnostics: list[Diagnostic], bom: str = "",
-                 *, eol: str | None = None):
+    def __init__(
+        self,
+        children,
+        path: str,
+        diagnostics: list[Diagnostic],
+        bom: str = "",
+        *,
+        eol: str | None = None,
+    ):
         self.children = children
         self.path = path
         self.diagnostics = diagnostics
@@ -210,7 +217,7 @@ class Document:
                     if line.kind in (STATEMENT, BEGIN):
                         ind = line.indent
                         if len(ind) > len(base) and ind.startswith(base):
-                            return ind[len(base):]
+                            return ind[len(base) :]
         return "\t"
 
     def end_style_repeats(self) -> bool:

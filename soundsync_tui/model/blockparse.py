@@ -183,8 +183,13 @@ def _parse_plain(text: str, rep: Reporter) -> list:
         line, after = _structural_line(text, start, lineno + gap_lines, crlf)
         if gap_lines:
             words = line.tokens[1:]
-            if (opened is not None and line.kind == END and not builder.overflow
-                    and builder.stack[-1][0] is opened and (not words or words == opened.words)):
+            if (
+                opened is not None
+                and line.kind == END
+                and not builder.overflow
+                and builder.stack[-1][0] is opened
+                and (not words or words == opened.words)
+            ):
                 opened._children = None
                 opened._lazy = (text[pos:start], lineno, gap_lines)
             else:
@@ -258,9 +263,13 @@ def _parse_lines(text: str, rep: Reporter, bad_utf8: bool) -> list:
             # a last line ending in a lone "\r" (a CRLF file cut short): the
             # "\r" is its line ending, kept on save, and worth a warning
             line.eol = "\r"
-            rep.warning(lineno, len(line.raw) + 1, "lone-carriage-return",
-                        "the last line ends with a carriage return without a line feed; "
-                        "it is kept as it is")
+            rep.warning(
+                lineno,
+                len(line.raw) + 1,
+                "lone-carriage-return",
+                "the last line ends with a carriage return without a line feed; "
+                "it is kept as it is",
+            )
         else:
             line.eol = ""
     builder.finish(lineno)
@@ -284,7 +293,9 @@ class _Builder:
             if self.overflow or len(stack) > MAX_DEPTH:
                 if self.overflow == 0:
                     rep.error(
-                        line.lineno, 1, "nesting-too-deep",
+                        line.lineno,
+                        1,
+                        "nesting-too-deep",
                         f"blocks are nested deeper than {MAX_DEPTH} levels; "
                         "the inner blocks are kept as they are but not read",
                     )
@@ -317,7 +328,9 @@ class _Builder:
                     while len(stack) - 1 > depth:
                         inner = stack.pop()[0]
                         rep.error(
-                            inner.begin.lineno, 1, "unclosed-block",
+                            inner.begin.lineno,
+                            1,
+                            "unclosed-block",
                             f"'begin {' '.join(inner.words)}' (line {inner.begin.lineno}) has "
                             f"no end before 'end {' '.join(words)}' (line {line.lineno})",
                         )
@@ -325,7 +338,9 @@ class _Builder:
                     break
             else:
                 rep.error(
-                    line.lineno, line.column(1), "end-mismatch",
+                    line.lineno,
+                    line.column(1),
+                    "end-mismatch",
                     f"'end {' '.join(words)}' (line {line.lineno}) does not match "
                     f"'begin {' '.join(block.words)}' (line {block.begin.lineno})",
                 )
@@ -336,7 +351,9 @@ class _Builder:
     def finish(self, last_lineno: int) -> None:
         for block, _ in self.stack[1:]:
             self.rep.error(
-                block.begin.lineno, 1, "unclosed-block",
+                block.begin.lineno,
+                1,
+                "unclosed-block",
                 f"'begin {' '.join(block.words)}' (line {block.begin.lineno}) has no end "
                 f"before the end of the file (line {max(last_lineno, 1)})",
             )
@@ -348,10 +365,18 @@ def _scan_lines(lines: list[Line], rep: Reporter, bad_utf8: bool) -> None:
     for line in lines:
         raw = line.raw
         for m in _CONTROL_RE.finditer(raw):
-            rep.error(line.lineno, m.start() + 1, "control-character",
-                      f"control character U+{ord(m.group()):04X} in the text")
+            rep.error(
+                line.lineno,
+                m.start() + 1,
+                "control-character",
+                f"control character U+{ord(m.group()):04X} in the text",
+            )
         if bad_utf8:
             for m in _BAD_BYTE_RE.finditer(raw):
                 shown = " ".join(f"{ord(c) - 0xDC00:02x}" for c in m.group()[:8])
-                rep.warning(line.lineno, m.start() + 1, "invalid-utf8",
-                            f"bytes that are not UTF-8 ({shown}); they are kept as they are")
+                rep.warning(
+                    line.lineno,
+                    m.start() + 1,
+                    "invalid-utf8",
+                    f"bytes that are not UTF-8 ({shown}); they are kept as they are",
+                )

@@ -70,7 +70,9 @@ class Diagnostic:
     message: str
 
     def __str__(self) -> str:
-        return f"{self.path}:{self.line}:{self.column}: {self.severity}: {self.message} [{self.code}]"
+        return (
+            f"{self.path}:{self.line}:{self.column}: {self.severity}: {self.message} [{self.code}]"
+        )
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -138,7 +140,11 @@ class Reporter:
             line, column, severity = self._first_dropped[code]
             out.append(
                 Diagnostic(
-                    self.path, line, column, severity, "too-many-diagnostics",
+                    self.path,
+                    line,
+                    column,
+                    severity,
+                    "too-many-diagnostics",
                     f"{n} more problems [{code}] from here on are not listed",
                 )
             )

@@ -22,10 +22,10 @@ class _Insert:
         self.children, self.index, self.nodes = children, index, nodes
 
     def apply(self):
-        self.children[self.index:self.index] = self.nodes
+        self.children[self.index : self.index] = self.nodes
 
     def revert(self):
-        del self.children[self.index:self.index + len(self.nodes)]
+        del self.children[self.index : self.index + len(self.nodes)]
 
 
 class _Remove:
@@ -229,7 +229,9 @@ def ensure_keytrack(edit: Edit, track: TrackFile, name: str) -> Keytrack:
     if kt is not None:
         return kt
     _check_key(name)
-    block = _add_block(edit, track.doc, ["keytrack", name], _top_index_after_last(track.doc, "keytrack"))
+    block = _add_block(
+        edit, track.doc, ["keytrack", name], _top_index_after_last(track.doc, "keytrack")
+    )
     kt = Keytrack(name, block)
     edit.step(_SetAttr(track, "keytracks", track.keytracks + [kt]))
     return kt

@@ -27,11 +27,32 @@ from .range_edits import ChangeFps, ReplaceRange, SetRecognizerConfig, ShiftRang
 from .track import Event, Mark, TrackFile, mark_problem
 
 __all__ = [
-    "Edit", "EditError", "History", "InsertEvent", "DeleteEvents", "MoveEvents", "SetEvents",
-    "RetimeEvents", "InsertMark", "DeleteMarks", "MoveMarks", "RetimeMarks", "ShiftRange",
-    "ChangeFps", "ReplaceRange", "SetRecognizerConfig", "Compound", "ensure_keytrack",
-    "ensure_marktrack", "DeleteEvent", "MoveEvent", "SetEventKey", "SetEventSmooth",
-    "SetEventValue", "DeleteMark", "MoveMark",
+    "Edit",
+    "EditError",
+    "History",
+    "InsertEvent",
+    "DeleteEvents",
+    "MoveEvents",
+    "SetEvents",
+    "RetimeEvents",
+    "InsertMark",
+    "DeleteMarks",
+    "MoveMarks",
+    "RetimeMarks",
+    "ShiftRange",
+    "ChangeFps",
+    "ReplaceRange",
+    "SetRecognizerConfig",
+    "Compound",
+    "ensure_keytrack",
+    "ensure_marktrack",
+    "DeleteEvent",
+    "MoveEvent",
+    "SetEventKey",
+    "SetEventSmooth",
+    "SetEventValue",
+    "DeleteMark",
+    "MoveMark",
 ]
 
 
@@ -40,8 +61,17 @@ class InsertEvent(Edit):
     """Insert an event; an event already on that frame is replaced (its line is
     rewritten) unless ``replace`` is false.  Creates the keytrack when absent."""
 
-    def __init__(self, track: TrackFile, keytrack: str, frame: float, key: str,
-                 smooth: str = "flat", value: float = 1.0, *, replace: bool = True):
+    def __init__(
+        self,
+        track: TrackFile,
+        keytrack: str,
+        frame: float,
+        key: str,
+        smooth: str = "flat",
+        value: float = 1.0,
+        *,
+        replace: bool = True,
+    ):
         super().__init__()
         self.track, self.keytrack = track, keytrack
         self.frame = _check_frame(frame)
@@ -58,8 +88,13 @@ class InsertEvent(Edit):
         if old is not None:
             if not self.replace:
                 raise EditError(f"frame {_fmt(self.frame)} already has an event")
-            self.step(LaneChange(self.track.doc, lane, changes=[
-                (old, {"key": self.key, "smooth": self.smooth, "value": self.value})]))
+            self.step(
+                LaneChange(
+                    self.track.doc,
+                    lane,
+                    changes=[(old, {"key": self.key, "smooth": self.smooth, "value": self.value})],
+                )
+            )
         else:
             ev = Event(self.frame, self.key, self.smooth, self.value)
             self.step(LaneChange(self.track.doc, lane, adds=[ev]))
@@ -111,8 +146,9 @@ class RetimeEvents(_KeytrackEdit):
         self.label = f"retime {len(self.events)} event(s)"
 
     def build(self):
-        changes = [(e, {"frame": f}) for e, f in zip(self.events, self.frames, strict=True)
-                   if f != e.frame]
+        changes = [
+            (e, {"frame": f}) for e, f in zip(self.events, self.frames, strict=True) if f != e.frame
+        ]
         self.step(LaneChange(self.track.doc, self.lane(), changes=changes))
 
 
@@ -196,8 +232,9 @@ class RetimeMarks(Edit):
         self.label = f"retime {len(self.marks)} mark(s)"
 
     def build(self):
-        changes = [(m, {"frame": f}) for m, f in zip(self.marks, self.frames, strict=True)
-                   if f != m.frame]
+        changes = [
+            (m, {"frame": f}) for m, f in zip(self.marks, self.frames, strict=True) if f != m.frame
+        ]
         self.step(LaneChange(self.track.doc, MarkLane(self.track), changes=changes))
 
 

@@ -14,8 +14,7 @@ from __future__ import annotations
 from .blockfile import BLANK, COMMENT, Block, Document, Line, parse
 from .numbers import parse_number
 
-STRUCTURE_CODES = frozenset({"unclosed-block", "unmatched-end", "end-mismatch",
-                             "nesting-too-deep"})
+STRUCTURE_CODES = frozenset({"unclosed-block", "unmatched-end", "end-mismatch", "nesting-too-deep"})
 
 
 def _sorted_events(children: list) -> list:
@@ -23,8 +22,12 @@ def _sorted_events(children: list) -> list:
     taking the place of an event line (other lines stay where they are)."""
     slots, events = [], []
     for i, child in enumerate(children):
-        if child.__class__ is Line and child.tokens and child.tokens[0] == "event" \
-                and len(child.tokens) > 1:
+        if (
+            child.__class__ is Line
+            and child.tokens
+            and child.tokens[0] == "event"
+            and len(child.tokens) > 1
+        ):
             frame = parse_number(child.tokens[1])
             if frame is not None:
                 slots.append(i)

@@ -97,8 +97,9 @@ def load_keyset(path, *, nogeom: bool = True, project=None) -> KeysetFile:
     if project is not None:
         from .validate import check_project_files
 
-        ks.diagnostics = sorted(ks.diagnostics + check_project_files(ks, project),
-                                key=lambda d: (d.line, d.column))
+        ks.diagnostics = sorted(
+            ks.diagnostics + check_project_files(ks, project), key=lambda d: (d.line, d.column)
+        )
     return ks
 
 
@@ -134,8 +135,12 @@ def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
             elif kind == "recognizer":
                 ks.recognizers.append(read_recognizer(node, rep))
             elif kind:
-                rep.warning(node.begin.lineno, node.begin.column(1), "unknown-block",
-                            f"unknown block '{kind}' is kept but not read")
+                rep.warning(
+                    node.begin.lineno,
+                    node.begin.column(1),
+                    "unknown-block",
+                    f"unknown block '{kind}' is kept but not read",
+                )
             continue
         line = node
         if line.kind != STATEMENT:
@@ -146,8 +151,12 @@ def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
             if w is not None:
                 wires.append(w)
         else:
-            rep.warning(line.lineno, 1, "unknown-statement",
-                        f"unknown statement '{t[0]}' is kept but not read")
+            rep.warning(
+                line.lineno,
+                1,
+                "unknown-statement",
+                f"unknown statement '{t[0]}' is kept but not read",
+            )
     for name, sets in found.items():
         if len(sets) == 1:
             ks.sets[name] = sets[0]
@@ -156,19 +165,31 @@ def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
         ks.rejected[name] = lines
         where = ", ".join(str(n) for n in lines)
         for s in sets:
-            rep.error(s.block.begin.lineno, s.block.begin.column(2), "duplicate-keyset",
-                      f"'{name}' is defined more than once (lines {where}); it is not loaded")
+            rep.error(
+                s.block.begin.lineno,
+                s.block.begin.column(2),
+                "duplicate-keyset",
+                f"'{name}' is defined more than once (lines {where}); it is not loaded",
+            )
     if wires:
         ks.wire = wires[0]
         for w in wires[1:]:
             if w.neutral_frame != wires[0].neutral_frame:
-                rep.error(w.line.lineno, w.line.column(2), "neutral-frame",
-                          f"neutral frame {w.line.tokens[2]} differs from "
-                          f"{wires[0].line.tokens[2]} (line {wires[0].line.lineno}): "
-                          "all keysets must share one neutral frame")
+                rep.error(
+                    w.line.lineno,
+                    w.line.column(2),
+                    "neutral-frame",
+                    f"neutral frame {w.line.tokens[2]} differs from "
+                    f"{wires[0].line.tokens[2]} (line {wires[0].line.lineno}): "
+                    "all keysets must share one neutral frame",
+                )
             else:
-                rep.warning(w.line.lineno, 1, "duplicate-statement",
-                            f"a second 'wire' line; the first (line {wires[0].line.lineno}) is used")
+                rep.warning(
+                    w.line.lineno,
+                    1,
+                    "duplicate-statement",
+                    f"a second 'wire' line; the first (line {wires[0].line.lineno}) is used",
+                )
     else:
         rep.warning(1, 1, "missing-wire", "no 'wire <wirefile> <neutral-frame>' line")
     ks.diagnostics = doc.diagnostics + rep.finish()
@@ -179,8 +200,9 @@ def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
 def _read_wire(line: Line, rep: Reporter) -> Wire | None:
     t = line.tokens
     if len(t) != 3:
-        rep.error(line.lineno, 1, "bad-arguments",
-                  "'wire' needs a wire file name and a neutral frame")
+        rep.error(
+            line.lineno, 1, "bad-arguments", "'wire' needs a wire file name and a neutral frame"
+        )
         if len(t) < 3:
             return None
     problem = name_problem(t[1])
@@ -188,8 +210,9 @@ def _read_wire(line: Line, rep: Reporter) -> Wire | None:
         rep.error(line.lineno, line.column(1), "name-escapes-project", problem)
     frame = parse_number(t[2])
     if frame is None:
-        rep.error(line.lineno, line.column(2), "bad-number",
-                  f"neutral frame: {number_problem(t[2])}")
+        rep.error(
+            line.lineno, line.column(2), "bad-number", f"neutral frame: {number_problem(t[2])}"
+        )
         return None
     return Wire(t[1], frame, line)
 
@@ -204,21 +227,37 @@ def _read_set(block: Block, kind: str, rep: Reporter, nogeom: bool) -> Keyset | 
     s = Keyset(name, kind, block=block)
     if kind == "shapeset":
         if len(words) < 4:
-            rep.error(begin.lineno, begin.column(2), "bad-arguments",
-                      f"'begin shapeset {name}' needs a control dag node and a channel")
+            rep.error(
+                begin.lineno,
+                begin.column(2),
+                "bad-arguments",
+                f"'begin shapeset {name}' needs a control dag node and a channel",
+            )
         else:
             s.dag, s.channel = words[2], words[3]
             if len(words) > 4 and words[4:] != ["key"]:
-                rep.warning(begin.lineno, begin.column(5), "bad-arguments",
-                            "extra words after the channel are ignored")
+                rep.warning(
+                    begin.lineno,
+                    begin.column(5),
+                    "bad-arguments",
+                    "extra words after the channel are ignored",
+                )
     elif len(words) > 2:
-        rep.warning(begin.lineno, begin.column(3), "bad-arguments",
-                    "extra words after the keyset name are ignored")
+        rep.warning(
+            begin.lineno,
+            begin.column(3),
+            "bad-arguments",
+            "extra words after the keyset name are ignored",
+        )
     seen: dict[str, int] = {}
     for child in block.children:
         if isinstance(child, Block):
-            rep.warning(child.begin.lineno, 1, "unknown-block",
-                        f"block '{child.kind_name}' inside {kind} '{name}' is kept but not read")
+            rep.warning(
+                child.begin.lineno,
+                1,
+                "unknown-block",
+                f"block '{child.kind_name}' inside {kind} '{name}' is kept but not read",
+            )
             continue
         if child.kind == BEGIN:
             continue  # nested past the depth limit; already reported
@@ -228,16 +267,24 @@ def _read_set(block: Block, kind: str, rep: Reporter, nogeom: bool) -> Keyset | 
         if key is None:
             continue
         if key.name in seen:
-            rep.error(child.lineno, child.column(1), "duplicate-key",
-                      f"key '{key.name}' is already in {kind} '{name}' (line {seen[key.name]}); "
-                      "this one is not loaded")
+            rep.error(
+                child.lineno,
+                child.column(1),
+                "duplicate-key",
+                f"key '{key.name}' is already in {kind} '{name}' (line {seen[key.name]}); "
+                "this one is not loaded",
+            )
             continue
         seen[key.name] = child.lineno
         s.keys.append(key)
     if kind == "shapeset" and len(s.keys) < 2:
-        rep.error(begin.lineno, begin.column(2), "shapeset-values",
-                  f"shapeset '{name}' needs at least two values (a minimum and a maximum), "
-                  f"it has {len(s.keys)}")
+        rep.error(
+            begin.lineno,
+            begin.column(2),
+            "shapeset-values",
+            f"shapeset '{name}' needs at least two values (a minimum and a maximum), "
+            f"it has {len(s.keys)}",
+        )
     elif not s.keys:
         rep.warning(begin.lineno, begin.column(2), "empty-keyset", f"{kind} '{name}' has no keys")
     return s
@@ -246,17 +293,29 @@ def _read_set(block: Block, kind: str, rep: Reporter, nogeom: bool) -> Keyset | 
 def _read_key(line: Line, kind: str, set_name: str, rep: Reporter, nogeom: bool) -> Key | None:
     t = line.tokens
     if t[0] != "key":
-        rep.warning(line.lineno, 1, "unknown-statement",
-                    f"unknown statement '{t[0]}' in {kind} '{set_name}' is kept but not read")
+        rep.warning(
+            line.lineno,
+            1,
+            "unknown-statement",
+            f"unknown statement '{t[0]}' in {kind} '{set_name}' is kept but not read",
+        )
         return None
     what = "frame" if kind == "keyset" else "value"
     if len(t) < 3:
-        rep.error(line.lineno, 1, "bad-arguments",
-                  f"'key' needs a key name and a {what}" + (" (and an image)" if nogeom else ""))
+        rep.error(
+            line.lineno,
+            1,
+            "bad-arguments",
+            f"'key' needs a key name and a {what}" + (" (and an image)" if nogeom else ""),
+        )
         return None
     if len(t) > 4:
-        rep.warning(line.lineno, line.column(4), "bad-arguments",
-                    "extra words after the image name are ignored")
+        rep.warning(
+            line.lineno,
+            line.column(4),
+            "bad-arguments",
+            "extra words after the image name are ignored",
+        )
     number = parse_number(t[2])
     if number is None:
         rep.error(line.lineno, line.column(2), "bad-number", f"key {what}: {number_problem(t[2])}")
@@ -268,9 +327,13 @@ def _read_key(line: Line, kind: str, set_name: str, rep: Reporter, nogeom: bool)
             rep.error(line.lineno, line.column(3), "name-escapes-project", problem)
             image = None
     elif nogeom:
-        rep.error(line.lineno, len(line.raw.rstrip()) + 1, "key-without-image",
-                  f"key '{t[1]}' of {kind} '{set_name}' has no image; "
-                  "without geometry (-nogeom) every key needs one")
+        rep.error(
+            line.lineno,
+            len(line.raw.rstrip()) + 1,
+            "key-without-image",
+            f"key '{t[1]}' of {kind} '{set_name}' has no image; "
+            "without geometry (-nogeom) every key needs one",
+        )
     if kind == "keyset":
         return Key(t[1], frame=number, image=image, line=line)
     return Key(t[1], value=number, image=image, line=line)

@@ -20,8 +20,14 @@ class Event:
 
     __slots__ = ("frame", "key", "smooth", "value", "line")
 
-    def __init__(self, frame: float, key: str, smooth: str = "flat", value: float = 1.0,
-                 line: Line | None = None):
+    def __init__(
+        self,
+        frame: float,
+        key: str,
+        smooth: str = "flat",
+        value: float = 1.0,
+        line: Line | None = None,
+    ):
         self.frame = frame
         self.key = key
         self.smooth = smooth
@@ -105,7 +111,7 @@ class Keytrack:
         return bisect_right(self.frames, frame) - 1
 
     def events_between(self, a: float, b: float) -> list[Event]:
-        return self.events[bisect_left(self.frames, a): bisect_right(self.frames, b)]
+        return self.events[bisect_left(self.frames, a) : bisect_right(self.frames, b)]
 
     def next_after(self, frame: float) -> Event | None:
         i = bisect_right(self.frames, frame)

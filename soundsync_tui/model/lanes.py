@@ -110,8 +110,9 @@ class LaneChange:
                 if hasattr(item, name):
                     setattr(item, name, _as_written(name, getattr(item, name)))
         self.removes = list(removes)
-        self.changes = [(item, {k: _as_written(k, v) for k, v in fields.items()})
-                        for item, fields in changes]
+        self.changes = [
+            (item, {k: _as_written(k, v) for k, v in fields.items()}) for item, fields in changes
+        ]
         self.label = label
         self._saved = None
         self._new_lines: dict[int, Line] = {}
@@ -167,8 +168,10 @@ class LaneChange:
         self._saved = (
             list(children),
             list(lane.items()),
-            [(item, {f: getattr(item, f) for f in lane.fields}, item.line.raw, item.line.tokens)
-             for item, _ in self.changes],
+            [
+                (item, {f: getattr(item, f) for f in lane.fields}, item.line.raw, item.line.tokens)
+                for item, _ in self.changes
+            ],
             [(item, item.line) for item in self.adds],
         )
         removed_lines = {id(x.line) for x in self.removes}
@@ -185,7 +188,9 @@ class LaneChange:
                     raw = Line(raw, "").with_token(index, text)
                 else:
                     full = lane.tokens(item)
-                    raw = Line(raw, "").with_tokens_from(len(line.tokens), full[len(line.tokens):index + 1])
+                    raw = Line(raw, "").with_tokens_from(
+                        len(line.tokens), full[len(line.tokens) : index + 1]
+                    )
                 line_tokens = Line(raw, "").tokens
                 line.tokens = line_tokens
             line.raw = raw
@@ -256,14 +261,18 @@ class LaneChange:
         floating = list(added)
         moved_ids = {id(x) for x in moved}
         while moved_ids:
-            seq = [line_item[id(c)] for c in children if id(c) in line_item
-                   and line_item[id(c)] not in floating]
+            seq = [
+                line_item[id(c)]
+                for c in children
+                if id(c) in line_item and line_item[id(c)] not in floating
+            ]
             bad = set()
             for i, item in enumerate(seq):
                 if id(item) not in moved_ids:
                     continue
                 if (i > 0 and seq[i - 1].frame > item.frame) or (
-                        i + 1 < len(seq) and seq[i + 1].frame < item.frame):
+                    i + 1 < len(seq) and seq[i + 1].frame < item.frame
+                ):
                     bad.add(id(item))
             if not bad:
                 break
@@ -323,4 +332,3 @@ def _end_index(children: list) -> int:
     while i > 0 and children[i - 1].__class__ is Line and not children[i - 1].tokens:
         i -= 1
     return i
-

@@ -38,13 +38,19 @@ def read_recognizer(block: Block, rep: Reporter) -> RecognizerConfig:
     words = block.words
     name = words[1] if len(words) > 1 else ""
     if not name:
-        rep.error(block.begin.lineno, 1, "bad-arguments", "'begin recognizer' needs a recognizer name")
+        rep.error(
+            block.begin.lineno, 1, "bad-arguments", "'begin recognizer' needs a recognizer name"
+        )
     config = RecognizerConfig(name, block=block)
     for child in block.children:
         line = child.begin if isinstance(child, Block) else child
         if isinstance(child, Block) or line.kind == BEGIN:
-            rep.warning(line.lineno, 1, "unknown-block",
-                        f"block '{' '.join(line.tokens[1:])}' inside a recognizer is kept but not read")
+            rep.warning(
+                line.lineno,
+                1,
+                "unknown-block",
+                f"block '{' '.join(line.tokens[1:])}' inside a recognizer is kept but not read",
+            )
             continue
         if line.kind != STATEMENT:
             continue
@@ -56,13 +62,21 @@ def read_recognizer(block: Block, rep: Reporter) -> RecognizerConfig:
             config.settings[t[1]] = " ".join(t[2:])
         elif t[0] == "link":
             if len(t) != 4:
-                rep.error(line.lineno, 1, "bad-arguments",
-                          "'link' needs a target, a keyset name and a key name")
+                rep.error(
+                    line.lineno,
+                    1,
+                    "bad-arguments",
+                    "'link' needs a target, a keyset name and a key name",
+                )
                 continue
             config.links.append(Link(t[1], t[2], t[3]))
         else:
-            rep.warning(line.lineno, 1, "unknown-statement",
-                        f"unknown statement '{t[0]}' in recognizer '{name}' is kept but not read")
+            rep.warning(
+                line.lineno,
+                1,
+                "unknown-statement",
+                f"unknown statement '{t[0]}' in recognizer '{name}' is kept but not read",
+            )
     return config
 
 
@@ -71,4 +85,3 @@ def recognizer_lines(config: RecognizerConfig) -> list[list[str]]:
     rows = [["set", k, v] for k, v in config.settings.items()]
     rows += [["link", lk.target, lk.keyset, lk.key] for lk in config.links]
     return rows
-

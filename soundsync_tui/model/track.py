@@ -20,8 +20,18 @@ from .names import name_problem
 from .numbers import number_problem, parse_number
 from .recognizer_links import RecognizerConfig, read_recognizer
 
-__all__ = ["SMOOTH_TYPES", "Event", "Mark", "Keytrack", "TrackFile", "parse_track", "load_track",
-           "new_track", "read_track", "mark_problem"]
+__all__ = [
+    "SMOOTH_TYPES",
+    "Event",
+    "Mark",
+    "Keytrack",
+    "TrackFile",
+    "parse_track",
+    "load_track",
+    "new_track",
+    "read_track",
+    "mark_problem",
+]
 
 
 class TrackFile:
@@ -57,10 +67,12 @@ class TrackFile:
         return int(last)
 
     def marks_at(self, frame: float) -> list[Mark]:
-        return self.marks[bisect_left(self.mark_frames, frame): bisect_right(self.mark_frames, frame)]
+        return self.marks[
+            bisect_left(self.mark_frames, frame) : bisect_right(self.mark_frames, frame)
+        ]
 
     def marks_between(self, a: float, b: float) -> list[Mark]:
-        return self.marks[bisect_left(self.mark_frames, a): bisect_right(self.mark_frames, b)]
+        return self.marks[bisect_left(self.mark_frames, a) : bisect_right(self.mark_frames, b)]
 
     def recognizer(self, name: str) -> RecognizerConfig | None:
         return next((r for r in self.recognizers if r.name == name), None)
@@ -91,8 +103,9 @@ def load_track(path) -> TrackFile:
     return parse_track(path.read_bytes(), str(path))
 
 
-def new_track(fps: float = timing.DEFAULT_FPS, sound: str | None = None, path: str = "<new>",
-              eol: str = "\n") -> TrackFile:
+def new_track(
+    fps: float = timing.DEFAULT_FPS, sound: str | None = None, path: str = "<new>", eol: str = "\n"
+) -> TrackFile:
     """A new, empty track file (``sound`` line when given, then ``fps``)."""
     lines = []
     if sound:
@@ -129,15 +142,23 @@ def read_track(doc: Document) -> TrackFile:
             elif kind == "recognizer":
                 tf.recognizers.append(read_recognizer(node, rep))
             elif kind:
-                rep.warning(node.begin.lineno, node.begin.column(1), "unknown-block",
-                            f"unknown block '{kind}' is kept but not read")
+                rep.warning(
+                    node.begin.lineno,
+                    node.begin.column(1),
+                    "unknown-block",
+                    f"unknown block '{kind}' is kept but not read",
+                )
             continue
         if node.kind != STATEMENT:
             continue
         _read_statement(tf, node, rep)
     if tf.fps_line is None:
-        rep.warning(1, 1, "missing-fps",
-                    f"no 'fps' line; {timing.format_frame(timing.DEFAULT_FPS)} frames per second assumed")
+        rep.warning(
+            1,
+            1,
+            "missing-fps",
+            f"no 'fps' line; {timing.format_frame(timing.DEFAULT_FPS)} frames per second assumed",
+        )
     tf.diagnostics = doc.diagnostics + rep.finish()
     tf.diagnostics.sort(key=lambda d: (d.line, d.column))
     return tf
@@ -148,12 +169,20 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
     cmd = t[0]
     if cmd == "sound":
         if tf.sound_line is not None:
-            rep.error(line.lineno, 1, "duplicate-statement",
-                      f"a second 'sound' line; the first (line {tf.sound_line.lineno}) is used")
+            rep.error(
+                line.lineno,
+                1,
+                "duplicate-statement",
+                f"a second 'sound' line; the first (line {tf.sound_line.lineno}) is used",
+            )
             return
         if len(t) != 2:
-            rep.error(line.lineno, 1, "bad-arguments",
-                      "'sound' needs exactly one sound file name (names cannot hold spaces)")
+            rep.error(
+                line.lineno,
+                1,
+                "bad-arguments",
+                "'sound' needs exactly one sound file name (names cannot hold spaces)",
+            )
             if len(t) < 2:
                 return
         problem = name_problem(t[1])
@@ -163,8 +192,12 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
         tf.sound = None if problem else t[1]
     elif cmd == "fps":
         if tf.fps_line is not None:
-            rep.error(line.lineno, 1, "duplicate-statement",
-                      f"a second 'fps' line; the first (line {tf.fps_line.lineno}) is used")
+            rep.error(
+                line.lineno,
+                1,
+                "duplicate-statement",
+                f"a second 'fps' line; the first (line {tf.fps_line.lineno}) is used",
+            )
             return
         if len(t) != 2:
             rep.error(line.lineno, 1, "bad-arguments", "'fps' needs exactly one number")
@@ -181,8 +214,9 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
             return
         tf.fps_line = line
     else:
-        rep.warning(line.lineno, 1, "unknown-statement",
-                    f"unknown statement '{cmd}' is kept but not read")
+        rep.warning(
+            line.lineno, 1, "unknown-statement", f"unknown statement '{cmd}' is kept but not read"
+        )
 
 
 def _block_lines(block: Block, rep: Reporter, where: str):
@@ -192,8 +226,12 @@ def _block_lines(block: Block, rep: Reporter, where: str):
             if child.kind == STATEMENT:
                 yield child
         elif child.__class__ is Block:
-            rep.warning(child.begin.lineno, 1, "unknown-block",
-                        f"block '{child.kind_name}' inside {where} is kept but not read")
+            rep.warning(
+                child.begin.lineno,
+                1,
+                "unknown-block",
+                f"block '{child.kind_name}' inside {where} is kept but not read",
+            )
 
 
 def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
@@ -203,13 +241,21 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
         return
     name = words[1]
     if len(words) > 2:
-        rep.warning(block.begin.lineno, block.begin.column(3), "bad-arguments",
-                    "extra words after the keyset name are ignored")
+        rep.warning(
+            block.begin.lineno,
+            block.begin.column(3),
+            "bad-arguments",
+            "extra words after the keyset name are ignored",
+        )
     existing = tf.keytrack(name)
     if existing is not None:
-        rep.error(block.begin.lineno, block.begin.column(2), "duplicate-keytrack",
-                  f"a second keytrack '{name}' (the first is at line "
-                  f"{existing.block.begin.lineno}); this one is kept but not loaded")
+        rep.error(
+            block.begin.lineno,
+            block.begin.column(2),
+            "duplicate-keytrack",
+            f"a second keytrack '{name}' (the first is at line "
+            f"{existing.block.begin.lineno}); this one is kept but not loaded",
+        )
         return
     kt = Keytrack(name, block)
     if block._children is None:
@@ -224,8 +270,12 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
         t = line.tokens
         n = len(t)
         if t[0] != "event":
-            rep.warning(line.lineno, 1, "unknown-statement",
-                        f"unknown statement '{t[0]}' in keytrack '{name}' is kept but not read")
+            rep.warning(
+                line.lineno,
+                1,
+                "unknown-statement",
+                f"unknown statement '{t[0]}' in keytrack '{name}' is kept but not read",
+            )
             continue
         if n == 5:
             frame = parse_number(t[1])
@@ -239,21 +289,32 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
             events.append(event)
     frames = [e.frame for e in events]
     if any(a > b for a, b in zip(frames, frames[1:], strict=False)):
-        rep.warning(block.begin.lineno, 1, "events-unsorted",
-                    f"events of keytrack '{name}' are not in frame order "
-                    "('soundsync-tui fmt' sorts them)")
+        rep.warning(
+            block.begin.lineno,
+            1,
+            "events-unsorted",
+            f"events of keytrack '{name}' are not in frame order ('soundsync-tui fmt' sorts them)",
+        )
         events.sort(key=lambda e: e.frame)
         frames = [e.frame for e in events]
     kt.frames = frames
     for a, b in zip(events, events[1:], strict=False):
         if a.frame == b.frame:
-            rep.error(b.line.lineno, b.line.column(1), "duplicate-frame",
-                      f"two events on frame {timing.format_frame(b.frame)} of keytrack '{name}' "
-                      f"(lines {a.line.lineno} and {b.line.lineno})")
+            rep.error(
+                b.line.lineno,
+                b.line.column(1),
+                "duplicate-frame",
+                f"two events on frame {timing.format_frame(b.frame)} of keytrack '{name}' "
+                f"(lines {a.line.lineno} and {b.line.lineno})",
+            )
     if frames and frames[0] < 0:
         first = events[0]
-        rep.warning(first.line.lineno, first.line.column(1), "negative-frame",
-                    f"keytrack '{name}' has events before frame 0")
+        rep.warning(
+            first.line.lineno,
+            first.line.column(1),
+            "negative-frame",
+            f"keytrack '{name}' has events before frame 0",
+        )
     tf.keytracks.append(kt)
 
 
@@ -261,8 +322,12 @@ def _read_event_slow(line: Line, track: str, rep: Reporter) -> Event | None:
     t = line.tokens
     n = len(t)
     if n < 3:
-        rep.error(line.lineno, 1, "bad-arguments",
-                  "'event' needs a frame, a key name, a smooth type and a value")
+        rep.error(
+            line.lineno,
+            1,
+            "bad-arguments",
+            "'event' needs a frame, a key name, a smooth type and a value",
+        )
         return None
     frame = parse_number(t[1])
     if frame is None:
@@ -272,21 +337,32 @@ def _read_event_slow(line: Line, track: str, rep: Reporter) -> Event | None:
     if n >= 4:
         smooth = t[3]
         if smooth not in _SMOOTH:
-            rep.error(line.lineno, line.column(3), "bad-smooth",
-                      f"smooth type '{smooth}' is not one of flat, linear, smooth")
+            rep.error(
+                line.lineno,
+                line.column(3),
+                "bad-smooth",
+                f"smooth type '{smooth}' is not one of flat, linear, smooth",
+            )
     else:
-        rep.warning(line.lineno, len(line.raw.rstrip()) + 1, "missing-smooth",
-                    "event without a smooth type; flat is assumed")
+        rep.warning(
+            line.lineno,
+            len(line.raw.rstrip()) + 1,
+            "missing-smooth",
+            "event without a smooth type; flat is assumed",
+        )
     value = 1.0
     if n >= 5:
         v = parse_number(t[4])
         if v is None:
-            rep.error(line.lineno, line.column(4), "bad-number", f"event value: {number_problem(t[4])}")
+            rep.error(
+                line.lineno, line.column(4), "bad-number", f"event value: {number_problem(t[4])}"
+            )
             return None
         value = v
     if n > 5:
-        rep.warning(line.lineno, line.column(5), "bad-arguments",
-                    "extra words after the value are ignored")
+        rep.warning(
+            line.lineno, line.column(5), "bad-arguments", "extra words after the value are ignored"
+        )
     return Event(frame, t[2], smooth, value, line)
 
 
@@ -302,29 +378,47 @@ def mark_problem(char: str) -> str | None:
 
 def _read_marktrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
     if tf.marktrack is not None:
-        rep.error(block.begin.lineno, 1, "duplicate-marktrack",
-                  f"a second marktrack (the first is at line {tf.marktrack.begin.lineno}); "
-                  "this one is kept but not loaded")
+        rep.error(
+            block.begin.lineno,
+            1,
+            "duplicate-marktrack",
+            f"a second marktrack (the first is at line {tf.marktrack.begin.lineno}); "
+            "this one is kept but not loaded",
+        )
         return
     tf.marktrack = block
     if len(block.words) > 1:
-        rep.warning(block.begin.lineno, block.begin.column(2), "bad-arguments",
-                    "a marktrack has no name; extra words are ignored")
+        rep.warning(
+            block.begin.lineno,
+            block.begin.column(2),
+            "bad-arguments",
+            "a marktrack has no name; extra words are ignored",
+        )
     marks = []
     for line in _block_lines(block, rep, "the marktrack"):
         t = line.tokens
         if t[0] != "mark":
-            rep.warning(line.lineno, 1, "unknown-statement",
-                        f"unknown statement '{t[0]}' in the marktrack is kept but not read")
+            rep.warning(
+                line.lineno,
+                1,
+                "unknown-statement",
+                f"unknown statement '{t[0]}' in the marktrack is kept but not read",
+            )
             continue
         if len(t) != 3:
-            rep.error(line.lineno, 1, "bad-arguments",
-                      "'mark' needs a frame and one character"
-                      + (" (a mark cannot be a space)" if len(t) == 2 else ""))
+            rep.error(
+                line.lineno,
+                1,
+                "bad-arguments",
+                "'mark' needs a frame and one character"
+                + (" (a mark cannot be a space)" if len(t) == 2 else ""),
+            )
             continue
         frame = parse_number(t[1])
         if frame is None:
-            rep.error(line.lineno, line.column(1), "bad-number", f"mark frame: {number_problem(t[1])}")
+            rep.error(
+                line.lineno, line.column(1), "bad-number", f"mark frame: {number_problem(t[1])}"
+            )
             continue
         problem = mark_problem(t[2])
         if problem:
@@ -336,4 +430,3 @@ def _read_marktrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
     marks.sort(key=lambda m: m.frame)  # stable: marks on one frame keep their order
     tf.marks = marks
     tf.mark_frames = [m.frame for m in marks]
-

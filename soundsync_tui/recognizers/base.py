@@ -48,7 +48,9 @@ class FloatSetting:
         except (TypeError, ValueError):
             raise ValueError(f"{self.name} must be a number, not {text!r}") from None
         if not math.isfinite(value) or not self.min <= value <= self.max:
-            raise ValueError(f"{self.name} must be between {self.min:g} and {self.max:g}, not {text}")
+            raise ValueError(
+                f"{self.name} must be between {self.min:g} and {self.max:g}, not {text}"
+            )
         return value
 
     def format(self, value: float) -> str:

@@ -94,7 +94,7 @@ class Registry:
             return None
         try:
             path = Path(str(importlib.resources.files(self._package(ep)) / filename))
-        except Exception:  # noqa: BLE001 - a broken plug-in must not crash us
+        except Exception:  # a broken plug-in must not crash us
             return None
         return path if path.is_file() else None
 
@@ -111,7 +111,7 @@ class Registry:
             try:
                 res = importlib.resources.files(self._package(ep)) / f"{name}.config"
                 text = res.read_text(encoding="utf-8")
-            except Exception as exc:  # noqa: BLE001 - a broken plug-in must not crash us
+            except Exception as exc:  # a broken plug-in must not crash us
                 raise RecognizerFailed(
                     f"recognizer {name!r}: cannot read {name}.config beside {module}: {exc}"
                 ) from exc
@@ -142,13 +142,15 @@ class Registry:
         spec = self.spec(name)
         try:
             cls = ep.load()
-        except Exception as exc:  # noqa: BLE001
-            raise RecognizerFailed(f"recognizer {name!r} failed to import ({ep.value}): {exc!r}") from exc
+        except Exception as exc:
+            raise RecognizerFailed(
+                f"recognizer {name!r} failed to import ({ep.value}): {exc!r}"
+            ) from exc
         if not (isinstance(cls, type) and issubclass(cls, Recognizer)):
             raise RecognizerFailed(f"recognizer {name!r}: {ep.value} is not a Recognizer class")
         try:
             instance = cls(spec)
-        except Exception as exc:  # noqa: BLE001
+        except Exception as exc:
             raise RecognizerFailed(f"recognizer {name!r} failed to start: {exc!r}") from exc
         self._loaded[name] = instance
         return instance
@@ -179,7 +181,7 @@ def run_isolated(
         )
     except (RecognizerError, Cancelled):
         raise
-    except Exception as exc:  # noqa: BLE001
+    except Exception as exc:
         where = traceback.extract_tb(exc.__traceback__)[-1]
         raise RecognizerFailed(
             f"recognizer {recognizer.spec.name!r} raised {exc!r} at {where.filename}:{where.lineno}"

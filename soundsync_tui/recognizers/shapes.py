@@ -58,7 +58,13 @@ OPENNESS = {
 }  # fmt: skip
 # Tweens: going from the first shape to the second passes through the third.
 TWEENS = {
-    "rhubarb": {("A", "D"): "C", ("B", "D"): "C", ("X", "D"): "C", ("D", "F"): "E", ("C", "F"): "E"},
+    "rhubarb": {
+        ("A", "D"): "C",
+        ("B", "D"): "C",
+        ("X", "D"): "C",
+        ("D", "F"): "E",
+        ("C", "F"): "E",
+    },
     "preston": {("MBP", "AI"): "E", ("rest", "AI"): "E", ("AI", "U"): "O"},
 }
 

@@ -75,7 +75,10 @@ class Choice(_Dialog):
 class KeyChooser(_Dialog):
     """Pick a key of a keyset (``i``/``enter`` in a keytrack lane)."""
 
-    DEFAULT_CSS = DIALOG_CSS.format(name="KeyChooser") + "KeyChooser OptionList { height: auto; max-height: 16; width: 40; }"
+    DEFAULT_CSS = (
+        DIALOG_CSS.format(name="KeyChooser")
+        + "KeyChooser OptionList { height: auto; max-height: 16; width: 40; }"
+    )
 
     def __init__(self, keyset):
         super().__init__()
@@ -110,11 +113,19 @@ class EventDialog(_Dialog):
             yield Input(str(self.frame), id="frame", restrict=r"[0-9]*")
             yield Label("key")
             keys = self.keys or [self.key]
-            yield Select([(Text(printable(k)), k) for k in keys], value=self.key if self.key in keys
-                         else keys[0], allow_blank=False, id="key")
+            yield Select(
+                [(Text(printable(k)), k) for k in keys],
+                value=self.key if self.key in keys else keys[0],
+                allow_blank=False,
+                id="key",
+            )
             yield Label("smoothing (incoming)")
-            yield Select([(s, s) for s in SMOOTH_TYPES], value=self.smooth if self.smooth in
-                         SMOOTH_TYPES else "flat", allow_blank=False, id="smooth")
+            yield Select(
+                [(s, s) for s in SMOOTH_TYPES],
+                value=self.smooth if self.smooth in SMOOTH_TYPES else "flat",
+                allow_blank=False,
+                id="smooth",
+            )
             yield Label("value")
             yield Input(f"{self.value:g}", id="value", restrict=r"[-0-9.]*")
             yield Label("", id="error")
@@ -127,7 +138,9 @@ class EventDialog(_Dialog):
             frame = int(self.query_one("#frame", Input).value)
             value = float(self.query_one("#value", Input).value)
         except ValueError:
-            self.query_one("#error", Label).update(Text("frame must be a whole number, value a number"))
+            self.query_one("#error", Label).update(
+                Text("frame must be a whole number, value a number")
+            )
             return None
         key = self.query_one("#key", Select).value
         smooth = self.query_one("#smooth", Select).value

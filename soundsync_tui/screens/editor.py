@@ -198,7 +198,9 @@ class EditorScreen(Screen):
                 self.session.message = str(exc)
             self.changed()
 
-        self.app.push_screen(TextPrompt("go to frame, timecode HH:MM:SS:FF or seconds (2.5s)"), done)
+        self.app.push_screen(
+            TextPrompt("go to frame, timecode HH:MM:SS:FF or seconds (2.5s)"), done
+        )
 
     def action_lane(self, delta: int) -> None:
         self.session.step_lane(delta)
@@ -297,8 +299,13 @@ class EditorScreen(Screen):
             s.message = "no event here and no keyset to choose a key from"
             self.changed(follow=False)
             return
-        dialog = EventDialog(s.playhead, ev.key if ev else keys[0], ev.smooth if ev else "flat",
-                             ev.value if ev else 1.0, keys)
+        dialog = EventDialog(
+            s.playhead,
+            ev.key if ev else keys[0],
+            ev.smooth if ev else "flat",
+            ev.value if ev else 1.0,
+            keys,
+        )
 
         def done(result):
             if result:
@@ -365,7 +372,7 @@ class EditorScreen(Screen):
     def _preview(self):
         try:
             return self.query_one("#preview")
-        except Exception:  # noqa: BLE001 - no images (--no-images, no keyset, narrow screen)
+        except Exception:  # no images (--no-images, no keyset, narrow screen)
             self.session.message = "no preview (images are off)"
             self.changed(follow=False)
             return None
@@ -401,15 +408,23 @@ class EditorScreen(Screen):
                     start = float(parts[2]) if len(parts) > 2 else float(self.session.playhead)
                     seq = preview.set_reference(parts[0], first, start)
                     n = len(seq) if seq is not None else 0
-                    self.session.message = (f"reference {parts[0]}: {n} images from frame "
-                                            f"{start:g}" if n else f"no pix/{parts[0]}.{first}")
+                    self.session.message = (
+                        f"reference {parts[0]}: {n} images from frame {start:g}"
+                        if n
+                        else f"no pix/{parts[0]}.{first}"
+                    )
             except ValueError as exc:
                 self.session.message = str(exc)
             self.changed(follow=False)
 
-        self.app.push_screen(TextPrompt(
-            "reference sequence: NAME [FIRST [START]] (pix/NAME.FIRST …, shown from frame "
-            "START; empty: none)", "ref 1 0"), done)
+        self.app.push_screen(
+            TextPrompt(
+                "reference sequence: NAME [FIRST [START]] (pix/NAME.FIRST …, shown from frame "
+                "START; empty: none)",
+                "ref 1 0",
+            ),
+            done,
+        )
 
     # -- files ------------------------------------------------------------------------
     def action_save(self) -> None:
@@ -443,9 +458,13 @@ class EditorScreen(Screen):
             elif choice == "discard":
                 self._quit()
 
-        self.app.push_screen(Choice("There are unsaved changes. Save them before quitting?",
-                                    [("save", "Save"), ("discard", "Quit without saving"),
-                                     ("cancel", "Cancel")]), done)
+        self.app.push_screen(
+            Choice(
+                "There are unsaved changes. Save them before quitting?",
+                [("save", "Save"), ("discard", "Quit without saving"), ("cancel", "Cancel")],
+            ),
+            done,
+        )
 
     def _quit(self) -> None:
         self.playback.close()

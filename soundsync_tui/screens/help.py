@@ -13,9 +13,15 @@ from textual.widgets import Static
 from .keymap import KEYMAP
 
 _NAMES = {
-    "plus": "+", "minus": "-", "equals_sign": "=", "less_than_sign": "<",
-    "greater_than_sign": ">", "left_square_bracket": "[", "right_square_bracket": "]",
-    "question_mark": "?", "space": "space",
+    "plus": "+",
+    "minus": "-",
+    "equals_sign": "=",
+    "less_than_sign": "<",
+    "greater_than_sign": ">",
+    "left_square_bracket": "[",
+    "right_square_bracket": "]",
+    "question_mark": "?",
+    "space": "space",
 }
 
 

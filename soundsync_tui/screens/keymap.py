@@ -71,9 +71,12 @@ KEYMAP: list[tuple[str, str, str, bool, str]] = [
 
 
 def bindings() -> list[Binding]:
-    return [Binding(keys, action, desc, show=show, id=ident, priority=keys in ("tab", "shift+tab",
-                    "ctrl+c"))
-            for keys, action, desc, show, ident in KEYMAP]
+    return [
+        Binding(
+            keys, action, desc, show=show, id=ident, priority=keys in ("tab", "shift+tab", "ctrl+c")
+        )
+        for keys, action, desc, show, ident in KEYMAP
+    ]
 
 
 def config_path() -> Path:

@@ -42,8 +42,15 @@ class ImageBox(Widget):
 
     DEFAULT_CSS = f"ImageBox {{ width: {IMAGE_SIZE[0]}; height: {IMAGE_SIZE[1]}; }}"
 
-    def __init__(self, path: Path | None, empty: str = "", *, mode: str = "truecolor",
-                 cache: ThumbnailCache | None = None, id: str | None = None):
+    def __init__(
+        self,
+        path: Path | None,
+        empty: str = "",
+        *,
+        mode: str = "truecolor",
+        cache: ThumbnailCache | None = None,
+        id: str | None = None,
+    ):
         super().__init__(id=id)
         self.cache = cache or DEFAULT_CACHE
         self.mode = mode
@@ -67,8 +74,9 @@ class ImageBox(Widget):
             if thumb is not None:
                 self._set(path, thumb)
             else:
-                self.run_worker(lambda: self._load(path), thread=True, exclusive=True,
-                                group="image")
+                self.run_worker(
+                    lambda: self._load(path), thread=True, exclusive=True, group="image"
+                )
         self.refresh()
 
     def _load(self, path: Path) -> None:
@@ -94,7 +102,8 @@ class ImageBox(Widget):
         if self._strips is None:
             text = self.empty if self.path is None else ("loading" if y == 0 else "")
             lines = Text(printable(text), style=base + Style(color="grey62")).wrap(
-                self.app.console, max(width, 1), overflow="ellipsis")
+                self.app.console, max(width, 1), overflow="ellipsis"
+            )
             if y < len(lines):
                 return Strip(lines[y].render(self.app.console)).adjust_cell_length(width, base)
         return Strip.blank(width, base)
@@ -154,8 +163,17 @@ class LinkDialog(ModalScreen):
     LinkDialog #link-problem { color: $error; }
     """
 
-    def __init__(self, recognizer: str, targets: list[tuple[str, Path | None]], links: list[Link],
-                 keysets, project, *, mode: str = "truecolor", images: bool = True):
+    def __init__(
+        self,
+        recognizer: str,
+        targets: list[tuple[str, Path | None]],
+        links: list[Link],
+        keysets,
+        project,
+        *,
+        mode: str = "truecolor",
+        images: bool = True,
+    ):
         super().__init__()
         self.recognizer, self.targets = recognizer, targets
         self.keysets, self.project, self.mode, self.images = keysets, project, mode, images
@@ -165,8 +183,12 @@ class LinkDialog(ModalScreen):
         choices = key_choices(self.keysets)
         mode = self.mode
         with Vertical():
-            yield Label(Text(f"Links of recognizer {printable(self.recognizer)}: "
-                             "each target to a keyshape", style="bold"))
+            yield Label(
+                Text(
+                    f"Links of recognizer {printable(self.recognizer)}: each target to a keyshape",
+                    style="bold",
+                )
+            )
             with VerticalScroll():
                 for i, (target, image) in enumerate(self.targets):
                     with Horizontal(classes="link-row"):
@@ -177,12 +199,20 @@ class LinkDialog(ModalScreen):
                         options = [(Text(printable(f"{ks}.{k}")), (ks, k)) for ks, k in choices]
                         now = self.current.get(target)
                         if now is not None and now not in choices:
-                            options.append((Text(printable(f"{now[0]}.{now[1]} (missing)"),
-                                                 style="red"), now))
-                        yield Select(options, value=now if now is not None else Select.NULL,
-                                     prompt="(not linked)", id=f"link-{i}")
-                        path, why = key_image(self.keysets, self.project, *now) if now else \
-                            (None, "not linked")
+                            options.append(
+                                (Text(printable(f"{now[0]}.{now[1]} (missing)"), style="red"), now)
+                            )
+                        yield Select(
+                            options,
+                            value=now if now is not None else Select.NULL,
+                            prompt="(not linked)",
+                            id=f"link-{i}",
+                        )
+                        path, why = (
+                            key_image(self.keysets, self.project, *now)
+                            if now
+                            else (None, "not linked")
+                        )
                         if self.images:
                             yield ImageBox(path, why, mode=self.mode, id=f"image-{i}")
             yield Label("", id="link-problem")
@@ -234,5 +264,5 @@ def target_image(registry, recognizer: str, target) -> Path | None:
         return registry.resource_path(recognizer, name)
     except UnknownRecognizer:
         return None
-    except Exception:  # noqa: BLE001 - a broken plug-in must not take the screen down
+    except Exception:  # a broken plug-in must not take the screen down
         return None

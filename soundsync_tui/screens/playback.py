@@ -51,7 +51,7 @@ class Playback:
     def _open_player(self) -> None:
         try:
             player = self.services.player_factory()
-        except Exception as exc:  # noqa: BLE001 - no sound is normal; say why
+        except Exception as exc:  # no sound is normal; say why
             from ..audio.silent import SilentPlayer
 
             player = SilentPlayer(str(exc))
@@ -68,8 +68,16 @@ class Playback:
         p = self.player
         if p is None or not p.available:
             return f"audio off: {getattr(p, 'reason', 'no player')}"
-        flags = [n for n, on in (("loop", self.loop), ("x1.25", self.fast), ("rev", self.reverse),
-                                 ("scrub", self.scrub)) if on]
+        flags = [
+            n
+            for n, on in (
+                ("loop", self.loop),
+                ("x1.25", self.fast),
+                ("rev", self.reverse),
+                ("scrub", self.scrub),
+            )
+            if on
+        ]
         return "audio on" + (f" ({', '.join(flags)})" if flags else "")
 
     def _load(self) -> None:
@@ -90,14 +98,15 @@ class Playback:
             app.call_from_thread(self._progress, fraction)
 
         try:
-            pyramid = load_or_build_pyramid(self.services.sound_path, progress=progress,
-                                            cancel=self._cancel, source=source)
-        except Exception as exc:  # noqa: BLE001 - shown to the user, the editor goes on
+            pyramid = load_or_build_pyramid(
+                self.services.sound_path, progress=progress, cancel=self._cancel, source=source
+            )
+        except Exception as exc:  # shown to the user, the editor goes on
             app.call_from_thread(self._failed, f"waveform: {exc}")
             return
         try:
             samples = source.read(0, None, dtype="int16")  # half the memory of float32
-        except Exception:  # noqa: BLE001 - the waveform still shows; playing says why
+        except Exception:  # the waveform still shows; playing says why
             samples = None
         app.call_from_thread(self._loaded, source, pyramid, samples)
 
@@ -174,8 +183,9 @@ class Playback:
             return
         fps = self.session.fps
         start, end = timing.frame_to_sample(a, fps, rate), timing.frame_to_sample(b, fps, rate)
-        self.player.play(start, end, loop=self.loop, speed=1.25 if self.fast else 1.0,
-                         reverse=self.reverse)
+        self.player.play(
+            start, end, loop=self.loop, speed=1.25 if self.fast else 1.0, reverse=self.reverse
+        )
         info.playing = "▶ playing" if not self.reverse else "◀ playing"
         self._play_end = (a, b)
         if self._timer is None:
@@ -225,5 +235,5 @@ class Playback:
             try:
                 self.player.stop()
                 self.player.close()
-            except Exception:  # noqa: BLE001 - quitting anyway
+            except Exception:  # quitting anyway
                 pass

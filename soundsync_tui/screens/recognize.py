@@ -40,9 +40,11 @@ MODES = ("replace", "merge")
 class RecognizeScreen(ModalScreen):
     """Choose, configure, link and run a recognizer (see the module docstring)."""
 
-    BINDINGS = [Binding("escape", "close", "Close", id="recognize.close"),
-                Binding("ctrl+l", "links", "Links", id="recognize.links"),
-                Binding("ctrl+r", "run", "Run", id="recognize.run")]
+    BINDINGS = [
+        Binding("escape", "close", "Close", id="recognize.close"),
+        Binding("ctrl+l", "links", "Links", id="recognize.links"),
+        Binding("ctrl+r", "run", "Run", id="recognize.run"),
+    ]
 
     DEFAULT_CSS = """
     RecognizeScreen { align: center middle; background: $background; }
@@ -81,9 +83,9 @@ class RecognizeScreen(ModalScreen):
         configs = keysets.recognizers if keysets is not None else []
         path = keysets.path if keysets is not None else ""
         self.not_installed = uninstalled(configs, self.registry, path) + uninstalled(
-            self.session.track.recognizers, self.registry, self.session.track.path)
-        self.sound_frames = self.session.sound_frames or self._sound_frames() or \
-            self.session.length
+            self.session.track.recognizers, self.registry, self.session.track.path
+        )
+        self.sound_frames = self.session.sound_frames or self._sound_frames() or self.session.length
 
     def _sound_frames(self) -> int:
         if self.services.sound_path is None:
@@ -100,8 +102,10 @@ class RecognizeScreen(ModalScreen):
         with Vertical(id="box"):
             yield Label(Text(f"Recognize {self.range_text()}", style="bold"), id="title")
             with Horizontal(id="main"):
-                yield OptionList(*[Option(Text(printable(n, 16)), id=f"r{i}")
-                                   for i, n in enumerate(names)], id="recognizers")
+                yield OptionList(
+                    *[Option(Text(printable(n, 16)), id=f"r{i}") for i, n in enumerate(names)],
+                    id="recognizers",
+                )
                 with Vertical(id="right"):
                     yield Static("", id="description")
                     yield SettingsPane(ascii_only=self.ascii, id="settings")
@@ -109,16 +113,17 @@ class RecognizeScreen(ModalScreen):
             yield Static("", id="links")
             with Horizontal(id="options"):
                 yield Label("mode")
-                yield Select([(m, m) for m in MODES], value="replace", allow_blank=False,
-                             id="mode")
+                yield Select([(m, m) for m in MODES], value="replace", allow_blank=False, id="mode")
                 yield Label("spoken text")
-                yield Input(self._default_text(), placeholder="(for recognizers that align text)",
-                            id="text")
+                yield Input(
+                    self._default_text(), placeholder="(for recognizers that align text)", id="text"
+                )
             yield Static(self._notes_text(), id="message")
             yield ProgressBar(total=1.0, show_eta=False, id="progress")
             with Horizontal(id="buttons"):
-                yield Button("Links..." if self.ascii else "Links…", id="links-button",
-                             compact=True)
+                yield Button(
+                    "Links..." if self.ascii else "Links…", id="links-button", compact=True
+                )
                 yield Button("Run", id="run", variant="primary", compact=True)
                 yield Button("Cancel run", id="stop", disabled=True, compact=True)
                 yield Button("Close", id="close", compact=True)
@@ -226,7 +231,8 @@ class RecognizeScreen(ModalScreen):
     def on_descendant_focus(self, event) -> None:
         help_text = self.pane.help_for(event.widget)
         self.query_one("#help", Static).update(
-            Text(printable(help_text)) if help_text is not None else self.keys_hint())
+            Text(printable(help_text)) if help_text is not None else self.keys_hint()
+        )
 
     def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
         if self.pane.rows:  # enter on a recognizer: on to its first setting
@@ -247,8 +253,11 @@ class RecognizeScreen(ModalScreen):
             return []
         values, _, problems = self.settings()
         if problems:
-            values = {k: v for k, v in values.items()
-                      if getattr(state.spec.setting(k), "kind", "") == "option"}
+            values = {
+                k: v
+                for k, v in values.items()
+                if getattr(state.spec.setting(k), "kind", "") == "option"
+            }
         return state.spec.active_targets(values)
 
     def show_links(self) -> None:
@@ -281,8 +290,9 @@ class RecognizeScreen(ModalScreen):
         if self.session.keysets is None:
             self.say("there is no keyset file to link to: open the track with its keyset")
             return
-        targets = [(t.name, target_image(self.registry, state.spec.name, t))
-                   for t in self.active_targets()]
+        targets = [
+            (t.name, target_image(self.registry, state.spec.name, t)) for t in self.active_targets()
+        ]
         mode = "ascii" if self.ascii else "truecolor"
 
         def done(links):
@@ -293,16 +303,27 @@ class RecognizeScreen(ModalScreen):
             self.show_links()
             self.say("links changed: they are saved in the keyset file when the run is applied")
 
-        self.app.push_screen(LinkDialog(state.spec.name, targets, state.links,
-                                        self.session.keysets, self.session.project,
-                                        mode=mode, images=self.services.images), done)
+        self.app.push_screen(
+            LinkDialog(
+                state.spec.name,
+                targets,
+                state.links,
+                self.session.keysets,
+                self.session.project,
+                mode=mode,
+                images=self.services.images,
+            ),
+            done,
+        )
 
     # -- running ------------------------------------------------------------------------
     @property
     def running(self) -> bool:
         """Whether a run is going on."""
-        return self.worker is not None and self.worker.state in (WorkerState.PENDING,
-                                                                 WorkerState.RUNNING)
+        return self.worker is not None and self.worker.state in (
+            WorkerState.PENDING,
+            WorkerState.RUNNING,
+        )
 
     def refusal(self) -> list[str]:
         """Why Run cannot start now (empty when it can)."""
@@ -342,11 +363,26 @@ class RecognizeScreen(ModalScreen):
         self.query_one("#progress", ProgressBar).update(progress=0.0)
         self._set_running(True)
         self.say(f"running {state.spec.name} over frames {start}..{end}...")
-        job = (state.spec.name, values, texts, list(state.links), start, end, text,
-               self.services.sound_path, self.session.fps, self.cancel_event)
+        job = (
+            state.spec.name,
+            values,
+            texts,
+            list(state.links),
+            start,
+            end,
+            text,
+            self.services.sound_path,
+            self.session.fps,
+            self.cancel_event,
+        )
         self.job = job
-        self.worker = self.run_worker(lambda: self._work(*job), thread=True, exclusive=True,
-                                      group="recognize", exit_on_error=False)
+        self.worker = self.run_worker(
+            lambda: self._work(*job),
+            thread=True,
+            exclusive=True,
+            group="recognize",
+            exit_on_error=False,
+        )
 
     def _work(self, name, values, texts, links, start, end, text, path, fps, cancel):
         """In the worker thread: run the recognizer on the range of the sound (loudness
@@ -374,8 +410,10 @@ class RecognizeScreen(ModalScreen):
             self.query_one("#stop", Button).focus()
 
     def on_worker_state_changed(self, event: Worker.StateChanged) -> None:
-        if event.worker is not self.worker or event.state in (WorkerState.PENDING,
-                                                              WorkerState.RUNNING):
+        if event.worker is not self.worker or event.state in (
+            WorkerState.PENDING,
+            WorkerState.RUNNING,
+        ):
             return
         self._set_running(False)
         self.query_one("#run", Button).focus()
@@ -384,8 +422,11 @@ class RecognizeScreen(ModalScreen):
             return
         if event.state == WorkerState.ERROR:
             error = event.worker.error
-            self.say(str(error) if isinstance(error, RecognizerError | SoundError | OSError)
-                     else f"the recognizer failed: {error!r}")
+            self.say(
+                str(error)
+                if isinstance(error, RecognizerError | SoundError | OSError)
+                else f"the recognizer failed: {error!r}"
+            )
             return
         self.query_one("#progress", ProgressBar).update(progress=1.0)
         self._finish(event.worker.result)
@@ -402,8 +443,17 @@ class RecognizeScreen(ModalScreen):
         if result.notes:
             label += "; " + "; ".join(printable(n) for n in result.notes)
         try:
-            events = result_edit(self.session.track, result, used, start, end, mode=mode,
-                                 offset=start, label=label, **options_from(values))
+            events = result_edit(
+                self.session.track,
+                result,
+                used,
+                start,
+                end,
+                mode=mode,
+                offset=start,
+                label=label,
+                **options_from(values),
+            )
             config = SetRecognizerConfig(self.session.keysets, name, texts, links)
         except (RecognizerError, ValueError) as exc:  # EditError is a ValueError
             self.say(str(exc))
@@ -414,8 +464,10 @@ class RecognizeScreen(ModalScreen):
         """Ask the running recognizer to stop (it sees the flag at its next check)."""
         if self.running:
             self.cancel_event.set()
-            self.say("cancelling: the recognizer stops at its next check "
-                     "(Escape again closes this screen; nothing is applied)")
+            self.say(
+                "cancelling: the recognizer stops at its next check "
+                "(Escape again closes this screen; nothing is applied)"
+            )
 
     def action_close(self) -> None:
         """Close; while a run goes on, the first Escape cancels it and the second closes
@@ -427,8 +479,12 @@ class RecognizeScreen(ModalScreen):
         self.dismiss(None)
 
     def on_button_pressed(self, event: Button.Pressed) -> None:
-        actions = {"run": self.action_run, "stop": self.action_cancel_run,
-                   "links-button": self.action_links, "close": self.action_close}
+        actions = {
+            "run": self.action_run,
+            "stop": self.action_cancel_run,
+            "links-button": self.action_links,
+            "close": self.action_close,
+        }
         action = actions.get(event.button.id or "")
         if action is not None:
             event.stop()

@@ -25,8 +25,10 @@ from ..recognizers.base import RecognizerError, Spec
 class NumberInput(Input):
     """The text of a float or integer setting; up and down step it within its range."""
 
-    BINDINGS = [Binding("up", "step(1)", "More", show=False),
-                Binding("down", "step(-1)", "Less", show=False)]
+    BINDINGS = [
+        Binding("up", "step(1)", "More", show=False),
+        Binding("down", "step(-1)", "Less", show=False),
+    ]
 
     def __init__(self, setting, value: str):
         super().__init__(value=value, restrict=r"[-+0-9.eE]*")
@@ -76,8 +78,9 @@ def load_state(registry, files, name: str) -> RecognizerState:
         setting = spec.setting(key)
         if setting is None:
             state.extra[key] = text
-            state.notes.append(f"{where}: recognizer {name!r} has no setting {key!r}; "
-                               "it is kept in the file")
+            state.notes.append(
+                f"{where}: recognizer {name!r} has no setting {key!r}; it is kept in the file"
+            )
             continue
         state.values[key] = text
         try:
@@ -127,9 +130,15 @@ class SettingsPane(VerticalScroll):
             problem = Label("", classes="problem")
             widget.tooltip = Text(printable(setting.help)) if setting.help else None
             self.rows.append((setting, widget, problem))
-            rows.append(Horizontal(Label(Text(printable(setting.name, 15)), classes="name"),
-                                   widget, Label(hint, classes="range"), problem,
-                                   classes="setting"))
+            rows.append(
+                Horizontal(
+                    Label(Text(printable(setting.name, 15)), classes="name"),
+                    widget,
+                    Label(hint, classes="range"),
+                    problem,
+                    classes="setting",
+                )
+            )
         await self.mount_all(rows)
         for row in self.rows:
             self._validate(*row)

@@ -13,10 +13,25 @@ def side_widgets(services, session):
     mode = "ascii" if services.ascii_only else "truecolor"
     current = session.lane_name()
     protocol = services.graphics
-    yield PosePreview(session.keysets, session.project, session.track, current_keyset=current,
-                      image_size=(10, 5), mode=mode, protocol=protocol, id="preview")
-    yield KeyPalette(session.keysets, session.project, current, thumb_size=(8, 4),
-                     mode=mode, protocol=protocol, id="palette")
+    yield PosePreview(
+        session.keysets,
+        session.project,
+        session.track,
+        current_keyset=current,
+        image_size=(10, 5),
+        mode=mode,
+        protocol=protocol,
+        id="preview",
+    )
+    yield KeyPalette(
+        session.keysets,
+        session.project,
+        current,
+        thumb_size=(8, 4),
+        mode=mode,
+        protocol=protocol,
+        id="palette",
+    )
 
 
 def show_pose(screen, session, frame: int) -> None:

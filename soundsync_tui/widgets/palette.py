@@ -139,7 +139,9 @@ class KeyTile(Widget):
     }
     """
 
-    def __init__(self, entry: _Entry, thumb_size: tuple[int, int], mode: str, protocol: str = "cells"):
+    def __init__(
+        self, entry: _Entry, thumb_size: tuple[int, int], mode: str, protocol: str = "cells"
+    ):
         super().__init__(classes="-missing" if entry.path is None else "")
         self.entry = entry
         self.thumb_w, self.thumb_h = thumb_size
@@ -186,12 +188,16 @@ class KeyTile(Widget):
         base = self.rich_style
         if y < self.thumb_h:
             if self.entry.path is None:
-                lines = self._text_lines(self.entry.problem or "no image", base + Style(color="red"))
+                lines = self._text_lines(
+                    self.entry.problem or "no image", base + Style(color="red")
+                )
                 strip = lines[y] if y < len(lines) else Strip.blank(width, base)
             elif self.graphic is not None:  # drawn by the graphics widget over this area
                 strip = Strip.blank(width, base)
             elif self._strips is None:
-                strip = self._text_lines("loading…", base)[0] if y == 0 else Strip.blank(width, base)
+                strip = (
+                    self._text_lines("loading…", base)[0] if y == 0 else Strip.blank(width, base)
+                )
             else:
                 strip = self._strips[y] if y < len(self._strips) else Strip.blank(width, base)
             return strip.apply_style(base).adjust_cell_length(width, base)
@@ -336,7 +342,9 @@ class KeyPalette(VerticalScroll):
                 jobs.append((key, tile.entry.path))
         self.loads_started = len(jobs)
         if jobs:
-            self.run_worker(lambda: self._load(jobs), thread=True, exclusive=True, group="thumbnails")
+            self.run_worker(
+                lambda: self._load(jobs), thread=True, exclusive=True, group="thumbnails"
+            )
 
     def _load(self, jobs) -> None:
         tw, th = self.thumb_size

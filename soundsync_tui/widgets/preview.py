@@ -72,7 +72,9 @@ class ImageView(Widget):
     }
     """
 
-    def __init__(self, size: tuple[int, int], mode: str = "truecolor", protocol: str = "cells", *, id=None):
+    def __init__(
+        self, size: tuple[int, int], mode: str = "truecolor", protocol: str = "cells", *, id=None
+    ):
         super().__init__(id=id)
         self.box = size
         self.mode = mode
@@ -89,7 +91,9 @@ class ImageView(Widget):
             self._graphic = graphic_widget(self.protocol, *self.box)
             yield self._graphic
 
-    def show(self, thumb: Thumbnail | None, caption: str, strips: list[Strip] | None = None) -> None:
+    def show(
+        self, thumb: Thumbnail | None, caption: str, strips: list[Strip] | None = None
+    ) -> None:
         """Show a thumbnail (or nothing) and a caption (shown literally)."""
         self.caption = Text(printable(caption))
         if thumb is not self.thumbnail or strips is not None:
@@ -206,7 +210,8 @@ class PosePreview(Horizontal):
         names.sort(key=lambda n: n != current_keyset)
         self.keyset_names = names
         self.keyset_views = {
-            n: ImageView(image_size, mode, protocol, id=f"keyset-view-{i}") for i, n in enumerate(names)
+            n: ImageView(image_size, mode, protocol, id=f"keyset-view-{i}")
+            for i, n in enumerate(names)
         }
         self.mixed_view = ImageView(image_size, mode, protocol, id="mixed-view")
         self.reference_view = ImageView(image_size, mode, protocol, id="reference-view")
@@ -268,7 +273,9 @@ class PosePreview(Horizontal):
             self._draw(self.frame)
 
     # -- reference ---------------------------------------------------------
-    def set_reference(self, name: str | None, first: int = 1, start: float | None = None) -> ReferenceSequence | None:
+    def set_reference(
+        self, name: str | None, first: int = 1, start: float | None = None
+    ) -> ReferenceSequence | None:
         """Load ``name.first``, ``name.first+1`` ... from ``pix/`` and place it at ``start``.
 
         ``None`` removes the reference.  Raises ``ValueError`` for a name that
@@ -280,8 +287,12 @@ class PosePreview(Horizontal):
             self.reference = find_sequence(self.project.pix, name, first, start)
             if self.is_mounted and len(self.reference):
                 paths = self.reference.paths
-                self.run_worker(lambda: self._preload_paths(paths), thread=True,
-                                exclusive=True, group="reference-images")
+                self.run_worker(
+                    lambda: self._preload_paths(paths),
+                    thread=True,
+                    exclusive=True,
+                    group="reference-images",
+                )
         if self.frame is not None:
             self._draw(self.frame)
         return self.reference
@@ -368,7 +379,9 @@ class PosePreview(Horizontal):
         for layer in per_set:
             total = sum(weight for weight, _ in layer)
             for weight, rgb in layer:
-                mean += (weight / total) * fit_in_box(resize_to_fit(rgb, box_w, box_h), box_w, box_h)
+                mean += (weight / total) * fit_in_box(
+                    resize_to_fit(rgb, box_w, box_h), box_w, box_h
+                )
         return np.clip(np.rint(mean / len(per_set)), 0, 255).astype(np.uint8)
 
     def _draw_mixed(self, frame: float) -> None:
@@ -400,5 +413,3 @@ class PosePreview(Horizontal):
         if self.frame is None:
             return {}
         return dominant_keys(self.keyset_file, self.track, self.frame)
-
-

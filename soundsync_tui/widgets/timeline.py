@@ -90,8 +90,15 @@ class Timeline(Widget, can_focus=True):
             super().__init__()
             self.direction, self.zoom, self.frame = direction, zoom, frame
 
-    def __init__(self, session, viewport, *, ascii_only: bool = False, wave_height: int = 6,
-                 id: str | None = None):
+    def __init__(
+        self,
+        session,
+        viewport,
+        *,
+        ascii_only: bool = False,
+        wave_height: int = 6,
+        id: str | None = None,
+    ):
         super().__init__(id=id)
         self.session = session
         self.view = viewport
@@ -193,8 +200,9 @@ class Timeline(Widget, can_focus=True):
             labels, ticks = D.ruler_rows(v, s.fps, length, g)
             row = labels if kind.kind == "labels" else ticks
         elif kind.kind == "wave":
-            rows = D.wave_rows(v, self.wave_columns, self.wave_height, g, self.wave_status,
-                               s.sound_frames)
+            rows = D.wave_rows(
+                v, self.wave_columns, self.wave_height, g, self.wave_status, s.sound_frames
+            )
             for i, r in enumerate(rows):
                 self._cache[y - kind.index + i] = (key, r)
             row = rows[kind.index]
@@ -253,8 +261,13 @@ class Timeline(Widget, can_focus=True):
             text = "marks"
         elif kind.kind == "events":
             text = D.safe_text(s.lane_names[kind.lane], self.ascii_only)
-        current = kind.lane is not None and kind.lane == s.lane and kind.kind != "curve" \
-            or kind.kind == "curve" and kind.lane == s.lane
+        current = (
+            kind.lane is not None
+            and kind.lane == s.lane
+            and kind.kind != "curve"
+            or kind.kind == "curve"
+            and kind.lane == s.lane
+        )
         style = STYLES["gutter_current"] if current else STYLES["gutter"]
         text = (text[: GUTTER - 1]).ljust(GUTTER - 1) + " "
         return text, style
@@ -265,7 +278,9 @@ class Timeline(Widget, can_focus=True):
         sel = None
         if s.selection is not None:
             a, b = s.selection.normalized()
-            in_lane = s.selection.all_lanes or kind.lane == s.lane or kind.kind in ("labels", "ticks")
+            in_lane = (
+                s.selection.all_lanes or kind.lane == s.lane or kind.kind in ("labels", "ticks")
+            )
             if in_lane:
                 sel = self._frame_cols(a, b)
         return play, sel

@@ -20,14 +20,36 @@ from ..model.curves import weights_at
 from ..model.timing import format_frame
 
 UNICODE = {
-    "flat": "┃", "linear": "╱", "smooth": "∿", "grid": "┊", "tick10": "│", "tick1": "╵",
-    "second": "┃", "many": "╪", "base": "─", "levels": " ▁▂▃▄▅▆▇█",
-    "full": "█", "upper": "▀", "lower": "▄", "center": "─",
+    "flat": "┃",
+    "linear": "╱",
+    "smooth": "∿",
+    "grid": "┊",
+    "tick10": "│",
+    "tick1": "╵",
+    "second": "┃",
+    "many": "╪",
+    "base": "─",
+    "levels": " ▁▂▃▄▅▆▇█",
+    "full": "█",
+    "upper": "▀",
+    "lower": "▄",
+    "center": "─",
 }
 ASCII = {
-    "flat": "|", "linear": "/", "smooth": "~", "grid": ":", "tick10": "|", "tick1": "'",
-    "second": "!", "many": "#", "base": "-", "levels": " .:-=+*#%",
-    "full": "#", "upper": "'", "lower": ".", "center": "-",
+    "flat": "|",
+    "linear": "/",
+    "smooth": "~",
+    "grid": ":",
+    "tick10": "|",
+    "tick1": "'",
+    "second": "!",
+    "many": "#",
+    "base": "-",
+    "levels": " .:-=+*#%",
+    "full": "#",
+    "upper": "'",
+    "lower": ".",
+    "center": "-",
 }
 
 KEY_COLOURS = 8  # style names key0 .. key7
@@ -70,8 +92,26 @@ class Row:
 
 def label_step(fpc: float, width_chars: int) -> int:
     """Frames between ruler labels: a multiple of 10 (or 1, 2, 5) wide enough."""
-    for step in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000,
-                 100000, 200000, 500000):
+    for step in (
+        1,
+        2,
+        5,
+        10,
+        20,
+        50,
+        100,
+        200,
+        500,
+        1000,
+        2000,
+        5000,
+        10000,
+        20000,
+        50000,
+        100000,
+        200000,
+        500000,
+    ):
         if step / fpc >= width_chars + 1:
             return step
     return 1000000
@@ -117,7 +157,9 @@ def ruler_rows(view, fps: float, length: int, g: dict) -> tuple[Row, Row]:
     return labels, ticks
 
 
-def wave_rows(view, columns, height: int, g: dict, status: str | None, sound_frames: int) -> list[Row]:
+def wave_rows(
+    view, columns, height: int, g: dict, status: str | None, sound_frames: int
+) -> list[Row]:
     """Waveform rows from per-column (mins, maxs, rms) in [-1, 1]; ``status``
     replaces the drawing (computing, no sound)."""
     w = view.width
@@ -262,15 +304,25 @@ STYLES = {
     "gutter": Style(color="#a0a8b0", bgcolor="#1c2128"),
     "gutter_current": Style(color="#101418", bgcolor="#7fb4ff", bold=True),
 }
-_KEY_COLOURS = ["#7fb4ff", "#ff9f6b", "#b8e986", "#e58fff", "#ffd866", "#6be0ff", "#ff6b9f",
-                "#c0c0ff"]
+_KEY_COLOURS = [
+    "#7fb4ff",
+    "#ff9f6b",
+    "#b8e986",
+    "#e58fff",
+    "#ffd866",
+    "#6be0ff",
+    "#ff6b9f",
+    "#c0c0ff",
+]
 for _i, _c in enumerate(_KEY_COLOURS):
     STYLES[f"key{_i}"] = Style(color=_c, bgcolor="#101418", bold=True)
 PLAYHEAD = Style(bgcolor="#e8e8e8", color="#101418")
 SELECTION = Style(bgcolor="#2a3f66")
 
 
-def overlay_segments(row, starts: list[int], segments: list[Segment], a: int, b: int) -> list[Segment]:
+def overlay_segments(
+    row, starts: list[int], segments: list[Segment], a: int, b: int
+) -> list[Segment]:
     """The row's segments with columns ``a:b`` in the playhead's style: the
     runs before and after are reused, the two runs it cuts are split (every
     cell is one character wide, see :func:`safe_char`)."""
@@ -282,14 +334,19 @@ def overlay_segments(row, starts: list[int], segments: list[Segment], a: int, b:
         seg = segments[i]
         out.append(Segment(seg.text[: a - starts[i]], seg.style))
     n = len(chars)
-    out += [Segment(chars[c - GUTTER], STYLES[styles[c - GUTTER]] + PLAYHEAD)
-            if c - GUTTER < n else Segment(" ", PLAYHEAD) for c in range(a, b)]
+    out += [
+        Segment(chars[c - GUTTER], STYLES[styles[c - GUTTER]] + PLAYHEAD)
+        if c - GUTTER < n
+        else Segment(" ", PLAYHEAD)
+        for c in range(a, b)
+    ]
     seg = segments[j]
     end = starts[j] + len(seg.text)
     if b < end:
-        out.append(Segment(seg.text[b - starts[j]:], seg.style))
-    out += segments[j + 1:]
+        out.append(Segment(seg.text[b - starts[j] :], seg.style))
+    out += segments[j + 1 :]
     return out
+
 
 def row_strip(row, gtext: str, gstyle, sel, width: int):
     """The row's Strip, with the first column of each of its segments and the

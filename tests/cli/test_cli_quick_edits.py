@@ -18,8 +18,14 @@ CLASSIC_TRACK = Path(__file__).resolve().parents[1] / "editor" / "classic_frog.t
 def cli(*args, env=None, cwd=None):
     full_env = dict(os.environ)
     full_env.update(env or {})
-    return subprocess.run([sys.executable, "-m", "soundsync_tui", *map(str, args)],
-                          capture_output=True, text=True, env=full_env, cwd=cwd, timeout=60)
+    return subprocess.run(
+        [sys.executable, "-m", "soundsync_tui", *map(str, args)],
+        capture_output=True,
+        text=True,
+        env=full_env,
+        cwd=cwd,
+        timeout=60,
+    )
 
 
 @pytest.fixture
@@ -46,15 +52,23 @@ def test_check_clean_demo_has_only_warnings(project):
 
 def test_check_reports_errors_with_place_and_code(project):
     track = project / "frog.track"
-    track.write_text(track.read_text().replace("event 4 open flat", "event 4 nope flat")
-                     .replace("event 9 closed linear", "event 9 closed bouncy"))
+    track.write_text(
+        track.read_text()
+        .replace("event 4 open flat", "event 4 nope flat")
+        .replace("event 9 closed linear", "event 9 closed bouncy")
+    )
     r = cli("check", track)
     assert r.returncode == 1
     lines = r.stdout.splitlines()
-    assert f"{track}:13:24: error: smooth type 'bouncy' is not one of flat, linear, smooth " \
-           "[bad-smooth]" in lines
-    assert any(line.startswith(f"{track}:12:17: error: key 'nope' is not in keyset 'head'")
-               and line.endswith("[unknown-key]") for line in lines)
+    assert (
+        f"{track}:13:24: error: smooth type 'bouncy' is not one of flat, linear, smooth "
+        "[bad-smooth]" in lines
+    )
+    assert any(
+        line.startswith(f"{track}:12:17: error: key 'nope' is not in keyset 'head'")
+        and line.endswith("[unknown-key]")
+        for line in lines
+    )
 
 
 def test_check_json(project):
@@ -117,8 +131,10 @@ def test_info_track_and_keyset(project):
 
 def test_fmt_prints_and_writes(tmp_path):
     f = tmp_path / "a.track"
-    f.write_bytes(b"fps  24   \r\n\r\n\r\nbegin keytrack a\r\n event 5 k flat 1\r\n"
-                  b"      event 2 k flat 1\r\nend")
+    f.write_bytes(
+        b"fps  24   \r\n\r\n\r\nbegin keytrack a\r\n event 5 k flat 1\r\n"
+        b"      event 2 k flat 1\r\nend"
+    )
     canon = b"fps 24\r\n\r\nbegin keytrack a\r\n\tevent 2 k flat 1\r\n\tevent 5 k flat 1\r\nend\r\n"
     r = subprocess.run([sys.executable, "-m", "soundsync_tui", "fmt", str(f)], capture_output=True)
     assert r.returncode == 0 and r.stdout == canon
@@ -147,7 +163,8 @@ def test_event_add_rm_move_change_only_their_lines(project):
     r = cli("event", "move", track, "head", 24, 26)
     assert r.returncode == 0
     assert changed_lines(after, track.read_text()) == [
-        ("        event 24 closed linear 0.8", "        event 26 closed linear 0.8")]
+        ("        event 24 closed linear 0.8", "        event 26 closed linear 0.8")
+    ]
     assert cli("event", "rm", track, "head", 26).returncode == 0
     assert track.read_text() == original
 
@@ -205,7 +222,8 @@ def test_shift(project):
         ("        mark 30 f", "        mark 35 f"),
         ("        event 20 open2 smooth 1.0", "        event 25 open2 smooth 1.0"),
         ("        event 30 croak flat 1.2", "        event 35 croak flat 1.2"),
-        ("        event 24 lift smooth 0.5", "        event 29 lift smooth 0.5")]
+        ("        event 24 lift smooth 0.5", "        event 29 lift smooth 0.5"),
+    ]
     assert cli("shift", track, -5).returncode == 1  # events at 0 would go before 0
     assert cli("shift", track, "1x").returncode == 2
 
@@ -248,16 +266,23 @@ def test_demo_opens_its_track_in_the_editor(tmp_path, monkeypatch):
     assert opened == [[str(tmp_path / "soundsync-tui" / "demo" / "frog.track")]]
 
 
-@pytest.mark.parametrize("content", [
-    b"begin a\n" * 100_000,  # nested past the limit, never closed
-    b"fps 24\nsound " + b"x" * 10_000_000 + b"\n",  # a 10 MB name no system accepts
-    bytes(range(256)) * 200,  # binary
-], ids=["nested", "long-name", "binary"])
+@pytest.mark.parametrize(
+    "content",
+    [
+        b"begin a\n" * 100_000,  # nested past the limit, never closed
+        b"fps 24\nsound " + b"x" * 10_000_000 + b"\n",  # a 10 MB name no system accepts
+        bytes(range(256)) * 200,  # binary
+    ],
+    ids=["nested", "long-name", "binary"],
+)
 def test_hostile_files_give_diagnostics_not_tracebacks(tmp_path, content):
     f = tmp_path / "hostile.track"
     f.write_bytes(content)
     for args in (("check", f), ("info", f), ("fmt", f)):
-        r = subprocess.run([sys.executable, "-m", "soundsync_tui", *map(str, args)],
-                           capture_output=True, timeout=120)
+        r = subprocess.run(
+            [sys.executable, "-m", "soundsync_tui", *map(str, args)],
+            capture_output=True,
+            timeout=120,
+        )
         assert r.returncode in (0, 1), r.stderr[-2000:]
         assert b"Traceback" not in r.stderr

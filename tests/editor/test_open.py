@@ -24,8 +24,13 @@ async def test_keyset_alone_starts_a_new_track(demo):
         await pilot.press("2", "ctrl+s")
         await pilot.pause()
     saved = (demo.parent / "frog-2.track").read_text()  # frog.track exists already
-    assert saved.splitlines() == ["fps 24", "", "begin keytrack head", "\tevent 0 closed flat 1.0",
-                                  "end"]
+    assert saved.splitlines() == [
+        "fps 24",
+        "",
+        "begin keytrack head",
+        "\tevent 0 closed flat 1.0",
+        "end",
+    ]
 
 
 async def test_sound_alone_starts_with_marks(demo):
@@ -40,8 +45,14 @@ async def test_sound_alone_starts_with_marks(demo):
         await pilot.press("L", "m", "a", "ctrl+s")
         await pilot.pause()
     text = (wav.parent / "frog.track").read_text()
-    assert text.splitlines() == ["sound frog.wav", "fps 30", "", "begin marktrack", "\tmark 10 a",
-                                 "end"]
+    assert text.splitlines() == [
+        "sound frog.wav",
+        "fps 30",
+        "",
+        "begin marktrack",
+        "\tmark 10 a",
+        "end",
+    ]
 
 
 async def test_fps_differs_asks_and_retimes(demo):
@@ -94,8 +105,11 @@ async def test_hostile_names_are_shown_literally(demo):
     text = track.read_text().replace("begin keytrack foot", "begin keytrack [b]x[/b]\x1b[31m")
     track.write_text(text)
     ks = demo.parent / "frog.keyset"
-    ks.write_text(ks.read_text().replace("begin keyset foot", "begin keyset [b]x[/b]\x1b[31m")
-                  .replace("end keyset foot", "end"))
+    ks.write_text(
+        ks.read_text()
+        .replace("begin keyset foot", "begin keyset [b]x[/b]\x1b[31m")
+        .replace("end keyset foot", "end")
+    )
     services = load_session([str(track), "--no-audio"])
     app = make_app(services)
     async with app.run_test(size=(160, 40)) as pilot:
@@ -111,8 +125,12 @@ async def test_hostile_names_are_shown_literally(demo):
 
 async def test_wide_and_combining_names_keep_the_columns(demo):
     ks = demo.parent / "frog.keyset"
-    ks.write_text(ks.read_text().replace("key wide 20", "key 口笛 20").replace("key croak", "key e\u0301"))
-    demo.write_text(demo.read_text().replace("wide smooth", "口笛 smooth").replace("croak flat", "e\u0301 flat"))
+    ks.write_text(
+        ks.read_text().replace("key wide 20", "key 口笛 20").replace("key croak", "key e\u0301")
+    )
+    demo.write_text(
+        demo.read_text().replace("wide smooth", "口笛 smooth").replace("croak flat", "e\u0301 flat")
+    )
     services = load_session([str(demo), "--no-audio", "--no-images"])
     app = make_app(services)
     async with app.run_test(size=(100, 30)) as pilot:

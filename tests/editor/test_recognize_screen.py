@@ -40,7 +40,9 @@ async def open_screen(pilot, name="volume"):
     olist.focus()
     i = names.index(name)
     if i != olist.highlighted:
-        await pilot.press("end" if i == len(names) - 1 else "home", *["down"] * i * (i < len(names) - 1))
+        await pilot.press(
+            "end" if i == len(names) - 1 else "home", *["down"] * i * (i < len(names) - 1)
+        )
     await pilot.pause()
     assert screen.name_chosen == name
     return screen
@@ -116,13 +118,15 @@ async def test_volume_over_selection_one_undo(demo):
         # the demo line has pauses and loud syllables: every level is used
         assert {e[1] for e in inside} == {"closed", "open", "wide"}
         assert inside[0][0] == 9  # the range starts recognized
-        assert [e for e in got if not 9 <= e[0] <= 35] == [e for e in head_before
-                                                            if not 9 <= e[0] <= 35]
+        assert [e for e in got if not 9 <= e[0] <= 35] == [
+            e for e in head_before if not 9 <= e[0] <= 35
+        ]
         assert events(s.track, "foot") == foot_before
         assert [(m.frame, m.char) for m in s.track.marks] == marks_before  # volume has no marks
         assert s.keysets.recognizer("volume").links == [
-            Link(t, ks, k) for t, (ks, k) in zip(("closed", "half", "extreme"), VOLUME_LINKS,
-                                                 strict=True)]
+            Link(t, ks, k)
+            for t, (ks, k) in zip(("closed", "half", "extreme"), VOLUME_LINKS, strict=True)
+        ]
         assert "recognize volume 9..35" in s.message
         await pilot.press("u")  # one undo takes back the events and the recognizer block
         assert events(s.track) == head_before
@@ -142,8 +146,9 @@ async def test_whole_sound_saves_recognizer_block_and_reopens_with_it(demo):
         await pilot.press("enter", "tab", "tab", "tab")  # to the fourth setting, min_hold
         hold = screen.pane.widget("min_hold")
         assert screen.focused is hold
-        assert str(screen.query_one("#help").render()) == \
-            "a level is held at least this many frames"
+        assert (
+            str(screen.query_one("#help").render()) == "a level is held at least this many frames"
+        )
         await pilot.press("up", "up")  # 2 -> 4
         assert hold.value == "4"
         smooth = screen.pane.widget("smooth")
@@ -157,7 +162,7 @@ async def test_whole_sound_saves_recognizer_block_and_reopens_with_it(demo):
         await pilot.press("ctrl+s")
         await pilot.pause()
     text = (demo.parent / "frog.keyset").read_text()
-    block = text[text.index("begin recognizer volume"):].splitlines()
+    block = text[text.index("begin recognizer volume") :].splitlines()
     assert [line.strip() for line in block] == [
         "begin recognizer volume",
         "set half_db -26",
@@ -194,10 +199,31 @@ async def test_block_of_a_track_made_by_the_recognize_command_is_used(demo):
 
     folder = demo.parent
     made = folder / "made.track"
-    assert main(["recognize", str(folder / "sound" / "frog.wav"), "-r", "volume",
-                 "-k", str(folder / "frog.keyset"), "-fps", "24", "-o", str(made),
-                 "--set", "min_hold=5", "--link", "closed=head.closed",
-                 "--link", "half=head.open2", "--link", "extreme=head.croak"]) == 0
+    assert (
+        main(
+            [
+                "recognize",
+                str(folder / "sound" / "frog.wav"),
+                "-r",
+                "volume",
+                "-k",
+                str(folder / "frog.keyset"),
+                "-fps",
+                "24",
+                "-o",
+                str(made),
+                "--set",
+                "min_hold=5",
+                "--link",
+                "closed=head.closed",
+                "--link",
+                "half=head.open2",
+                "--link",
+                "extreme=head.croak",
+            ]
+        )
+        == 0
+    )
     assert "link extreme head croak" in made.read_text()
     app, services = make(made, "--keyset", str(folder / "frog.keyset"), "--no-images")
     async with app.run_test(size=(120, 40)) as pilot:
@@ -208,7 +234,8 @@ async def test_block_of_a_track_made_by_the_recognize_command_is_used(demo):
         assert screen.name_chosen == "volume"
         assert screen.pane.texts()["min_hold"] == "5"
         assert str(screen.query_one("#links").render()) == (
-            "links: closed → head.closed, half → head.open2, extreme → head.croak")
+            "links: closed → head.closed, half → head.open2, extreme → head.croak"
+        )
         await run(pilot, screen)
         assert type(app.screen).__name__ == "EditorScreen"
         assert events(services.session.track) == before  # same settings, same sound
@@ -275,7 +302,9 @@ async def test_ascii_mode_texts(demo):
     async with app.run_test(size=(120, 40)) as pilot:
         screen = await open_screen(pilot)
         links = str(screen.query_one("#links").render())
-        assert links == "links: closed -> (not linked), half -> (not linked), extreme -> (not linked)"
+        assert (
+            links == "links: closed -> (not linked), half -> (not linked), extreme -> (not linked)"
+        )
         ranges = [str(label.render()) for label in screen.query(".range")]
         assert "-80..0 +-" in ranges and all(r.isascii() for r in ranges)
         assert str(screen.query_one("#links-button").label) == "Links..."
@@ -351,7 +380,9 @@ async def test_stored_block_problems_are_shown_and_uninstalled_block_kept(demo):
         await pilot.pause()
         screen = app.screen
         message = screen.message_text.plain
-        assert "recognizer 'lipreader' is not installed" in message and "its block is kept" in message
+        assert (
+            "recognizer 'lipreader' is not installed" in message and "its block is kept" in message
+        )
         assert f"{keyset}:" in message
         assert "recognizer '\\x1b[31mred' is not installed" in message and "\x1b" not in message
         assert "min_hold must be between 1 and 48, not 99" in message
@@ -361,8 +392,10 @@ async def test_stored_block_problems_are_shown_and_uninstalled_block_kept(demo):
         hold = screen.pane.widget("min_hold")
         hold.value = "3"
         await run(pilot, screen)
-        assert "target 'half' is linked to head.ajar, but keyset 'head' has no key 'ajar'" in \
-            screen.message_text.plain
+        assert (
+            "target 'half' is linked to head.ajar, but keyset 'head' has no key 'ajar'"
+            in screen.message_text.plain
+        )
         await link(pilot, screen, VOLUME_LINKS)
         await run(pilot, screen)
         assert type(app.screen).__name__ == "EditorScreen"
@@ -370,7 +403,7 @@ async def test_stored_block_problems_are_shown_and_uninstalled_block_kept(demo):
         await pilot.pause()
     text = keyset.read_text()
     assert "begin recognizer lipreader\n    set depth 7\n    link A head open\nend\n" in text
-    volume = text[text.index("begin recognizer volume"):text.index("begin recognizer lipreader")]
+    volume = text[text.index("begin recognizer volume") : text.index("begin recognizer lipreader")]
     assert "set min_hold 3" in volume and "set wobble 3" in volume
     assert volume.count("link ") == 3
 
@@ -403,7 +436,7 @@ async def test_dialog_with_the_transcript_beside_the_sound_writes_marks(demo):
 
 
 # -- plug-ins: a slow one (for Cancel) and broken ones -----------------------------------
-SLOW = '''
+SLOW = """
 import time
 from soundsync_tui.recognizers.base import Match, Recognizer, Result
 
@@ -421,9 +454,9 @@ class SlowRecognizer(Recognizer):
             time.sleep(0.005)
         STATE["finished"] = True
         return Result([Match(0, "tick")])
-'''
+"""
 
-QUICK = '''
+QUICK = """
 from soundsync_tui.recognizers.base import Match, Recognizer, Result
 
 
@@ -433,7 +466,7 @@ class QuickRecognizer(Recognizer):
     def run(self, mono, rate, fps, settings, job, *, text=None):
         target = "one" if settings["shapes"] == "a" else "two"
         return Result([Match(0, target, 0.5), Match(3, target, 1.0)])
-'''
+"""
 
 QUICK_CONFIG = """begin recognizer quick
     description Two events, on the first and fourth frames of the range
@@ -447,7 +480,7 @@ QUICK_CONFIG = """begin recognizer quick
 end
 """
 
-STUBBORN = '''
+STUBBORN = """
 import time
 from soundsync_tui.recognizers.base import Match, Recognizer, Result
 
@@ -463,7 +496,7 @@ class StubbornRecognizer(Recognizer):
             time.sleep(0.01)
         STATE["finished"] = True
         return Result([Match(0, "tick")])
-'''
+"""
 
 SLOW_CONFIG = """begin recognizer slow
     description Ten seconds of work, checking for cancel at every step
@@ -605,8 +638,11 @@ async def test_link_dialog_shows_target_and_keyshape_images(demo, plugins):
         assert key._strips is not None and key.error is None
         assert tick._strips is not None
         # the tick image is pure red: its cells are drawn in red
-        colors = {seg.style.bgcolor.triplet for seg in tick._strips[1] if seg.style and
-                  seg.style.bgcolor and seg.style.bgcolor.triplet}
+        colors = {
+            seg.style.bgcolor.triplet
+            for seg in tick._strips[1]
+            if seg.style and seg.style.bgcolor and seg.style.bgcolor.triplet
+        }
         assert any(c.red > 200 and c.green < 60 for c in colors)
         await pilot.press("escape")
         await pilot.pause()
@@ -618,7 +654,9 @@ async def test_targets_follow_options_and_only_active_links_write(demo, plugins)
     """Targets under ``begin targets shapes a|b`` follow the option; a stored link of
     a target that does not apply is kept in the file but clears no keytrack."""
     keyset = demo.parent / "frog.keyset"
-    keyset.write_text(keyset.read_text() + "\nbegin recognizer quick\n    link two foot stomp\nend\n")
+    keyset.write_text(
+        keyset.read_text() + "\nbegin recognizer quick\n    link two foot stomp\nend\n"
+    )
     app, services = make(demo, "--no-images")
     s = services.session
     async with app.run_test(size=(120, 40)) as pilot:
@@ -642,12 +680,14 @@ async def test_targets_follow_options_and_only_active_links_write(demo, plugins)
         await run(pilot, screen)
         assert type(app.screen).__name__ == "EditorScreen"
         assert [e for e in events(s.track) if e[0] <= 30] == [
-            (0.0, "open", "linear", 0.5), (3.0, "open", "linear", 1.0)]
+            (0.0, "open", "linear", 0.5),
+            (3.0, "open", "linear", 1.0),
+        ]
         assert events(s.track, "foot") == foot
         await pilot.press("ctrl+s")
         await pilot.pause()
     text = keyset.read_text()
-    block = [line.strip() for line in text[text.index("begin recognizer quick"):].splitlines()]
+    block = [line.strip() for line in text[text.index("begin recognizer quick") :].splitlines()]
     assert block[0] == "begin recognizer quick" and block[-1] == "end"
     assert sorted(block[1:-1]) == ["link one head open", "link two foot stomp", "set shapes a"]
 
@@ -693,8 +733,10 @@ class TestRecognizeLinks:
         async def run_before(pilot):
             await _settle(pilot)
             screen = await open_screen(pilot)
-            screen.states["volume"].links = [Link("closed", "head", "closed"),
-                                             Link("half", "head", "open")]
+            screen.states["volume"].links = [
+                Link("closed", "head", "closed"),
+                Link("half", "head", "open"),
+            ]
             await pilot.press("ctrl+l")
             await _settle(pilot)
             await pilot.pause(0.2)

@@ -38,19 +38,24 @@ class TestOpenDemo:
     the playhead on frame 0; the footer."""
 
     def test_80x24(self, shipped, snap_compare):
-        assert snap_compare(app_for(shipped / "frog.track"), terminal_size=(80, 24),
-                            run_before=settle)
+        assert snap_compare(
+            app_for(shipped / "frog.track"), terminal_size=(80, 24), run_before=settle
+        )
 
     def test_200x50(self, shipped, snap_compare):
         """At 200x50 the palette and the pose preview show beside the lanes and the
         diagnostics panel says there are no problems."""
-        assert snap_compare(app_for(shipped / "frog.track"), terminal_size=(200, 50),
-                            run_before=settle)
+        assert snap_compare(
+            app_for(shipped / "frog.track"), terminal_size=(200, 50), run_before=settle
+        )
 
     def test_ascii(self, shipped, snap_compare):
         """--ascii: the same screen drawn with ASCII characters only."""
-        assert snap_compare(app_for(shipped / "frog.track", "--ascii", "--no-images"),
-                            terminal_size=(100, 30), run_before=settle)
+        assert snap_compare(
+            app_for(shipped / "frog.track", "--ascii", "--no-images"),
+            terminal_size=(100, 30),
+            run_before=settle,
+        )
 
 
 class TestZoomAndSelection:
@@ -63,8 +68,9 @@ class TestZoomAndSelection:
             await pilot.press("L", "L", "plus", "plus", "v", "L", "v")
             await pilot.pause()
 
-        assert snap_compare(app_for(project / "frog.track", "--no-images"),
-                            terminal_size=(100, 30), run_before=run)
+        assert snap_compare(
+            app_for(project / "frog.track", "--no-images"), terminal_size=(100, 30), run_before=run
+        )
 
 
 class TestZoomOut:
@@ -77,8 +83,9 @@ class TestZoomOut:
             await pilot.press("L", "L", "L", "plus", "plus", "plus", "minus")
             await pilot.pause()
 
-        assert snap_compare(app_for(project / "frog.track", "--no-images"),
-                            terminal_size=(100, 30), run_before=run)
+        assert snap_compare(
+            app_for(project / "frog.track", "--no-images"), terminal_size=(100, 30), run_before=run
+        )
 
 
 class TestDeleteRedo:
@@ -92,8 +99,9 @@ class TestDeleteRedo:
             await pilot.press("v", "right", "right", "right", "right", "v", "x", "u", "ctrl+y")
             await pilot.pause()
 
-        assert snap_compare(app_for(project / "frog.track", "--no-images"),
-                            terminal_size=(100, 30), run_before=run)
+        assert snap_compare(
+            app_for(project / "frog.track", "--no-images"), terminal_size=(100, 30), run_before=run
+        )
 
 
 class TestEditing:
@@ -106,12 +114,21 @@ class TestEditing:
     def test_insert_move_smooth_value(self, project, snap_compare):
         async def run(pilot):
             await settle(pilot)
-            await pilot.press("l", "l", "3", "w", "greater_than_sign", "greater_than_sign", "t",
-                              "left_square_bracket")
+            await pilot.press(
+                "l",
+                "l",
+                "3",
+                "w",
+                "greater_than_sign",
+                "greater_than_sign",
+                "t",
+                "left_square_bracket",
+            )
             await pilot.pause()
 
-        assert snap_compare(app_for(project / "frog.track", "--no-images"),
-                            terminal_size=(100, 30), run_before=run)
+        assert snap_compare(
+            app_for(project / "frog.track", "--no-images"), terminal_size=(100, 30), run_before=run
+        )
 
     def test_undo_everything(self, project, snap_compare):
         """The same edits, then undone: the lanes are as opened, the message says
@@ -123,20 +140,33 @@ class TestEditing:
             await pilot.press("u", "u", "u", "u")
             await pilot.pause()
 
-        assert snap_compare(app_for(project / "frog.track", "--no-images"),
-                            terminal_size=(100, 30), run_before=run)
+        assert snap_compare(
+            app_for(project / "frog.track", "--no-images"), terminal_size=(100, 30), run_before=run
+        )
 
     def test_mark(self, project, snap_compare):
         """A mark 'k' inserted at frame 8 in the mark lane (the current lane)."""
 
         async def run(pilot):
             await settle(pilot)
-            await pilot.press("k", "right", "right", "right", "right", "right", "right", "right",
-                              "right", "m", "k")
+            await pilot.press(
+                "k",
+                "right",
+                "right",
+                "right",
+                "right",
+                "right",
+                "right",
+                "right",
+                "right",
+                "m",
+                "k",
+            )
             await pilot.pause()
 
-        assert snap_compare(app_for(project / "frog.track", "--no-images"),
-                            terminal_size=(100, 30), run_before=run)
+        assert snap_compare(
+            app_for(project / "frog.track", "--no-images"), terminal_size=(100, 30), run_before=run
+        )
 
 
 class TestScreens:
@@ -148,8 +178,9 @@ class TestScreens:
             await pilot.press("question_mark")
             await pilot.pause()
 
-        assert snap_compare(app_for(project / "frog.track", "--no-images"),
-                            terminal_size=(100, 40), run_before=run)
+        assert snap_compare(
+            app_for(project / "frog.track", "--no-images"), terminal_size=(100, 40), run_before=run
+        )
 
     def test_unsaved_quit_prompt(self, project, snap_compare):
         """q with an unsaved edit asks: Save / Quit without saving / Cancel."""
@@ -159,8 +190,9 @@ class TestScreens:
             await pilot.press("2", "q")
             await pilot.pause()
 
-        assert snap_compare(app_for(project / "frog.track", "--no-images"),
-                            terminal_size=(100, 30), run_before=run)
+        assert snap_compare(
+            app_for(project / "frog.track", "--no-images"), terminal_size=(100, 30), run_before=run
+        )
 
     def test_broken_file(self, project, snap_compare):
         """A track with a bad smooth type, a key not in its keyset, two events on
@@ -169,8 +201,11 @@ class TestScreens:
         track = project / "frog.track"
         text = track.read_text()
         text = text.replace("event 9 closed linear 1.0", "event 9 closed wobbly 1.0")
-        text = text.replace("event 14 wide smooth 0.8", "event 14 grin smooth 0.8\n        event 14 wide flat 1.0")
+        text = text.replace(
+            "event 14 wide smooth 0.8", "event 14 grin smooth 0.8\n        event 14 wide flat 1.0"
+        )
         text = text.replace("mark 30 f", "mark 30 \x1b")
         track.write_text(text)
-        assert snap_compare(app_for(track, "--no-images"), terminal_size=(100, 34),
-                            run_before=settle)
+        assert snap_compare(
+            app_for(track, "--no-images"), terminal_size=(100, 34), run_before=settle
+        )

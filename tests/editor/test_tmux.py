@@ -31,14 +31,20 @@ def test_move_insert_save_quit_in_tmux(demo, tmp_path):
     before = demo.read_text().splitlines()
     session = f"sstui-{uuid.uuid4().hex[:8]}"
     env = dict(os.environ, TERM="xterm-256color")
-    cmd = (f"cd {shlex.quote(str(demo.parent))} && {shlex.quote(sys.executable)} -m soundsync_tui "
-           f"frog.track --no-audio; echo EDITOR-EXIT $?; sleep 30")
-    subprocess.run(["tmux", "new-session", "-d", "-s", session, "-x", "120", "-y", "40", cmd],
-                   check=True, env=env)
+    cmd = (
+        f"cd {shlex.quote(str(demo.parent))} && {shlex.quote(sys.executable)} -m soundsync_tui "
+        f"frog.track --no-audio; echo EDITOR-EXIT $?; sleep 30"
+    )
+    subprocess.run(
+        ["tmux", "new-session", "-d", "-s", session, "-x", "120", "-y", "40", cmd],
+        check=True,
+        env=env,
+    )
 
     def screen():
-        return subprocess.run(["tmux", "capture-pane", "-p", "-t", session], capture_output=True,
-                              text=True).stdout
+        return subprocess.run(
+            ["tmux", "capture-pane", "-p", "-t", session], capture_output=True, text=True
+        ).stdout
 
     def keys(*k):
         subprocess.run(["tmux", "send-keys", "-t", session, *k], check=True)

@@ -24,7 +24,9 @@ def test_images_package_does_not_import_textual():
         "print(len(names), bad)\n"
         "sys.exit(1 if bad or len(names) < 6 else 0)\n"
     )
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    result = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60
+    )
     assert result.returncode == 0, result.stdout + result.stderr
 
 
@@ -46,7 +48,10 @@ def test_demo_keyshapes_are_distinct():
     images = [demo_art.draw_keyshape(s).astype(int) for s in shapes]
     for i in range(len(images)):
         for j in range(i + 1, len(images)):
-            assert np.abs(images[i] - images[j]).sum(axis=2).astype(bool).sum() > 50, (shapes[i], shapes[j])
+            assert np.abs(images[i] - images[j]).sum(axis=2).astype(bool).sum() > 50, (
+                shapes[i],
+                shapes[j],
+            )
 
 
 @settings(max_examples=300, deadline=None)
@@ -60,7 +65,9 @@ def test_random_bytes_never_crash(data):
 
 @settings(max_examples=300, deadline=None)
 @given(
-    st.integers(1, 40), st.integers(1, 12), st.sampled_from([8, 24]),
+    st.integers(1, 40),
+    st.integers(1, 12),
+    st.sampled_from([8, 24]),
     st.binary(min_size=0, max_size=400),
 )
 def test_random_pix_bodies_decode_or_fail_cleanly(w, h, bpp, body):

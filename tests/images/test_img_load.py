@@ -26,8 +26,15 @@ def _pillow_bytes(fmt, img=IMG, **kw):
 
 @pytest.mark.parametrize(
     "fmt,expect,mode",
-    [("PNG", "PNG", "RGB"), ("TIFF", "TIFF", "RGB"), ("BMP", "BMP", "RGB"), ("PPM", "PPM", "RGB"),
-     ("SGI", "SGI", "RGB"), ("JPEG", "JPEG", "RGB"), ("PPM", "PPM", "L")],
+    [
+        ("PNG", "PNG", "RGB"),
+        ("TIFF", "TIFF", "RGB"),
+        ("BMP", "BMP", "RGB"),
+        ("PPM", "PPM", "RGB"),
+        ("SGI", "SGI", "RGB"),
+        ("JPEG", "JPEG", "RGB"),
+        ("PPM", "PPM", "L"),
+    ],
 )
 def test_each_allowed_format_loads_without_extension(tmp_path, fmt, expect, mode):
     path = tmp_path / "frog.10"  # no extension, as Alias names images
@@ -62,7 +69,9 @@ def test_png_alpha_is_composited_over_black(tmp_path):
     assert rgb[1, 0].tolist() == [100, 0, 0]
 
 
-@pytest.mark.parametrize("fmt,name", [("EPS", "EPS"), ("GIF", "GIF"), ("WEBP", "WebP"), ("PDF", "PDF")])
+@pytest.mark.parametrize(
+    "fmt,name", [("EPS", "EPS"), ("GIF", "GIF"), ("WEBP", "WebP"), ("PDF", "PDF")]
+)
 def test_pillow_readable_format_outside_the_list_is_refused(tmp_path, fmt, name):
     try:
         data = _pillow_bytes(fmt)

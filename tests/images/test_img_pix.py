@@ -112,7 +112,10 @@ def test_demo_pix_files_agree_with_imagemagick():
     "data,needle",
     [
         (_header(4, 1) + bytes([0, 1, 2, 3, 4, 1, 2, 3]), "run count 0"),
-        (_header(4, 2) + bytes([3, 1, 2, 3, 3, 1, 2, 3, 2, 0, 0, 0]), "crosses the end of scanline 0"),
+        (
+            _header(4, 2) + bytes([3, 1, 2, 3, 3, 1, 2, 3, 2, 0, 0, 0]),
+            "crosses the end of scanline 0",
+        ),
         (_header(4, 1) + bytes([9, 1, 2, 3]), "crosses the end of scanline 0"),
         (_header(4, 3) + bytes([4, 1, 2, 3, 4, 1, 2]), "truncated"),
         (_header(4, 3), "truncated"),

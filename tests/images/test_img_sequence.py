@@ -41,7 +41,13 @@ def test_names_that_leave_the_folder_are_refused(tmp_path, name):
 
 def test_graphics_protocol_choice():
     assert choose_protocol({}, is_tty=False) == "cells"
-    assert choose_protocol({"TERM": "xterm-kitty", "SSH_CONNECTION": "1 2 3 4"}, is_tty=True) == "cells"
+    assert (
+        choose_protocol({"TERM": "xterm-kitty", "SSH_CONNECTION": "1 2 3 4"}, is_tty=True)
+        == "cells"
+    )
     assert choose_protocol({"SOUNDSYNC_TUI_GRAPHICS": "sixel"}, is_tty=False) == "sixel"
-    assert choose_protocol({"SOUNDSYNC_TUI_GRAPHICS": "cells", "TERM": "xterm"}, is_tty=True) == "cells"
+    assert (
+        choose_protocol({"SOUNDSYNC_TUI_GRAPHICS": "cells", "TERM": "xterm"}, is_tty=True)
+        == "cells"
+    )
     assert choose_protocol({"TERM": "dumb"}, is_tty=True) == "cells"

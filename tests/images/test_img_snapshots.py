@@ -35,8 +35,14 @@ class DemoApp(App):
     def compose(self):
         cache = ThumbnailCache()
         yield KeyPalette(self.kf, self.project, "head", cache=cache)
-        yield PosePreview(self.kf, self.project, self.track, current_keyset="head",
-                          image_size=(16, 8), cache=cache)
+        yield PosePreview(
+            self.kf,
+            self.project,
+            self.track,
+            current_keyset="head",
+            image_size=(16, 8),
+            cache=cache,
+        )
 
 
 def _at(frame):

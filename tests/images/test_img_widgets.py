@@ -77,9 +77,13 @@ async def test_palette_lists_every_key_current_keyset_first_numbered():
         tiles = list(app.query(KeyTile))
         order = [(t.entry.keyset, t.entry.key, t.entry.number) for t in tiles]
         assert order == [
-            ("foot", "stomp", 1), ("foot", "lift", 2),
-            ("head", "open", None), ("head", "closed", None), ("head", "wide", None),
-            ("head", "open2", None), ("head", "croak", None),
+            ("foot", "stomp", 1),
+            ("foot", "lift", 2),
+            ("head", "open", None),
+            ("head", "closed", None),
+            ("head", "wide", None),
+            ("head", "open2", None),
+            ("head", "croak", None),
         ]
         assert all(t.thumbnail is not None and t.thumbnail.error is None for t in tiles)
         assert tiles[0].entry.position == "frame 60"
@@ -102,7 +106,9 @@ async def test_palette_highlight_follows_the_playhead():
         pal = app.query_one(KeyPalette)
 
         def active_tiles():
-            return sorted((t.entry.keyset, t.entry.key) for t in app.query(KeyTile) if t.has_class("-active"))
+            return sorted(
+                (t.entry.keyset, t.entry.key) for t in app.query(KeyTile) if t.has_class("-active")
+            )
 
         seen = []
         for frame in (0, 4, 9, 20, 30, 45):
@@ -209,7 +215,9 @@ async def test_mixed_is_the_weighted_blend():
         # frame 2: head eases closed -> open (flat, halfway: 0.5 each); foot goes
         # linearly from lift (frame 0) to stomp (frame 12): 10/12 lift, 2/12 stomp
         stomp = cache.thumbnail(DEMO_PIX / "stomp.60", 16, 16).rgb.astype(float)
-        assert weights_at(track.keytrack("head").events, 2) == pytest.approx({"closed": 0.5, "open": 0.5})
+        assert weights_at(track.keytrack("head").events, 2) == pytest.approx(
+            {"closed": 0.5, "open": 0.5}
+        )
         expected = ((closed + opened) / 2 + (lift * 10 + stomp * 2) / 12) / 2
         assert np.abs(prev.mixed_image(2).astype(float) - expected).max() <= 1
 
@@ -265,7 +273,10 @@ async def test_graphics_protocol_view_hands_the_image_to_textual_image():
         thumb = ThumbnailCache().thumbnail(DEMO_PIX / "frog.0", 8, 8)
         view.show(thumb, "open")
         await pilot.pause()
-        assert graphic.image is not None and graphic.image.size == (thumb.rgb.shape[1], thumb.rgb.shape[0])
+        assert graphic.image is not None and graphic.image.size == (
+            thumb.rgb.shape[1],
+            thumb.rgb.shape[0],
+        )
 
 
 def test_dominant_keys_uses_the_track():
@@ -289,8 +300,11 @@ async def test_palette_modes(mode):
             assert any(set(seg.text) - {" "} for seg in segments)  # the frog is drawn
         else:
             colours = {seg.style.color for seg in segments if seg.style and seg.style.color}
-            assert colours and all(c.number is not None and c.number >= 16 for c in colours
-                                   if c.type.name == "EIGHT_BIT")
+            assert colours and all(
+                c.number is not None and c.number >= 16
+                for c in colours
+                if c.type.name == "EIGHT_BIT"
+            )
             assert any(c.type.name == "EIGHT_BIT" for c in colours)
 
 
@@ -300,7 +314,9 @@ async def test_preview_shows_a_frame_asked_before_mounting_or_frame_0():
 
     class Early(App):
         def compose(self):
-            self.preview = PosePreview(kf, project, track, cache=ThumbnailCache(), image_size=(8, 4))
+            self.preview = PosePreview(
+                kf, project, track, cache=ThumbnailCache(), image_size=(8, 4)
+            )
             self.preview.show_frame(30)
             yield self.preview
 

@@ -241,7 +241,12 @@ def test_many_begin_and_end_words_inside_lines_take_the_regex_scan():
     text = "fps 24\nbegin keytrack a\n" + rows + "  end\nend\n\tbegin x\nend x"
     starts = structural_starts(text)
     assert [text[s:].split("\n", 1)[0].strip() for s in starts] == [
-        "begin keytrack a", "end", "end", "begin x", "end x"]
+        "begin keytrack a",
+        "end",
+        "end",
+        "begin x",
+        "end x",
+    ]
     lazy, eager = _parse_plain(text, Reporter("x")), _parse_lines(text, Reporter("x"), False)
     assert dump(parse(text)) == text
     flat = [(ln.raw, ln.kind, ln.lineno) for ln in parse(text).lines()]

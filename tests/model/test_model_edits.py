@@ -92,7 +92,8 @@ def test_insert_creates_the_keytrack_in_the_file_style():
     tf = parse_track(TRACK)
     after = check_undo_redo(tf, InsertEvent(tf, "foot", 3, "stomp"))
     assert after == TRACK + (
-        "\r\nbegin keytrack foot\r\n    event 3 stomp flat 1.0\r\nend keytrack foot\r\n")
+        "\r\nbegin keytrack foot\r\n    event 3 stomp flat 1.0\r\nend keytrack foot\r\n"
+    )
     assert tf.keytrack("foot").events[0].key == "stomp"
 
 
@@ -130,9 +131,13 @@ def test_move_event_past_neighbours_moves_its_line_to_the_sorted_place():
     ev = tf.keytrack("head").event_at(0)
     after = check_undo_redo(tf, MoveEvents(tf, "head", [ev], 10))
     out = lines(after)
-    assert out[9:14] == ["    # a comment between events", "    event 4  open   flat 1.0",
-                         "    event 9 closed linear 1.0", "    event 10 closed flat 1.0",
-                         "    event 14 wide smooth 0.8"]
+    assert out[9:14] == [
+        "    # a comment between events",
+        "    event 4  open   flat 1.0",
+        "    event 9 closed linear 1.0",
+        "    event 10 closed flat 1.0",
+        "    event 14 wide smooth 0.8",
+    ]
     assert [e.frame for e in tf.keytrack("head").events] == [4, 9, 10, 14]
 
 
@@ -163,8 +168,10 @@ def test_swapping_two_events_is_allowed():
 
 
 def test_existing_duplicate_frames_do_not_block_other_edits():
-    tf = parse_track("fps 24\nbegin keytrack a\n\tevent 1 k flat 1\n\tevent 1 j flat 1\n"
-                     "\tevent 5 k flat 1\nend\n")
+    tf = parse_track(
+        "fps 24\nbegin keytrack a\n\tevent 1 k flat 1\n\tevent 1 j flat 1\n"
+        "\tevent 5 k flat 1\nend\n"
+    )
     ev = tf.keytrack("a").event_at(5)
     after = check_undo_redo(tf, MoveEvents(tf, "a", [ev], 1))
     assert "\tevent 6 k flat 1\n" in after
@@ -173,7 +180,9 @@ def test_existing_duplicate_frames_do_not_block_other_edits():
 def test_set_key_smooth_value():
     tf = parse_track(TRACK)
     ev = tf.keytrack("head").event_at(4)
-    after = check_undo_redo(tf, SetEvents(tf, "head", [ev], key="wide", smooth="smooth", value=0.25))
+    after = check_undo_redo(
+        tf, SetEvents(tf, "head", [ev], key="wide", smooth="smooth", value=0.25)
+    )
     assert lines(after)[11] == "    event 4  wide   smooth 0.25"
     assert (ev.key, ev.smooth, ev.value) == ("wide", "smooth", 0.25)
 
@@ -215,8 +224,10 @@ def test_marks_on_one_frame_keep_their_order():
 def test_insert_mark_creates_the_marktrack_before_the_keytracks():
     tf = parse_track("fps 24\n\nbegin keytrack a\n\tevent 1 k flat 1.0\nend\n")
     after = check_undo_redo(tf, InsertMark(tf, 1, "x"))
-    assert after == ("fps 24\n\nbegin marktrack\n\tmark 1 x\nend\n\n"
-                     "begin keytrack a\n\tevent 1 k flat 1.0\nend\n")
+    assert after == (
+        "fps 24\n\nbegin marktrack\n\tmark 1 x\nend\n\n"
+        "begin keytrack a\n\tevent 1 k flat 1.0\nend\n"
+    )
 
 
 @pytest.mark.parametrize("bad", ["", "ab", " ", "\x1b", "\u0301"])
@@ -273,14 +284,20 @@ def test_change_fps_adds_the_line_when_missing():
 
 def test_replace_range():
     tf = parse_track(TRACK)
-    edit = ReplaceRange(tf, "head", 3, 10, [(5, "wide", "smooth", 1.0), (8, "open", "flat", 0.5)],
-                        marks=[(6, "o")])
+    edit = ReplaceRange(
+        tf, "head", 3, 10, [(5, "wide", "smooth", 1.0), (8, "open", "flat", 0.5)], marks=[(6, "o")]
+    )
     after = check_undo_redo(tf, edit)
     out = lines(after)
     # new lines go right after the previous event that stays
-    assert out[10:16] == ["    event 0 closed flat 1.0", "    event 5 wide smooth 1.0",
-                          "    event 8 open flat 0.5", "    # a comment between events",
-                          "    event 14 wide smooth 0.8", "end keytrack head"]
+    assert out[10:16] == [
+        "    event 0 closed flat 1.0",
+        "    event 5 wide smooth 1.0",
+        "    event 8 open flat 0.5",
+        "    # a comment between events",
+        "    event 14 wide smooth 0.8",
+        "end keytrack head",
+    ]
     assert out[4:7] == ["    mark 2 R", "    mark 6 o", "    mark 14 I"]
     assert [m.char for m in tf.marks] == ["R", "o", "I"]
 
@@ -290,8 +307,9 @@ def test_set_recognizer_config_writes_and_replaces_its_block():
     h = History()
     h.do(SetRecognizerConfig(ks, "volume", {"threshold": "0.4"}, [Link("extreme", "head", "open")]))
     text = dump(ks.doc)
-    assert text.endswith("\nbegin recognizer volume\n\tset threshold 0.4\n"
-                         "\tlink extreme head open\nend\n")
+    assert text.endswith(
+        "\nbegin recognizer volume\n\tset threshold 0.4\n\tlink extreme head open\nend\n"
+    )
     h.do(SetRecognizerConfig(ks, "volume", {"threshold": "0.5"}, []))
     assert dump(ks.doc).endswith("\nbegin recognizer volume\n\tset threshold 0.5\nend\n")
     h.undo()
@@ -302,17 +320,22 @@ def test_set_recognizer_config_writes_and_replaces_its_block():
 def test_compound_reverts_as_one():
     tf = parse_track(TRACK)
     kt = tf.keytrack("head")
-    edit = Compound([InsertEvent(tf, "head", 30, "open"),
-                     DeleteEvents(tf, "head", [kt.event_at(0)]),
-                     InsertMark(tf, 1, "z")])
+    edit = Compound(
+        [
+            InsertEvent(tf, "head", 30, "open"),
+            DeleteEvents(tf, "head", [kt.event_at(0)]),
+            InsertMark(tf, 1, "z"),
+        ]
+    )
     check_undo_redo(tf, edit)
 
 
 def test_failed_compound_leaves_nothing_behind():
     tf = parse_track(TRACK)
     kt = tf.keytrack("head")
-    edit = Compound([InsertEvent(tf, "head", 30, "open"),
-                     MoveEvents(tf, "head", [kt.event_at(9)], 5)])  # onto 14
+    edit = Compound(
+        [InsertEvent(tf, "head", 30, "open"), MoveEvents(tf, "head", [kt.event_at(9)], 5)]
+    )  # onto 14
     with pytest.raises(EditError):
         History().do(edit)
     assert dump(tf.doc) == TRACK and kt.event_at(30) is None
@@ -332,10 +355,17 @@ def test_history_dirty_and_saved():
     assert h.undo() is not None and h.undo() is None
 
 
-@pytest.mark.parametrize("args", [
-    (-1, "k"), (float("nan"), "k"), (1, "two words"), (1, ""), (1, "k", "bouncy"),
-    (1, "k", "flat", float("inf")),
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        (-1, "k"),
+        (float("nan"), "k"),
+        (1, "two words"),
+        (1, ""),
+        (1, "k", "bouncy"),
+        (1, "k", "flat", float("inf")),
+    ],
+)
 def test_invalid_inserts_are_refused(args):
     with pytest.raises(EditError):
         InsertEvent(parse_track(TRACK), "head", *args)

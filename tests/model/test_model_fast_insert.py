@@ -6,8 +6,10 @@ from hypothesis import strategies as st
 
 from soundsync_tui.model import History, InsertEvent, ReplaceRange, dump, parse_track
 
-TEXT = ("fps 24\n\nbegin keytrack head\n\tevent 0 a flat 1.0\n\t# a comment\n"
-        "\tevent 10 b linear 0.5\n\n\tevent 20 c smooth 1.0\nend\n")
+TEXT = (
+    "fps 24\n\nbegin keytrack head\n\tevent 0 a flat 1.0\n\t# a comment\n"
+    "\tevent 10 b linear 0.5\n\n\tevent 20 c smooth 1.0\nend\n"
+)
 
 
 def test_after_the_previous_event_line():
@@ -37,8 +39,9 @@ def test_same_bytes_as_the_general_path(frames):
     # ReplaceRange with events to remove takes the general path
     kt = general.keytrack("head")
     keep = [(e.frame, e.key, e.smooth, e.value) for e in kt.events]
-    ReplaceRange(general, "head", 0, 20, keep + [(f, "k", "flat", 1.0) for f in frames
-                                                 if f <= 20]).apply()
+    ReplaceRange(
+        general, "head", 0, 20, keep + [(f, "k", "flat", 1.0) for f in frames if f <= 20]
+    ).apply()
     for f in frames:
         if f > 20:
             InsertEvent(general, "head", f, "k").apply()

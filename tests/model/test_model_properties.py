@@ -33,8 +33,29 @@ FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthChe
 space = st.sampled_from([" ", "  ", "\t", " \t", "\t\t"])
 indent = st.sampled_from(["", " ", "  ", "    ", "\t", "\t\t", " \t"])
 eol = st.sampled_from(["\n", "\r\n"])
-word = st.sampled_from(["event", "mark", "key", "fps", "sound", "wire", "head", "open", "flat",
-                        "linear", "smooth", "12", "0.5", "1.0", "x", "é", "#c", "１", "nan"])
+word = st.sampled_from(
+    [
+        "event",
+        "mark",
+        "key",
+        "fps",
+        "sound",
+        "wire",
+        "head",
+        "open",
+        "flat",
+        "linear",
+        "smooth",
+        "12",
+        "0.5",
+        "1.0",
+        "x",
+        "é",
+        "#c",
+        "１",
+        "nan",
+    ]
+)
 
 
 @st.composite
@@ -44,12 +65,15 @@ def line(draw):
     if kind == "blank":
         return draw(st.sampled_from(["", " ", "\t", "  \t"]))
     if kind == "comment":
-        return ind + "#" + draw(st.text(st.characters(blacklist_categories=("Cs", "Cc")),
-                                        max_size=10))
+        return (
+            ind + "#" + draw(st.text(st.characters(blacklist_categories=("Cs", "Cc")), max_size=10))
+        )
     words = draw(st.lists(word, min_size=1, max_size=5))
     if kind == "begin":
-        words = ["begin", draw(st.sampled_from(["keytrack", "marktrack", "keyset", "other"]))] \
-            + words[:2]
+        words = [
+            "begin",
+            draw(st.sampled_from(["keytrack", "marktrack", "keyset", "other"])),
+        ] + words[:2]
     elif kind == "end":
         words = ["end"]
     elif kind == "end_words":
@@ -80,15 +104,18 @@ def test_generated_documents_round_trip(text):
 def test_fmt_is_idempotent_and_keeps_tokens(text):
     once = format_text(parse(text))
     assert format_text(parse(once)) == once
+
     def tokens(t):
         return sorted(tok for ln in parse(t).lines() if ln.kind != 1 for tok in ln.tokens)
+
     assert tokens(once) == tokens(text) or "\r" in text
 
 
 def _exercise(data):
     doc = parse(data, "x")
-    assert dump_bytes(doc) == (data if isinstance(data, bytes) else data.encode("utf-8", "surrogatepass")) \
-        or not isinstance(data, bytes)
+    assert dump_bytes(doc) == (
+        data if isinstance(data, bytes) else data.encode("utf-8", "surrogatepass")
+    ) or not isinstance(data, bytes)
     ks = parse_keyset(data)
     tf = parse_track(data)
     found = check_track_against(tf, ks) + ks.diagnostics + tf.diagnostics
@@ -111,9 +138,11 @@ def test_random_text_gives_diagnostics_never_exceptions(text):
     assert dump(parse(text)) == text
 
 
-BASE = ("sound a.wav\r\nfps 24\r\n\r\nbegin marktrack\r\n  mark 2 R\r\n  mark 14 I\r\nend\r\n\r\n"
-        "begin keytrack head\r\n  event 0 closed flat 1.0\r\n  # note\r\n  event 4\topen flat 1\r\n"
-        "  event 9 closed linear 1.0\r\nend keytrack head\r\n")
+BASE = (
+    "sound a.wav\r\nfps 24\r\n\r\nbegin marktrack\r\n  mark 2 R\r\n  mark 14 I\r\nend\r\n\r\n"
+    "begin keytrack head\r\n  event 0 closed flat 1.0\r\n  # note\r\n  event 4\topen flat 1\r\n"
+    "  event 9 closed linear 1.0\r\nend keytrack head\r\n"
+)
 
 # the same track without the comment: its keytrack is read in bulk, its lines
 # and events made on first use (the other path of read_track)
@@ -122,8 +151,13 @@ CLEAN = BASE.replace("  # note\r\n", "").replace("4\topen flat 1", "4 open flat 
 frames = st.integers(min_value=0, max_value=40)
 keys = st.sampled_from(["open", "closed", "wide"])
 action = st.one_of(
-    st.tuples(st.just("insert"), st.sampled_from(["head", "foot"]), frames, keys,
-              st.sampled_from(["flat", "linear", "smooth"])),
+    st.tuples(
+        st.just("insert"),
+        st.sampled_from(["head", "foot"]),
+        frames,
+        keys,
+        st.sampled_from(["flat", "linear", "smooth"]),
+    ),
     st.tuples(st.just("delete"), st.integers(0, 10)),
     st.tuples(st.just("move"), st.integers(0, 10), st.integers(-10, 10)),
     st.tuples(st.just("set"), st.integers(0, 10), st.floats(-2, 2, allow_nan=False)),
@@ -131,7 +165,9 @@ action = st.one_of(
     st.tuples(st.just("unmark"), st.integers(0, 10)),
     st.tuples(st.just("movemark"), st.integers(0, 10), st.integers(-5, 5)),
     st.tuples(st.just("shift"), st.integers(-5, 5), frames),
-    st.tuples(st.just("fps"), st.sampled_from([24, 25, 30, 12]), st.sampled_from(["frames", "time"])),
+    st.tuples(
+        st.just("fps"), st.sampled_from([24, 25, 30, 12]), st.sampled_from(["frames", "time"])
+    ),
 )
 
 
@@ -167,8 +203,12 @@ def test_the_clean_base_takes_the_bulk_path():
 
 
 def _state(tf):
-    return (dump(tf.doc), tf.fps, [(m.frame, m.char) for m in tf.marks],
-            [(kt.name, [e.as_tuple() for e in kt.events], list(kt.frames)) for kt in tf.keytracks])
+    return (
+        dump(tf.doc),
+        tf.fps,
+        [(m.frame, m.char) for m in tf.marks],
+        [(kt.name, [e.as_tuple() for e in kt.events], list(kt.frames)) for kt in tf.keytracks],
+    )
 
 
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -191,8 +231,9 @@ def test_edits_then_undos_restore_the_bytes_and_redos_replay_them(base, actions)
         for kt in tf.keytracks:
             assert kt.frames == sorted(kt.frames) == [e.frame for e in kt.events]
         reread = parse_track(dump(tf.doc))
-        assert [(k.name, [e.as_tuple() for e in k.events]) for k in reread.keytracks] == \
-            [(k.name, [e.as_tuple() for e in k.events]) for k in tf.keytracks]
+        assert [(k.name, [e.as_tuple() for e in k.events]) for k in reread.keytracks] == [
+            (k.name, [e.as_tuple() for e in k.events]) for k in tf.keytracks
+        ]
         assert [(m.frame, m.char) for m in reread.marks] == [(m.frame, m.char) for m in tf.marks]
     for expected in reversed(states[:-1]):
         history.undo()
@@ -220,8 +261,27 @@ def _shape(children, out=None, depth=0):
     return out
 
 
-plain_word = st.sampled_from(["event", "mark", "key", "fps", "head", "open", "flat", "linear",
-                              "12", "0.5", "1.0", "x", "#c", "end", "begin", "bend", "endx"])
+plain_word = st.sampled_from(
+    [
+        "event",
+        "mark",
+        "key",
+        "fps",
+        "head",
+        "open",
+        "flat",
+        "linear",
+        "12",
+        "0.5",
+        "1.0",
+        "x",
+        "#c",
+        "end",
+        "begin",
+        "bend",
+        "endx",
+    ]
+)
 
 
 @st.composite
@@ -237,7 +297,9 @@ def plain_document(draw):
         elif kind == "end":
             rows.append(ind + draw(st.sampled_from(["end", "end keytrack a", "end x y", "end q"])))
         elif kind == "event":
-            rows.append(ind + "event " + " ".join(draw(st.lists(plain_word, min_size=0, max_size=5))))
+            rows.append(
+                ind + "event " + " ".join(draw(st.lists(plain_word, min_size=0, max_size=5)))
+            )
         else:
             rows.append(ind + " ".join(draw(st.lists(plain_word, min_size=1, max_size=4))))
     end = draw(eol)
@@ -269,7 +331,7 @@ def keytrack_text(draw):
         smooth = draw(st.sampled_from(["flat", "linear", "smooth", "bouncy"]))
         value = draw(st.sampled_from(["1.0", "0.5", "1", "nan", "-0.25"]))
         parts = ["event", ftext, key, smooth, value, "extra"]
-        parts = parts[:draw(st.sampled_from([5, 5, 5, 5, 3, 4, 6]))]
+        parts = parts[: draw(st.sampled_from([5, 5, 5, 5, 3, 4, 6]))]
         sep = draw(st.sampled_from([" ", "\t", "  "]))
         rows.append(draw(st.sampled_from(["\t", "\t", "  "])) + sep.join(parts))
         if draw(st.integers(0, 20)) == 0:

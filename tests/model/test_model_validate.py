@@ -70,7 +70,8 @@ def test_key_without_image_is_an_error_without_geometry():
     assert (d.severity, d.line, d.column) == ("error", 3, 9) and "-nogeom" in d.message
     assert ks.sets["a"].key_names == ["k", "j"]  # still loaded
     assert "key-without-image" not in codes(
-        parse_keyset("wire w 0\nbegin keyset a\n\tkey k 1\nend\n", nogeom=False).diagnostics)
+        parse_keyset("wire w 0\nbegin keyset a\n\tkey k 1\nend\n", nogeom=False).diagnostics
+    )
 
 
 def test_duplicate_key_in_a_keyset():
@@ -79,18 +80,22 @@ def test_duplicate_key_in_a_keyset():
     assert d.line == 4 and "line 3" in d.message and len(ks.sets["a"].keys) == 1
 
 
-@pytest.mark.parametrize("token", ["１.０", "١٢", "1_0", "nan", "inf", "1e400", "0x10", "1.2.3",
-                                   "", "+", "½", "1e"])
+@pytest.mark.parametrize(
+    "token", ["１.０", "١٢", "1_0", "nan", "inf", "1e400", "0x10", "1.2.3", "", "+", "½", "1e"]
+)
 def test_numbers_are_ascii_and_finite(token):
-    tf = parse_track(f"fps 24\nbegin keytrack a\n\tevent {token or '-'} k flat 1.0\n"
-                     "\tevent 5 k flat 1.0\nend\n")
+    tf = parse_track(
+        f"fps 24\nbegin keytrack a\n\tevent {token or '-'} k flat 1.0\n\tevent 5 k flat 1.0\nend\n"
+    )
     [d] = only(tf.diagnostics, "bad-number")
     assert (d.severity, d.line, d.column) == ("error", 3, 8)
     assert [e.frame for e in tf.keytrack("a").events] == [5]
 
 
-@pytest.mark.parametrize("token,value", [("12", 12), ("-3", -3), ("0.5", 0.5), (".5", 0.5),
-                                         ("1e3", 1000), ("+2", 2), ("12.", 12)])
+@pytest.mark.parametrize(
+    "token,value",
+    [("12", 12), ("-3", -3), ("0.5", 0.5), (".5", 0.5), ("1e3", 1000), ("+2", 2), ("12.", 12)],
+)
 def test_ascii_numbers_are_accepted(token, value):
     ks = parse_keyset(f"wire w {token}\n")
     assert ks.wire.neutral_frame == value and "bad-number" not in codes(ks.diagnostics)
@@ -104,8 +109,10 @@ def test_bad_number_messages_say_why():
 
 
 def test_statements_with_missing_or_extra_arguments():
-    tf = parse_track("fps\nsound a b\nbegin keytrack a\n\tevent 1\n\tevent 2 k flat 1 extra\n"
-                     "end\nbegin marktrack\n\tmark 1\nend\n")
+    tf = parse_track(
+        "fps\nsound a b\nbegin keytrack a\n\tevent 1\n\tevent 2 k flat 1 extra\n"
+        "end\nbegin marktrack\n\tmark 1\nend\n"
+    )
     bad = only(tf.diagnostics, "bad-arguments")
     assert [d.line for d in bad] == [1, 2, 4, 5, 8]
     assert [e.frame for e in tf.keytrack("a").events] == [2]
@@ -126,7 +133,9 @@ def test_keytrack_naming_a_rejected_duplicate_keyset():
 
 
 def test_event_key_not_in_its_keyset():
-    tf = parse_track("fps 24\nbegin keytrack brow\n\tevent 1 low flat 1\n\tevent 2 open flat 1\nend\n")
+    tf = parse_track(
+        "fps 24\nbegin keytrack brow\n\tevent 1 low flat 1\n\tevent 2 open flat 1\nend\n"
+    )
     [d] = check_track_against(tf, parse_keyset(KS))
     assert (d.code, d.line, d.column) == ("unknown-key", 4, 10) and "low, high" in d.message
 
@@ -209,15 +218,18 @@ def test_unknown_content_is_kept_and_warned():
 
 
 def test_duplicate_keytrack_and_marktrack():
-    tf = parse_track("fps 24\nbegin keytrack a\nend\nbegin keytrack a\nend\n"
-                     "begin marktrack\nend\nbegin marktrack\nend\n")
+    tf = parse_track(
+        "fps 24\nbegin keytrack a\nend\nbegin keytrack a\nend\n"
+        "begin marktrack\nend\nbegin marktrack\nend\n"
+    )
     assert only(tf.diagnostics, "duplicate-keytrack")[0].line == 4
     assert only(tf.diagnostics, "duplicate-marktrack")[0].line == 8
 
 
 def test_recognizer_link_to_a_missing_key():
-    ks = parse_keyset(KS + "begin recognizer volume\n\tset threshold 0.4\n"
-                      "\tlink extreme head nope\nend\n")
+    ks = parse_keyset(
+        KS + "begin recognizer volume\n\tset threshold 0.4\n\tlink extreme head nope\nend\n"
+    )
     from soundsync_tui.model.validate import check_keyset_links
 
     [d] = check_keyset_links(ks)
@@ -226,10 +238,16 @@ def test_recognizer_link_to_a_missing_key():
 
 
 def test_one_pass_reports_every_problem():
-    tf = parse_track("fps x\nbegin keytrack a\n\tevent 1 k bad 1\n\tevent y k flat 1\n"
-                     "\tevent 3 k flat 1\nend\nbegin marktrack\n\tmark 1 ab\nend\n")
+    tf = parse_track(
+        "fps x\nbegin keytrack a\n\tevent 1 k bad 1\n\tevent y k flat 1\n"
+        "\tevent 3 k flat 1\nend\nbegin marktrack\n\tmark 1 ab\nend\n"
+    )
     assert [(d.line, d.code) for d in tf.diagnostics if d.code != "missing-fps"] == [
-        (1, "bad-number"), (3, "bad-smooth"), (4, "bad-number"), (8, "bad-mark")]
+        (1, "bad-number"),
+        (3, "bad-smooth"),
+        (4, "bad-number"),
+        (8, "bad-mark"),
+    ]
     assert tf.keytrack("a").frames == [1, 3]
 
 
@@ -245,8 +263,10 @@ def test_fresh_diagnostics_follow_the_edits():
     from soundsync_tui.model import DeleteEvents, History, InsertMark
     from soundsync_tui.model.validate import fresh_diagnostics
 
-    tf = parse_track("fps 24\nbegin keytrack a\n\tevent 1 k flat 1\n\tevent 1 j flat 1\n"
-                     "\tevent 4 k bouncy 1\nend\n")
+    tf = parse_track(
+        "fps 24\nbegin keytrack a\n\tevent 1 k flat 1\n\tevent 1 j flat 1\n"
+        "\tevent 4 k bouncy 1\nend\n"
+    )
     assert [(d.code, d.line) for d in tf.diagnostics] == [("duplicate-frame", 4), ("bad-smooth", 5)]
     kt = tf.keytrack("a")
     History().do(DeleteEvents(tf, "a", [kt.events[1]]))

@@ -39,8 +39,9 @@ def test_demo_keyset_view():
 
 
 def test_shapeset_view():
-    ks = parse_keyset("wire w 0\nbegin shapeset brow browCtl ty\n\tkey low -1 b.0\n"
-                      "\tkey high 1.5 b.1\nend\n")
+    ks = parse_keyset(
+        "wire w 0\nbegin shapeset brow browCtl ty\n\tkey low -1 b.0\n\tkey high 1.5 b.1\nend\n"
+    )
     s = ks.sets["brow"]
     assert (s.kind, s.dag, s.channel) == ("shapeset", "browCtl", "ty")
     assert [(k.name, k.value) for k in s.keys] == [("low", -1), ("high", 1.5)]
@@ -62,7 +63,9 @@ def test_demo_track_view_and_lookups():
 
 
 def test_large_clean_keytracks_are_read_in_bulk_and_events_made_on_use():
-    rows = "".join(f"\tevent {i * 2} {'open' if i % 3 else 'closed'} flat 0.5\n" for i in range(500))
+    rows = "".join(
+        f"\tevent {i * 2} {'open' if i % 3 else 'closed'} flat 0.5\n" for i in range(500)
+    )
     text = "fps 24\nbegin keytrack head\n" + rows + "end\n"
     tf = parse_track(text)
     kt = tf.keytrack("head")
@@ -123,8 +126,12 @@ def test_flat_eases_with_zero_tangents():
 
 
 def test_smooth_follows_neighbours_and_passes_through_keys():
-    events = [ev(0, "a", value=0.0), ev(10, "a", value=1.0), ev(20, "a", "smooth", 2.0),
-              ev(30, "a", value=3.0)]
+    events = [
+        ev(0, "a", value=0.0),
+        ev(10, "a", value=1.0),
+        ev(20, "a", "smooth", 2.0),
+        ev(30, "a", value=3.0),
+    ]
     # on a straight line of values, Catmull-Rom reproduces the line
     assert weights_at(events, 15)["a"] == pytest.approx(1.5)
     assert weights_at(events, 20)["a"] == pytest.approx(2.0)
@@ -184,8 +191,10 @@ def test_project_refuses_names_that_escape(tmp_path, name):
 
 def test_missing_images_and_sounds_are_warnings(tmp_path):
     root = make_project(tmp_path)
-    ks = parse_keyset("wire w 0\nbegin keyset a\n\tkey k 0 frog.0\n\tkey j 1 frog.1\nend\n",
-                      str(root / "a.keyset"))
+    ks = parse_keyset(
+        "wire w 0\nbegin keyset a\n\tkey k 0 frog.0\n\tkey j 1 frog.1\nend\n",
+        str(root / "a.keyset"),
+    )
     [d] = check_project_files(ks, Project(root))
     assert (d.code, d.severity, d.line) == ("image-not-found", "warning", 4)
     tf = parse_track("sound b.wav\nfps 24\n", str(root / "t.track"))
@@ -197,7 +206,9 @@ def test_missing_images_and_sounds_are_warnings(tmp_path):
 
 def test_load_keyset_with_a_project_reports_missing_images(tmp_path):
     root = make_project(tmp_path)
-    (root / "a.keyset").write_text("wire w 0\nbegin keyset a\n\tkey k 0 frog.0\n\tkey j 1 nope.1\nend\n")
+    (root / "a.keyset").write_text(
+        "wire w 0\nbegin keyset a\n\tkey k 0 frog.0\n\tkey j 1 nope.1\nend\n"
+    )
     assert load_keyset(root / "a.keyset").diagnostics == []
     [d] = load_keyset(root / "a.keyset", project=Project(root)).diagnostics
     assert (d.code, d.line) == ("image-not-found", 4)
@@ -242,8 +253,10 @@ def test_atomic_write_leaves_the_old_file_when_writing_fails(tmp_path):
 
 
 def test_importing_the_model_does_not_import_textual():
-    code = ("import sys, soundsync_tui.model, soundsync_tui.model.fmt, "
-            "soundsync_tui.model.validate; "
-            "print('textual' in sys.modules or any(m.startswith('textual.') for m in sys.modules))")
+    code = (
+        "import sys, soundsync_tui.model, soundsync_tui.model.fmt, "
+        "soundsync_tui.model.validate; "
+        "print('textual' in sys.modules or any(m.startswith('textual.') for m in sys.modules))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

@@ -92,8 +92,12 @@ def test_other_rates_and_channels(corpus, rate):
     u = corpus[1]
     x = resample(u.samples, u.rate, rate)
     stereo = np.stack([x, x], axis=1)
-    base = score_matches(u, Registry().load("dialog").recognize(u.samples, u.rate, FPS, text=u.text), FPS)
-    other = score_matches(u, Registry().load("dialog").recognize(stereo, rate, FPS, text=u.text), FPS)
+    base = score_matches(
+        u, Registry().load("dialog").recognize(u.samples, u.rate, FPS, text=u.text), FPS
+    )
+    other = score_matches(
+        u, Registry().load("dialog").recognize(stereo, rate, FPS, text=u.text), FPS
+    )
     assert other.accuracy >= base.accuracy - (0.15 if rate == 8000 else 0.05)
 
 

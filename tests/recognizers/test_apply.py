@@ -4,8 +4,12 @@ from soundsync_tui.model import History, Link, dump, parse_track
 from soundsync_tui.recognizers.apply import apply_result, options_from, plan_events
 from soundsync_tui.recognizers.base import MarkMatch, Match, RecognizerError, Result
 
-LINKS = [Link("closed", "head", "closed"), Link("half", "head", "open"),
-         Link("extreme", "head", "wide"), Link("stomp", "foot", "stomp")]
+LINKS = [
+    Link("closed", "head", "closed"),
+    Link("half", "head", "open"),
+    Link("extreme", "head", "wide"),
+    Link("stomp", "foot", "stomp"),
+]
 
 TRACK = """fps 24
 
@@ -23,17 +27,30 @@ def events(track, name="head"):
 
 
 def result():
-    return Result([Match(0, "closed"), Match(12, "half", 0.5), Match(16, "extreme", 0.8),
-                   Match(25, "closed"), Match(14, "stomp", 0.9)], [MarkMatch(12, "h")])
+    return Result(
+        [
+            Match(0, "closed"),
+            Match(12, "half", 0.5),
+            Match(16, "extreme", 0.8),
+            Match(25, "closed"),
+            Match(14, "stomp", 0.9),
+        ],
+        [MarkMatch(12, "h")],
+    )
 
 
 def test_replace_is_one_undoable_edit():
     track = parse_track(TRACK)
     history = History()
     apply_result(track, result(), LINKS, 10, 30, history=history, smooth="linear", value=1.0)
-    assert events(track) == [(0, "closed", "flat", 1.0), (10, "closed", "linear", 1.0),
-                             (12, "open", "linear", 0.5), (16, "wide", "linear", 0.8),
-                             (25, "closed", "linear", 1.0), (40, "closed", "flat", 1.0)]
+    assert events(track) == [
+        (0, "closed", "flat", 1.0),
+        (10, "closed", "linear", 1.0),
+        (12, "open", "linear", 0.5),
+        (16, "wide", "linear", 0.8),
+        (25, "closed", "linear", 1.0),
+        (40, "closed", "flat", 1.0),
+    ]
     assert events(track, "foot") == [(14, "stomp", "linear", 0.9)]
     assert [(m.frame, m.char) for m in track.marks] == [(12, "h")]
     assert len(history.done) == 1
@@ -45,11 +62,23 @@ def test_replace_is_one_undoable_edit():
 
 def test_merge_keeps_events_between():
     track = parse_track(TRACK)
-    apply_result(track, Result([Match(12, "half"), Match(20, "extreme")]), LINKS, 10, 30,
-                 mode="merge", smooth="smooth", value=0.5)
-    assert events(track) == [(0, "closed", "flat", 1.0), (10, "wide", "flat", 1.0),
-                             (12, "open", "smooth", 0.5), (20, "wide", "smooth", 0.5),
-                             (40, "closed", "flat", 1.0)]
+    apply_result(
+        track,
+        Result([Match(12, "half"), Match(20, "extreme")]),
+        LINKS,
+        10,
+        30,
+        mode="merge",
+        smooth="smooth",
+        value=0.5,
+    )
+    assert events(track) == [
+        (0, "closed", "flat", 1.0),
+        (10, "wide", "flat", 1.0),
+        (12, "open", "smooth", 0.5),
+        (20, "wide", "smooth", 0.5),
+        (40, "closed", "flat", 1.0),
+    ]
 
 
 def test_offset_moves_results_and_the_held_pose_starts_the_range():
@@ -79,8 +108,10 @@ def test_recognize_range_checks_links_runs_and_applies(hello, keyset_text):
     from soundsync_tui.recognizers.registry import Registry
 
     keyset = parse_keyset(keyset_text, "m.keyset")
-    track = parse_track("fps 24\n\nbegin keytrack head\n    event 2 wide flat 1.0\n"
-                        "    event 60 wide flat 1.0\nend\n")
+    track = parse_track(
+        "fps 24\n\nbegin keytrack head\n    event 2 wide flat 1.0\n"
+        "    event 60 wide flat 1.0\nend\n"
+    )
     volume = Registry().load("volume")
     history = History()
     with pytest.raises(NotLinked) as info:
@@ -88,8 +119,9 @@ def test_recognize_range_checks_links_runs_and_applies(hello, keyset_text):
     assert "closed, half, extreme" in str(info.value)
     assert not history.done
     SetRecognizerConfig(keyset, "volume", {"smooth": "flat", "value": "0.5"}, LINKS[:3]).apply()
-    edit, result = recognize_range(track, keyset, volume, hello.samples, hello.rate, 10, 40,
-                                   history=history)
+    edit, result = recognize_range(
+        track, keyset, volume, hello.samples, hello.rate, 10, 40, history=history
+    )
     frames = [e.frame for e in track.keytrack("head").events]
     assert frames[0] == 2 and frames[-1] == 60 and 10 in frames
     inside = [e for e in track.keytrack("head").events if 10 <= e.frame <= 40]
@@ -103,8 +135,10 @@ def test_recognize_range_checks_links_runs_and_applies(hello, keyset_text):
 
     piece = hello.samples[frame_to_sample(10, 24, hello.rate) : frame_to_sample(41, 24, hello.rate)]
     ref = reference_level(hello.samples, hello.rate, 24)
-    expected = [(10 + m.frame, m.strength * 0.5)
-                for m in volume.recognize(piece, hello.rate, 24, reference=ref)]
+    expected = [
+        (10 + m.frame, m.strength * 0.5)
+        for m in volume.recognize(piece, hello.rate, 24, reference=ref)
+    ]
     assert [(e.frame, e.value) for e in inside] == [
         (f, pytest.approx(v, abs=1e-3)) for f, v in expected if f <= 40
     ]

@@ -20,9 +20,24 @@ def project(tmp_path, hello, keyset_text):
 
 def test_batch_volume_writes_a_track_per_sound(project, capsys):
     out = project / "tracks"
-    rc = main(["recognize", str(project / "hello.wav"), str(project / "stereo.flac"),
-               "-r", "volume", "-k", str(project / "mouth.keyset"), *VOLUME,
-               "-fps", "24", "--out-dir", str(out), "-j", "2"])
+    rc = main(
+        [
+            "recognize",
+            str(project / "hello.wav"),
+            str(project / "stereo.flac"),
+            "-r",
+            "volume",
+            "-k",
+            str(project / "mouth.keyset"),
+            *VOLUME,
+            "-fps",
+            "24",
+            "--out-dir",
+            str(out),
+            "-j",
+            "2",
+        ]
+    )
     captured = capsys.readouterr()
     assert rc == 0, captured.err
     assert "[1/2]" in captured.out and "[2/2]" in captured.out
@@ -39,8 +54,21 @@ def test_batch_volume_writes_a_track_per_sound(project, capsys):
 
 def test_dialog_with_text_writes_events_and_marks(project, capsys):
     links = [f"--link={t}=mouth.{t}" for t in "ABCDEFGHX"]
-    rc = main(["recognize", str(project / "hello.wav"), "-r", "dialog", "-k",
-               str(project / "mouth.keyset"), *links, "-fps", "24", "-o", str(project / "d.track")])
+    rc = main(
+        [
+            "recognize",
+            str(project / "hello.wav"),
+            "-r",
+            "dialog",
+            "-k",
+            str(project / "mouth.keyset"),
+            *links,
+            "-fps",
+            "24",
+            "-o",
+            str(project / "d.track"),
+        ]
+    )
     assert rc == 0, capsys.readouterr().err
     track = load_track(project / "d.track")
     assert "".join(m.char for m in track.marks) == "Hwtiatotls"
@@ -54,8 +82,18 @@ def test_links_and_settings_come_from_the_keyset_file(project, capsys, keyset_te
         "    link closed head closed\n    link half head open\n    link extreme head wide\nend\n"
     )
     (project / "mouth.keyset").write_text(text)
-    args = ["recognize", str(project / "hello.wav"), "-r", "volume", "-k",
-            str(project / "mouth.keyset"), "-fps", "24", "-o", str(project / "v.track")]
+    args = [
+        "recognize",
+        str(project / "hello.wav"),
+        "-r",
+        "volume",
+        "-k",
+        str(project / "mouth.keyset"),
+        "-fps",
+        "24",
+        "-o",
+        str(project / "v.track"),
+    ]
     assert main(args) == 0
     assert "recognizer 'lipsinc' is not installed" in capsys.readouterr().err
     strict = load_track(project / "v.track")
@@ -73,8 +111,18 @@ def test_links_and_settings_come_from_the_keyset_file(project, capsys, keyset_te
 
 
 def test_missing_links_refuse_and_name_the_targets(project, capsys):
-    rc = main(["recognize", str(project / "hello.wav"), "-r", "volume", "-k",
-               str(project / "mouth.keyset"), "--link", "closed=head.closed"])
+    rc = main(
+        [
+            "recognize",
+            str(project / "hello.wav"),
+            "-r",
+            "volume",
+            "-k",
+            str(project / "mouth.keyset"),
+            "--link",
+            "closed=head.closed",
+        ]
+    )
     assert rc == 1
     assert "not linked: half, extreme" in capsys.readouterr().err
     assert not (project / "hello.track").exists()
@@ -92,14 +140,33 @@ def test_usage_errors(project, capsys):
 
 def test_a_bad_file_is_reported_and_the_others_still_run(project, capsys):
     (project / "noise.wav").write_bytes(b"RIFF\x00\x00not a wave at all")
-    rc = main(["recognize", str(project / "noise.wav"), str(project / "hello.wav"),
-               "-r", "volume", "-k", str(project / "mouth.keyset"), *VOLUME])
+    rc = main(
+        [
+            "recognize",
+            str(project / "noise.wav"),
+            str(project / "hello.wav"),
+            "-r",
+            "volume",
+            "-k",
+            str(project / "mouth.keyset"),
+            *VOLUME,
+        ]
+    )
     captured = capsys.readouterr()
     assert rc == 1
     assert "noise.wav" in captured.err
     assert (project / "hello.track").exists()
-    rc = main(["recognize", str(project / "hello.wav"), "-r", "volume", "-k",
-               str(project / "mouth.keyset"), *VOLUME])
+    rc = main(
+        [
+            "recognize",
+            str(project / "hello.wav"),
+            "-r",
+            "volume",
+            "-k",
+            str(project / "mouth.keyset"),
+            *VOLUME,
+        ]
+    )
     assert rc == 1
     assert "exists (use --force" in capsys.readouterr().err
 
@@ -107,8 +174,17 @@ def test_a_bad_file_is_reported_and_the_others_still_run(project, capsys):
 def test_dialog_without_text_is_an_error_per_file(project, capsys):
     (project / "hello.txt").unlink()
     links = [f"--link={t}=mouth.{t}" for t in "ABCDEFGHX"]
-    rc = main(["recognize", str(project / "hello.wav"), "-r", "dialog", "-k",
-               str(project / "mouth.keyset"), *links])
+    rc = main(
+        [
+            "recognize",
+            str(project / "hello.wav"),
+            "-r",
+            "dialog",
+            "-k",
+            str(project / "mouth.keyset"),
+            *links,
+        ]
+    )
     assert rc == 1
     assert "needs the spoken text" in capsys.readouterr().err
 
@@ -142,8 +218,17 @@ def test_sound_names_a_track_cannot_hold_are_refused(project, capsys):
     import shutil
 
     shutil.copy(project / "hello.wav", project / "my line.wav")
-    rc = main(["recognize", str(project / "my line.wav"), "-r", "volume", "-k",
-               str(project / "mouth.keyset"), *VOLUME])
+    rc = main(
+        [
+            "recognize",
+            str(project / "my line.wav"),
+            "-r",
+            "volume",
+            "-k",
+            str(project / "mouth.keyset"),
+            *VOLUME,
+        ]
+    )
     assert rc == 1
     assert "cannot name this sound" in capsys.readouterr().err
     assert not (project / "my line.track").exists()

@@ -10,8 +10,11 @@ from soundsync_tui.recognizers.links import (
 )
 from soundsync_tui.recognizers.registry import Registry
 
-VOLUME_LINKS = [Link("closed", "head", "closed"), Link("half", "head", "open"),
-                Link("extreme", "head", "wide")]
+VOLUME_LINKS = [
+    Link("closed", "head", "closed"),
+    Link("half", "head", "open"),
+    Link("extreme", "head", "wide"),
+]
 
 
 def test_complete_links_pass(keyset):
@@ -29,8 +32,12 @@ def test_missing_links_are_named_and_refused(keyset):
 
 
 def test_links_to_missing_keysets_or_keys_are_errors(keyset):
-    links = [Link("closed", "jaw", "closed"), Link("half", "head", "ajar"),
-             Link("extreme", "head", "wide"), Link("shout", "head", "wide")]
+    links = [
+        Link("closed", "jaw", "closed"),
+        Link("half", "head", "ajar"),
+        Link("extreme", "head", "wide"),
+        Link("shout", "head", "wide"),
+    ]
     check = check_links(Registry().spec("volume"), links, keyset.sets)
     text = " | ".join(check.errors)
     assert "keyset 'jaw'" in text and "keysets: head, mouth, foot" in text

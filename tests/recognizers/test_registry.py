@@ -44,7 +44,7 @@ def test_a_wrong_name_lists_what_is_installed():
     assert "dialog, onset, phoneme, volume" in str(info.value)
 
 
-PLUGIN = '''
+PLUGIN = """
 from soundsync_tui.recognizers.base import Match, Recognizer, Result
 
 class GoodRecognizer(Recognizer):
@@ -64,7 +64,7 @@ class SillyRecognizer(Recognizer):
     name = "silly"
     def run(self, mono, rate, fps, settings, job, *, text=None):
         return Result([Match(0, "beep"), Match(3, "nonsense\x1b[2J")])
-'''
+"""
 
 CONFIG = """begin recognizer {name}
     setting gain float 0 1 0.5
@@ -176,8 +176,9 @@ def test_a_broken_config_is_reported_with_its_file_and_line(tmp_path):
     pkg = tmp_path / "brokencfg"
     pkg.mkdir()
     (pkg / "__init__.py").write_text("")
-    (pkg / "rec.py").write_text("from soundsync_tui.recognizers.base import Recognizer\n"
-                                "class R(Recognizer):\n    pass\n")
+    (pkg / "rec.py").write_text(
+        "from soundsync_tui.recognizers.base import Recognizer\nclass R(Recognizer):\n    pass\n"
+    )
     (pkg / "zap.config").write_text("begin recognizer zap\n    setting x float 0 1 7\nend\n")
     code = textwrap.dedent(
         """

@@ -90,8 +90,13 @@ def test_minimum_hold_holds_every_shape_but_the_first(frames, hold):
 @settings(max_examples=200, deadline=None)
 @given(SHAPES, st.integers(0, 4), st.integers(0, 4), st.integers(0, 12), st.booleans())
 def test_rules_keep_length_and_shape_set(frames, hold, ahead, pause, tweens):
-    r = rules(min_hold=max(1, hold), anticipation=ahead, short_pause=pause // 3,
-              long_pause=pause, tweens=tweens)
+    r = rules(
+        min_hold=max(1, hold),
+        anticipation=ahead,
+        short_pause=pause // 3,
+        long_pause=pause,
+        tweens=tweens,
+    )
     out = apply_rules(frames, r)
     assert len(out) == len(frames)
     assert set(out) <= set("ABCDEFGHX")

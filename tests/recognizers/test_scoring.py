@@ -12,7 +12,11 @@ from soundsync_tui.recognizers.evaluation.scoring import (
 
 def utterance():
     # 10 frames at 10 fps: silence, "m" 0.1-0.3, "A:" 0.3-0.7, pause
-    segs = [PhonemeSegment("m", 0.1, 0.3), PhonemeSegment("A:", 0.3, 0.7), PhonemeSegment("_:", 0.7, 1.0)]
+    segs = [
+        PhonemeSegment("m", 0.1, 0.3),
+        PhonemeSegment("A:", 0.3, 0.7),
+        PhonemeSegment("_:", 0.7, 1.0),
+    ]
     return Utterance("ma", np.zeros(1000, np.float32), 1000, segs, [("ma", 0.1)])
 
 

@@ -46,9 +46,9 @@ def test_stereo_44k_gives_the_same_as_mono_16k():
     mono = Registry().load("volume").recognize(tone(amps), RATE, FPS)
     x = tone(amps, 44100)
     stereo = np.stack([x, x], axis=1)
-    assert [(m.frame, m.target) for m in Registry().load("volume").recognize(stereo, 44100, FPS)] == [
-        (m.frame, m.target) for m in mono
-    ]
+    assert [
+        (m.frame, m.target) for m in Registry().load("volume").recognize(stereo, 44100, FPS)
+    ] == [(m.frame, m.target) for m in mono]
 
 
 def test_hysteresis_and_minimum_hold():

@@ -169,7 +169,9 @@ _lock = threading.Lock()
 _engine: _Engine | None = None
 
 
-def synthesize(text: str, *, voice: str = "en-us", rate_wpm: int = 160, pitch: int = 50) -> Utterance:
+def synthesize(
+    text: str, *, voice: str = "en-us", rate_wpm: int = 160, pitch: int = 50
+) -> Utterance:
     """Speak ``text`` with espeak-ng and return the audio with its phoneme timings.
 
     Parameters
