@@ -4,6 +4,8 @@ resized terminals; text from files shown literally."""
 
 from soundsync_tui.app import make_app
 from soundsync_tui.loading import load_session
+from soundsync_tui.widgets.infobar import InfoBar
+from soundsync_tui.widgets.timeline import GUTTER, PLAYHEAD
 
 
 async def _ready(pilot):
@@ -86,18 +88,90 @@ async def test_ctrl_o_opens_another_file(demo, tmp_path):
         assert s.track.keytrack("head").frames == [7.0]
 
 
+def _screen_state(app):
+    """What the editor shows: the info bar's line, the timeline's lines (as
+    strips), and whether the side panel is hidden."""
+    bar = app.screen.query_one(InfoBar)
+    tl = app.screen.timeline
+    lines = [tl.render_line(y) for y in range(len(tl.rows()))]
+    return bar, bar.render_line(0), tl, lines
+
+
+def _playhead_cells(strip):
+    """The columns of ``strip`` drawn in the playhead's colours, and their text."""
+    cols, text, x = [], "", 0
+    for seg in strip:
+        for ch in seg.text:
+            if seg.style is not None and seg.style.bgcolor == PLAYHEAD.bgcolor:
+                cols.append(x)
+                text += ch
+            x += 1
+    return cols, text
+
+
+def _assert_fits(app, width):
+    """The bar and the lanes are no wider than the screen, the lanes are drawn
+    at the width they are given, and the playhead shows on each lane's row."""
+    assert app.size.width == width
+    bar, bar_line, tl, lines = _screen_state(app)
+    assert bar.region.x == 0 and bar.region.width == width
+    assert bar_line.cell_length <= width
+    assert 0 < tl.region.width <= width and tl.region.right <= width
+    assert lines and {line.cell_length for line in lines} == {tl.region.width}
+    for line in lines:
+        cols, _ = _playhead_cells(line)
+        assert cols and cols[0] >= GUTTER and cols == list(range(cols[0], cols[-1] + 1))
+    return bar_line.text, tl, lines
+
+
 async def test_tiny_and_resized_terminal(demo):
     services = load_session([str(demo), "--no-audio"])
+    s = services.session
     app = make_app(services)
+    head_before = list(s.track.keytrack("head").frames)
     async with app.run_test(size=(20, 6)) as pilot:
         await _ready(pilot)
+        bar, _, _ = _assert_fits(app, 20)
+        assert bar.startswith(" frog.track") and bar.endswith("…")  # cut, not wrapped
+        assert app.screen.query_one("#side").has_class("-hidden")
         await pilot.press("l", "3", "plus", "minus", "j")
+        await pilot.pause()
+        # the keys did what they do at any size: next frame, key 3 of the head
+        # lane inserted there, zoomed in and out, lane down to the foot
+        assert (s.playhead, s.lane, s.lane_names[s.lane]) == (1, 1, "foot")
+        assert s.track.keytrack("head").frames == sorted(head_before + [1.0])
+        assert s.message == "insert wide at 1"
+        bar, _, _ = _assert_fits(app, 20)
+        assert bar == "insert wide at 1"  # the message has the whole (narrow) bar
+
         await pilot.resize_terminal(15, 4)
         await pilot.pause()
+        bar, tl, lines = _assert_fits(app, 15)
+        assert bar == "insert wide at…"
+        assert tl.view.width == tl.region.width - GUTTER  # the view follows the width
+        assert app.screen.query_one("#side").has_class("-hidden")
+
         await pilot.resize_terminal(200, 50)
         await pilot.pause()
-        await pilot.press("x")
-        assert services.session.track.keytrack("foot") is not None
+        bar, tl, lines = _assert_fits(app, 200)
+        # wide enough for the whole status: timecode and frame of the playhead
+        assert "  00:00:00:01  frame 1  " in bar and bar.rstrip().endswith("│ insert wide at 1")
+        assert not app.screen.query_one("#side").has_class("-hidden")
+        assert tl.view.width == tl.region.width - GUTTER > 100
+        # the playhead is on frame 1, where the head lane now has its new event
+        # (drawn as a bar at the column its frame starts in)
+        head = lines[[r.kind == "events" and r.lane == 0 for r in tl.rows()].index(True)]
+        cols, text = _playhead_cells(head)
+        assert text[0] == "┃" and head.text[cols[0] + 1 : cols[0] + 4] == "wid"
+        assert tl.view.column_of(1) == cols[0] - GUTTER
+
+        # the app still answers keys: up to the head lane, delete the new event
+        await pilot.press("k", "x")
+        await pilot.pause()
+        assert s.track.keytrack("head").frames == head_before
+        assert s.track.keytrack("foot") is not None
+        bar, _, _ = _assert_fits(app, 200)
+        assert bar.rstrip().endswith("│ " + s.message) and s.message
 
 
 async def test_hostile_names_are_shown_literally(demo):
