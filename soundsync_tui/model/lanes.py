@@ -174,6 +174,9 @@ class LaneChange:
             ],
             [(item, item.line) for item in self.adds],
         )
+        # the style of new lines is that of the lines there before the removal:
+        # a lane whose every line is replaced keeps its indent and separator
+        style = block_style(self.doc, children, block) if self.adds else None
         removed_lines = {id(x.line) for x in self.removes}
         if removed_lines:
             children[:] = [c for c in children if id(c) not in removed_lines]
@@ -203,7 +206,7 @@ class LaneChange:
         items = [x for x in lane.items() if id(x) not in removed]
         for item in self.adds:
             if item.line is None:
-                item.line = self._make_line(item)
+                item.line = self._make_line(item, style)
         items.extend(self.adds)
         items.sort(key=lambda x: x.frame)
         lane.set_items(items)
@@ -247,9 +250,9 @@ class LaneChange:
         self.lane.set_items(items)
 
     # -- lines -------------------------------------------------------------
-    def _make_line(self, item) -> Line:
+    def _make_line(self, item, style: tuple[str, str] | None = None) -> Line:
         block = self.lane.block
-        indent, sep = block_style(self.doc, block.children, block)
+        indent, sep = style or block_style(self.doc, block.children, block)
         eol = self.doc.eol()
         return Line(indent + sep.join(self.lane.tokens(item)), eol)
 
