@@ -233,6 +233,19 @@ def test_dump_never_runs_lines_together():
     assert dump(doc) == "begin keytrack a\n\tevent 1 k flat 1"
 
 
+def _tree(nodes) -> list:
+    """A parse result as plain data: each line as (raw, eol, words, kind, line
+    number), each block as (begin line, children, end line or None)."""
+
+    def line(ln):
+        return None if ln is None else (ln.raw, ln.eol, list(ln.tokens), ln.kind, ln.lineno)
+
+    return [
+        (line(n.begin), _tree(n.children), line(n.end)) if isinstance(n, Block) else line(n)
+        for n in nodes
+    ]
+
+
 def test_many_begin_and_end_words_inside_lines_take_the_regex_scan():
     from soundsync_tui.model.blockparse import _parse_lines, _parse_plain, structural_starts
     from soundsync_tui.model.diagnostics import Reporter
@@ -247,7 +260,38 @@ def test_many_begin_and_end_words_inside_lines_take_the_regex_scan():
         "begin x",
         "end x",
     ]
-    lazy, eager = _parse_plain(text, Reporter("x")), _parse_lines(text, Reporter("x"), False)
+    lazy_rep, eager_rep = Reporter("x"), Reporter("x")
+    lazy, eager = _parse_plain(text, lazy_rep), _parse_lines(text, eager_rep, False)
     assert dump(parse(text)) == text
     flat = [(ln.raw, ln.kind, ln.lineno) for ln in parse(text).lines()]
     assert flat[-1] == ("end x", END, 6006) and len(lazy) == len(eager) == 4
+    # the regex scan builds the tree the line-by-line parse builds: the same
+    # blocks with the same begin and end lines, the same lines with their words,
+    # kinds, numbers and line endings, and the same problems reported
+    assert _tree(lazy) == _tree(eager)
+    assert lazy_rep.items == eager_rep.items
+    assert [(d.line, d.code) for d in lazy_rep.items] == [(6004, "unmatched-end")]
+    event_rows = [
+        (
+            f"\tevent {i} bend flat 1.0 endx",
+            "\n",
+            ["event", str(i), "bend", "flat", "1.0", "endx"],
+            STATEMENT,
+            3 + i,
+        )
+        for i in range(6000)
+    ]
+    assert _tree(lazy) == [
+        ("fps 24", "\n", ["fps", "24"], STATEMENT, 1),
+        (
+            ("begin keytrack a", "\n", ["begin", "keytrack", "a"], BEGIN, 2),
+            event_rows,
+            ("  end", "\n", ["end"], END, 6003),
+        ),
+        ("end", "\n", ["end"], END, 6004),  # a stray end: a line of the top level
+        (
+            ("\tbegin x", "\n", ["begin", "x"], BEGIN, 6005),
+            [],
+            ("end x", "", ["end", "x"], END, 6006),
+        ),
+    ]
