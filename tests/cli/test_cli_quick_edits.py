@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -43,11 +44,38 @@ def changed_lines(before: str, after: str) -> list[tuple[str, str]]:
     return [(x, y) for x, y in zip(a, b, strict=True) if x != y]
 
 
+WARNING_LINE = re.compile(
+    r"^(?P<file>.+):(?P<line>[0-9]+):(?P<col>[0-9]+): warning: .+ \[[a-z-]+\]$"
+)
+
+
 def test_check_clean_demo_has_only_warnings(project):
-    r = cli("check", project / "frog.track", project / "frog.keyset", "-nogeom")
+    track, keyset = project / "frog.track", project / "frog.keyset"
+    r = cli("check", track, keyset, "-nogeom")
     assert r.returncode == 0, r.stderr
     for line in r.stdout.splitlines():
         assert ": warning: " in line
+        assert WARNING_LINE.match(line), line
+    assert r.stdout == "" and r.stderr == ""  # the demo is clean: not even a warning
+    # both files were read and checked, as what they are
+    r = cli("check", track, keyset, "-nogeom", "--json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout) == {
+        "files": [
+            {"path": str(track), "kind": "track", "diagnostics": []},
+            {"path": str(keyset), "kind": "keyset", "diagnostics": []},
+        ],
+        "errors": 0,
+        "warnings": 0,
+    }
+    # a warning is printed in that form and leaves the exit status at 0
+    track.write_text(track.read_text().replace("fps 24\n", "") + "begin notes\nend\n")
+    r = cli("check", track, keyset, "-nogeom")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert all(WARNING_LINE.match(line) for line in lines), lines
+    assert [line.split(": warning: ")[0] for line in lines] == [f"{track}:1:1", f"{track}:24:7"]
+    assert lines[0].endswith("[missing-fps]") and lines[1].endswith("[unknown-block]")
 
 
 def test_check_reports_errors_with_place_and_code(project):
