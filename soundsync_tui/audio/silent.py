@@ -1,13 +1,15 @@
 """The silent player: the real player's interface, a clock instead of a sound card.
 
 It takes over when PortAudio is missing or there is no output device (normal
-over SSH).  ``position`` advances with the wall clock exactly as playback
-would, so the editor's playhead, loop and scrub keep working; nothing sounds.
+over SSH).  ``position`` advances with a clock (the wall clock unless one is
+handed in) exactly as playback would, so the editor's playhead, loop and scrub
+keep working; nothing sounds.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -48,12 +50,18 @@ class SilentPlayer:
     ----------
     reason : str
         Why there is no sound; the editor shows ``"audio off: <reason>"``.
+    clock : callable, optional
+        Seconds from a monotonic clock (default :func:`time.perf_counter`); a
+        test hands in its own to move time by hand.
     """
 
     available = False
 
-    def __init__(self, reason: str = "no audio output"):
+    def __init__(
+        self, reason: str = "no audio output", *, clock: Callable[[], float] = time.perf_counter
+    ):
         self.reason = reason
+        self._clock = clock
         self.rate = 0
         self.length = 0
         self.channels = 0
@@ -123,11 +131,11 @@ class SilentPlayer:
 
     def _start(self, voice: Voice) -> None:
         self._voice = voice
-        self._t0 = time.perf_counter()
+        self._t0 = self._clock()
 
     def _elapsed_samples(self) -> float:
         v = self._voice
-        return (time.perf_counter() - self._t0) * self.rate * abs(v.step)
+        return (self._clock() - self._t0) * self.rate * abs(v.step)
 
     def __enter__(self):
         return self

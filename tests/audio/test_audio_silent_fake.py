@@ -17,42 +17,81 @@ from soundsync_tui.audio.silent import SilentPlayer, as_playable
 from soundsync_tui.audio.voice import Renderer, make_play_voice, make_scrub_voice
 
 
+class Clock:
+    """A clock moved by hand (seconds; steps that are powers of two, so the
+    sample counts are exact)."""
+
+    def __init__(self):
+        self.now = 1000.0
+
+    def __call__(self) -> float:
+        return self.now
+
+    def advance(self, seconds: float) -> None:
+        self.now += seconds
+
+
 def test_silent_player_keeps_time():
-    p = SilentPlayer("no device")
+    clock = Clock()
+    p = SilentPlayer("no device", clock=clock)
     assert not p.available and p.reason == "no device"
     with pytest.raises(RuntimeError):
         p.play(0, 10)
     p.load(np.zeros(48000, np.float32), 48000)
     p.play(0, 48000)
-    assert p.playing
-    time.sleep(0.05)
+    assert p.playing and p.position == 0
+    clock.advance(1 / 16)
     pos = p.position
-    assert 0 < pos < 48000 * 0.5  # about 2400 after 50 ms, generous for a busy machine
-    time.sleep(0.02)
-    assert p.position > pos
+    assert pos == 3000  # 1/16 s at 48 kHz
+    clock.advance(1 / 64)
+    assert p.position == 3750
     p.stop()
     assert not p.playing
-    stopped = p.position
-    time.sleep(0.01)
-    assert p.position == stopped
+    clock.advance(1)
+    assert p.position == 3750  # stopped: time no longer moves it
+    p.play(0, 48000)
+    clock.advance(2)  # past the end of a one-shot play
+    assert not p.playing and p.position == 48000
+
+
+def test_silent_player_runs_on_the_wall_clock_by_default():
+    p = SilentPlayer()
+    p.load(np.zeros(480_000, np.float32), 48000)  # 10 s: never reached here
+    p.play()
+    start = time.perf_counter()
+    while p.position == 0 and time.perf_counter() - start < 5:
+        time.sleep(0.001)
+    assert 0 < p.position < 480_000 and p.playing
 
 
 def test_silent_once_ends_loop_wraps_reverse_runs_backwards():
-    p = SilentPlayer()
+    clock = Clock()
+    p = SilentPlayer(clock=clock)
     p.load(np.zeros((1000, 2), np.float32), 48000)
-    p.play(100, 580)  # 10 ms
-    time.sleep(0.03)
+    p.play(100, 580)  # 480 samples: 10 ms
+    clock.advance(1 / 128)  # 375 samples
+    assert p.playing and p.position == 475
+    clock.advance(1 / 128)
+    assert not p.playing and p.position == 580  # ended at its end
+    clock.advance(1)
     assert not p.playing and p.position == 580
     p.play(100, 580, loop=True)
-    time.sleep(0.03)
-    assert p.playing and 100 <= p.position < 580
+    clock.advance(1 / 64)  # 750 samples: once round (480) and 270 more
+    assert p.playing and p.position == 370
+    clock.advance(1 / 64)  # 1500 = 3 * 480 + 60
+    assert p.playing and p.position == 160
     p.play(100, 980, reverse=True, speed=1.25)
-    time.sleep(0.005)
-    assert 100 <= p.position < 979
-    p.scrub(2, 100)  # 480 samples a frame at 48 kHz / 100 fps
-    assert p.playing and 960 <= p.position < 1000
-    time.sleep(0.03)
-    assert not p.playing
+    assert p.playing and p.position == 979  # from the last sample
+    clock.advance(1 / 128)  # 375 * 1.25 = 468.75 samples back
+    assert p.playing and p.position == 510
+    clock.advance(1 / 128)  # 937.5 back: past the start (880 samples)
+    assert not p.playing and p.position == 100
+    p.scrub(2, 100)  # 480 samples a frame at 48 kHz / 100 fps: 960..1000 (the end)
+    assert p.playing and p.position == 960
+    clock.advance(1 / 2048)  # 23.4375 samples
+    assert p.playing and p.position == 983
+    clock.advance(1 / 2048)  # 46.875 > 40
+    assert not p.playing and p.position == 1000
     p.scrub(50, 100)  # past the end: nothing to play
     assert not p.playing
 
