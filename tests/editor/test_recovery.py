@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import os
 import shlex
-import shutil
 import signal
 import subprocess
 import sys
@@ -19,7 +18,7 @@ import pytest
 
 from soundsync_tui.recovery import IDLE_DELAY, recovery_file
 
-pytestmark = pytest.mark.skipif(shutil.which("tmux") is None, reason="tmux is not installed")
+pytestmark = pytest.mark.usefixtures("tmux")  # tests/conftest.py: fails under CI without it
 
 
 def _wait(predicate, timeout=20.0):

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import io
-import os
-import shutil
 import struct
 import subprocess
 
@@ -14,6 +12,7 @@ from PIL import Image
 
 from soundsync_tui.images import pix
 from soundsync_tui.images.load import ImageLoadError, load_image
+from tests.tools import require_tool
 
 
 def _random_image(h, w, seed=0, runs=True):
@@ -60,19 +59,8 @@ def test_runs_longer_than_255_are_split_and_never_cross_lines():
     assert list(data[10::4]) == [255, 255, 90, 255, 255, 90]
 
 
-def _magick():
-    for exe in ("magick", "convert"):
-        if shutil.which(exe):
-            return exe
-    return None
-
-
 def _imagemagick_decode(path):
-    exe = _magick()
-    if exe is None:
-        if os.environ.get("CI"):
-            pytest.fail("ImageMagick (convert or magick) is needed: .ci/run installs it")
-        pytest.skip("ImageMagick is not installed")
+    exe = require_tool("ImageMagick")  # fails under CI when it is missing
     # "[0]": ImageMagick 6.9's PIX reader drops a single-image file unless
     # asked for a fixed number of scenes (it fails looking for a next one).
     cmd = [exe, f"pix:{path}[0]", "png:-"]
