@@ -20,6 +20,14 @@ async def test_insert_move_save_changes_one_line(demo):
     added = [line for line in after if line not in before]
     assert len(after) == len(before) + 1
     assert [a.strip() for a in added] == ["event 3 wide flat 1.0"]
+    # written in its neighbours' style (the classic track indents with 8 spaces),
+    # in frame order after the head lane's event 0 and before its event 4
+    i = after.index(added[0])
+    assert after[i - 1 : i + 2] == [
+        "        event 0 closed flat 1.0",
+        "        event 3 wide flat 1.0",
+        "        event 4 open flat 1.0",
+    ]
 
 
 async def test_move_smooth_value_delete_undo_redo(demo):

@@ -327,7 +327,32 @@ def test_compound_reverts_as_one():
             InsertMark(tf, 1, "z"),
         ]
     )
-    check_undo_redo(tf, edit)
+    after = check_undo_redo(tf, edit)
+    # all three parts are applied, as one edit
+    assert lines(after) == [
+        "sound frog.wav",
+        "fps 24",
+        "",
+        "begin marktrack",
+        "    mark 1 z",
+        "    mark 2 R",
+        "    mark 14 I",
+        "end marktrack",
+        "",
+        "begin keytrack head",
+        "    # a comment between events",
+        "    event 4  open   flat 1.0",
+        "    event 9 closed linear 1.0",
+        "    event 14 wide smooth 0.8",
+        "    event 30 open flat 1.0",
+        "end keytrack head",
+        "",
+    ]
+    history = History()
+    history.do(Compound([InsertEvent(tf, "head", 31, "wide"), InsertMark(tf, 3, "y")]))
+    assert len(history.done) == 1
+    history.undo()
+    assert dump(tf.doc) == after  # one undo takes back every part
 
 
 def test_failed_compound_leaves_nothing_behind():
