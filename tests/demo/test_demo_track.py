@@ -140,6 +140,21 @@ def test_check_reports_no_errors_on_the_demo_files():
         )
         assert r.returncode == 0, r.stdout + r.stderr
         assert "error" not in (r.stdout + r.stderr).lower()
+    # both files were read, as what they are, and hold no problem at all
+    r = subprocess.run(
+        [sys.executable, "-m", "soundsync_tui", "check", "--json"]
+        + [str(DEMO / "frog.track"), str(DEMO / "frog.keyset")],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert r.returncode == 0, r.stdout + r.stderr
+    report = json.loads(r.stdout)
+    assert [(f["path"], f["kind"], f["diagnostics"]) for f in report["files"]] == [
+        (str(DEMO / "frog.track"), "track", []),
+        (str(DEMO / "frog.keyset"), "keyset", []),
+    ]
+    assert (report["errors"], report["warnings"]) == (0, 0)
 
 
 def test_the_generator_makes_the_same_marks_from_the_sound(tmp_path, espeak_line):
