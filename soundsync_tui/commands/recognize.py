@@ -4,7 +4,9 @@ over sound files and write a track per sound.
 Links and settings come from the keyset file's ``begin recognizer NAME`` block,
 overridden by ``--link TARGET=KEYSET.KEY`` and ``--set SETTING=VALUE``.  Files
 run in parallel over a process pool (``-j N``); each reports its own line, and
-one failing file does not stop the others.
+one failing file does not stop the others.  Each sound is one
+:class:`~soundsync_tui.recognizers.request.Request` over the whole sound, read a few
+seconds at a time.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from soundsync_tui.cli import UsageError
+from soundsync_tui.model.text import shown
 
 
 def add_arguments(parser) -> None:
@@ -114,10 +117,6 @@ def _parse_settings(items: list[str]) -> dict[str, str]:
     return out
 
 
-def _clean(text: str) -> str:
-    return "".join(c if c.isprintable() else "?" for c in str(text))
-
-
 def run(args) -> int:
     from soundsync_tui.model import has_errors, load_keyset
     from soundsync_tui.model.timing import DEFAULT_FPS, check_fps
@@ -139,7 +138,7 @@ def run(args) -> int:
     try:
         spec = registry.spec(name)
     except RecognizerError as exc:
-        raise UsageError(_clean(exc)) from None
+        raise UsageError(shown(exc)) from None
     try:
         fps = check_fps(args.fps if args.fps is not None else DEFAULT_FPS)
     except ValueError as exc:
@@ -157,16 +156,16 @@ def run(args) -> int:
         keyset = load_keyset(args.keyset, nogeom=False)  # images are not needed here
     except OSError as exc:
         print(
-            f"{args.keyset}: error: cannot read the keyset file: {_clean(exc.strerror or exc)}",
+            f"{args.keyset}: error: cannot read the keyset file: {shown(exc.strerror or exc)}",
             file=sys.stderr,
         )
         return 1
     for d in keyset.diagnostics:
-        print(_clean(d), file=sys.stderr)
+        print(shown(d), file=sys.stderr)
     if has_errors(keyset.diagnostics):
         return 1
     for warning in uninstalled(keyset.recognizers, registry, args.keyset):
-        print(_clean(warning), file=sys.stderr)
+        print(shown(warning), file=sys.stderr)
     stored = next((r for r in keyset.recognizers if r.name == name), None)
     settings = dict(stored.settings) if stored else {}
     settings.update(given)
@@ -174,14 +173,14 @@ def run(args) -> int:
         spec.resolve(settings)
     except RecognizerError as exc:
         where = f"{args.keyset}: " if stored and set(stored.settings) - set(given) else ""
-        raise UsageError(where + _clean(exc)) from None
+        raise UsageError(where + shown(exc)) from None
     links = merge_links(stored.links if stored else [], overrides)
     check = check_links(spec, links, keyset.sets, settings)
     for w in check.warnings:
-        print(f"{args.keyset}: warning: {_clean(w)}", file=sys.stderr)
+        print(f"{args.keyset}: warning: {shown(w)}", file=sys.stderr)
     if not check.ok:
         for e in check.errors:
-            print(f"{args.keyset}: error: {_clean(e)}", file=sys.stderr)
+            print(f"{args.keyset}: error: {shown(e)}", file=sys.stderr)
         return 1
 
     many = len(args.sounds) > 1
@@ -232,23 +231,23 @@ def _list(registry) -> int:
         try:
             spec = registry.spec(name)
         except RecognizerError as exc:
-            print(f"{name}: error: {_clean(exc)}", file=sys.stderr)
+            print(f"{name}: error: {shown(exc)}", file=sys.stderr)
             failed = True
             continue
-        print(f"{name}: {_clean(spec.description)}")
+        print(f"{name}: {shown(spec.description)}")
         groups: dict = {}
         for t in spec.targets:
             groups.setdefault(t.when, []).append(t.name)
         for when, names in groups.items():
             where = f" ({when[0]}={when[1]})" if when else ""
-            print(f"  targets{where}: {_clean(' '.join(names))}")
+            print(f"  targets{where}: {shown(' '.join(names))}")
         for st in spec.settings:
             if isinstance(st, OptionSetting):
                 kind = "|".join(st.options)
             else:
                 kind = f"{st.kind} {st.format(st.min)}..{st.format(st.max)}"
             line = f"  {st.name} ({kind}, default {st.format(st.default)})"
-            print(_clean(line + (f": {st.help}" if st.help else "")))
+            print(shown(line + (f": {st.help}" if st.help else "")))
     return 1 if failed else 0
 
 
@@ -257,28 +256,26 @@ def _run_one(job: _Job) -> tuple[bool, str]:
     try:
         return _recognize_file(job)
     except Exception as exc:  # one bad file must not stop the batch
-        return False, f"{_clean(job.sound)}: error: {_clean(exc)}"
+        return False, f"{shown(job.sound)}: error: {shown(exc)}"
 
 
 def _recognize_file(job: _Job) -> tuple[bool, str]:
-    from soundsync_tui.audio.source import SoundError, open_sound
+    from soundsync_tui.audio.source import SoundError
     from soundsync_tui.model import SetRecognizerConfig, new_track, save
-    from soundsync_tui.model.timing import frames_in
-    from soundsync_tui.recognizers.apply import options_from, result_edit
     from soundsync_tui.recognizers.base import RecognizerError
-    from soundsync_tui.recognizers.registry import default_registry, run_isolated
+    from soundsync_tui.recognizers.request import Request
 
     out = Path(job.output)
     name = Path(job.sound).name
     if not name.isprintable() or any(c.isspace() for c in name):
         return False, (
-            f"{_clean(job.sound)}: error: a track file cannot name this sound "
+            f"{shown(job.sound)}: error: a track file cannot name this sound "
             "(names cannot hold spaces or control characters); rename the file"
         )
     if out.exists() and not job.force:
         return (
             False,
-            f"{_clean(job.sound)}: error: {_clean(out)} exists (use --force to replace it)",
+            f"{shown(job.sound)}: error: {shown(out)} exists (use --force to replace it)",
         )
     text = None
     if job.text_path is not None:
@@ -287,34 +284,25 @@ def _recognize_file(job: _Job) -> tuple[bool, str]:
         except OSError as exc:
             return (
                 False,
-                f"{_clean(job.text_path)}: error: cannot read the text: {_clean(exc.strerror)}",
+                f"{shown(job.text_path)}: error: cannot read the text: {shown(exc.strerror)}",
             )
     t0 = time.perf_counter()
+    request = Request(job.name, job.settings, job.links, job.sound, None, job.fps, text)
     try:
-        with open_sound(job.sound) as src:
-            samples, rate = src.read(), src.rate
-    except SoundError as exc:
-        return False, f"{_clean(exc)}"
-    registry = default_registry()
-    try:
-        recognizer = registry.load(job.name)
-        settings = recognizer.spec.resolve(job.settings)
-        result = run_isolated(recognizer, samples, rate, job.fps, job.settings, text=text)
+        plan = request.plan()
+        result = request.run()
     except RecognizerError as exc:
-        return False, f"{_clean(job.sound)}: error: {_clean(exc)}"
+        if isinstance(exc.__cause__, SoundError):  # the message names the sound
+            return False, shown(exc)
+        return False, f"{shown(job.sound)}: error: {shown(exc)}"
     track = new_track(job.fps, sound=name, path=str(out))
-    n = max(1, frames_in(len(samples), job.fps, rate))
-    edit = result_edit(
-        track, result, job.links, 0, n, label=f"recognize {job.name}", **options_from(settings)
-    )
-    edit.apply()
+    request.edit(result, track).apply()
     SetRecognizerConfig(track, job.name, dict(job.settings), list(job.links)).apply()
     save(track, out)
-    seconds = len(samples) / rate
     took = time.perf_counter() - t0
     events = sum(len(kt.events) for kt in track.keytracks)
-    notes = "".join(f"; note: {_clean(n)}" for n in result.notes)
+    notes = "".join(f"; note: {shown(n)}" for n in result.notes)
     return True, (
-        f"{_clean(job.sound)} -> {_clean(out)}: {events} events, {len(track.marks)} marks, "
-        f"{seconds:.1f} s of sound in {took:.2f} s{notes}"
+        f"{shown(job.sound)} -> {shown(out)}: {events} events, {len(track.marks)} marks, "
+        f"{plan.seconds:.1f} s of sound in {took:.2f} s{notes}"
     )

@@ -37,8 +37,7 @@ from soundsync_tui.audio.source import open_sound
 from soundsync_tui.model import Link, dump_bytes, load_keyset, load_track, parse_track, save
 from soundsync_tui.model.edits import MoveMarks
 from soundsync_tui.model.range_edits import SetRecognizerConfig
-from soundsync_tui.recognizers.apply import recognize_range
-from soundsync_tui.recognizers.registry import default_registry
+from soundsync_tui.recognizers.request import Request
 from soundsync_tui.recognizers.speech import loudness_db
 
 FROG = Path(__file__).resolve().parent / "frog"
@@ -112,21 +111,12 @@ def regenerate(track_path: Path = TRACK, keyset_path: Path = KEYSET, sound_path:
             f"the text {len(texts)}: {texts}"
         )
     edges = [0, *starts, n]
-    recognizer = default_registry().load("dialog")
     links = [Link(target, "head", key) for target, key in LINKS.items()]
     for text, start, stop in zip(texts, edges[:-1], edges[1:], strict=True):
-        _, result = recognize_range(
-            track,
-            keyset,
-            recognizer,
-            mono,
-            rate,
-            start,
-            stop - 1,
-            links=links,
-            text=text,
-            settings={},
-        )
+        request = Request("dialog", {}, links, sound_path, (start, stop - 1), track.fps, text)
+        request.plan(keyset)
+        result = request.run()
+        request.edit(result, track, keyset).apply()
         for note in result.notes:
             print(f"frames {start}..{stop - 1}: note: {note}", file=sys.stderr)
     marks = list(track.marks)

@@ -5,8 +5,9 @@ the marktrack.  ``replace`` clears the range first (the model's ReplaceRange);
 ``merge`` inserts the new events among the old ones (a Compound of InsertEvent).
 
 A run over a frame range gets only that range's samples, and with them the whole
-sound's loudest frame RMS (:func:`reference_level`, ``job.reference`` in the
-recognizer), so loudness is judged against the sound, not the selection.
+sound's loudest frame RMS (:func:`peak_frame_rms`, ``job.reference`` in the
+recognizer), so loudness is judged against the sound, not the selection.  The run
+itself, from request to edit, is :class:`soundsync_tui.recognizers.request.Request`.
 """
 
 from __future__ import annotations
@@ -14,8 +15,10 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 
 from soundsync_tui.model import Compound, InsertEvent, InsertMark, Link, ReplaceRange, TrackFile
+from soundsync_tui.model.timing import frame_to_sample, frames_in
 
-from .base import RecognizerError, Result
+from .base import Cancelled, RecognizerError, Result
+from .signal import as_mono, frame_rms
 
 SMOOTH_TYPES = ("flat", "linear", "smooth")
 
@@ -121,99 +124,12 @@ def result_edit(
     return Compound(edits, label=label)
 
 
-def apply_result(track, result, links, start, end, history=None, **options):
-    """Build :func:`result_edit` and apply it (through ``history`` when given, for undo).
-    Returns the edit."""
-    edit = result_edit(track, result, links, start, end, **options)
-    if history is not None:
-        history.do(edit)
-    else:
-        edit.apply()
-    return edit
-
-
 def options_from(settings) -> dict:
     """``smooth`` and ``value`` apply options from a recognizer's resolved settings."""
     return {
         "smooth": str(settings.get("smooth", "linear")),
         "value": float(settings.get("value", 1.0)),
     }
-
-
-def recognize_range(
-    track: TrackFile,
-    keyset_file,
-    recognizer,
-    samples,
-    rate: int,
-    start: int,
-    end: int,
-    *,
-    settings=None,
-    links=None,
-    text: str | None = None,
-    history=None,
-    mode: str = "replace",
-    progress=None,
-    cancel=None,
-):
-    """Everything Recognize does, for the editor and scripts: check the links, run
-    the recognizer (isolated) on the sound of frames ``start..end`` and apply the
-    result as one undoable edit.
-
-    ``settings`` and ``links`` default to the recognizer block of the track, else of
-    the keyset file.  Returns ``(edit, result)``.
-
-    Raises
-    ------
-    NotLinked
-        Naming the targets without (valid) links; nothing is run.
-    RecognizerError
-        When the recognizer fails (a plug-in's own exception is wrapped).
-    """
-    from soundsync_tui.model.timing import frame_to_sample
-
-    from .links import check_links, stored_config
-    from .registry import run_isolated
-
-    name = recognizer.spec.name
-    stored = stored_config(name, track, keyset_file)
-    if settings is None:
-        settings = dict(stored.settings) if stored else {}
-    if links is None:
-        links = list(stored.links) if stored else []
-    check_links(recognizer.spec, links, keyset_file.sets, settings).raise_for_errors()
-    a = max(0, frame_to_sample(start, track.fps, rate))
-    b = max(a, frame_to_sample(end + 1, track.fps, rate))
-    piece = samples[a:b]
-    if len(piece) == 0:
-        raise RecognizerError(f"frames {start}..{end} are past the end of the sound")
-    reference = None if len(piece) == len(samples) else reference_level(samples, rate, track.fps)
-    result = run_isolated(
-        recognizer,
-        piece,
-        rate,
-        track.fps,
-        settings,
-        progress,
-        cancel,
-        text=text,
-        reference=reference,
-    )
-    values = recognizer.spec.resolve(settings)
-    edit = apply_result(
-        track,
-        result,
-        links,
-        start,
-        end,
-        history,
-        mode=mode,
-        offset=start,
-        label=f"recognize {name}",
-        **options_from(values),
-    )
-    return edit, result
 
 
 def peak_frame_rms(
@@ -234,11 +150,6 @@ def peak_frame_rms(
     Cancelled
         When ``cancel()`` turns true between blocks.
     """
-    from soundsync_tui.model.timing import frame_to_sample, frames_in
-
-    from .base import Cancelled
-    from .signal import as_mono, frame_rms
-
     n = frames_in(total, fps, rate)
     step = max(1, int(block * fps / rate))
     peak = 0.0
@@ -256,44 +167,3 @@ def peak_frame_rms(
 def reference_level(samples, rate: int, fps: float) -> float:
     """:func:`peak_frame_rms` of samples in memory (the whole sound)."""
     return peak_frame_rms(lambda a, b: samples[a:b], len(samples), rate, fps)
-
-
-def run_on_sound_file(
-    recognizer,
-    path,
-    start: int,
-    end: int,
-    fps: float,
-    settings=None,
-    progress=None,
-    cancel=None,
-    *,
-    text: str | None = None,
-):
-    """Run ``recognizer`` (isolated) on frames ``start..end`` of the sound file ``path``
-    with the whole sound's loudest frame as its reference: what the editor's recognizer
-    screen does in its worker.  Frame 0 of the result is ``start``.
-
-    Raises
-    ------
-    SoundError, OSError
-        When the sound cannot be read.
-    RecognizerError, Cancelled
-    """
-    from soundsync_tui.audio.source import open_sound
-    from soundsync_tui.model.timing import frame_to_sample
-
-    from .base import Cancelled
-    from .registry import run_isolated
-
-    with open_sound(path) as src:
-        rate = src.rate
-        a, b = frame_to_sample(start, fps, rate), frame_to_sample(end + 1, fps, rate)
-        samples = src.read(a, b)
-        whole = a <= 0 and b >= src.frames
-        reference = None if whole else peak_frame_rms(src.read, src.frames, rate, fps, cancel)
-    if cancel is not None and cancel():
-        raise Cancelled("recognition cancelled")
-    return run_isolated(
-        recognizer, samples, rate, fps, settings, progress, cancel, text=text, reference=reference
-    )

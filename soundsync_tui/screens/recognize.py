@@ -1,7 +1,8 @@
 """The recognizer screen (``R`` in the editor): choose a recognizer, edit its
 settings (widgets made from its declared settings), link its targets to keyshapes,
 and run it over the selection (else the whole sound) in a thread, with a progress
-bar and a Cancel that sets the recognizer's cancel flag.
+bar and a Cancel that sets the recognizer's cancel flag.  The run is a
+:class:`~soundsync_tui.recognizers.request.Request` (plan, run in the worker, edit).
 
 It dismisses with ``(edit, True)``: one Compound of the ``SetRecognizerConfig``
 that stores settings and links in the keyset file and the events the run
@@ -29,8 +30,9 @@ from ..audio.source import SoundError, open_sound
 from ..images.labels import printable
 from ..model.edits import Compound, SetRecognizerConfig
 from ..recognizers.base import RecognizerError
-from ..recognizers.links import check_links, uninstalled
+from ..recognizers.links import uninstalled
 from ..recognizers.registry import default_registry
+from ..recognizers.request import Request, RequestError
 from .links import LinkDialog, target_image
 from .recognize_settings import RecognizerState, SettingsPane, load_state
 
@@ -76,6 +78,8 @@ class RecognizeScreen(ModalScreen):
         self.states: dict[str, RecognizerState] = {}
         self.name_chosen: str | None = None
         self.worker: Worker | None = None
+        self.job: Request | None = None  # the run going on (or last started)
+        self.texts: dict[str, str] = {}  # its settings as the keyset file keeps them
         self.cancel_event = threading.Event()
         self.fraction = 0.0
         self.message_text = Text()
@@ -338,13 +342,35 @@ class RecognizeScreen(ModalScreen):
         keysets = self.session.keysets
         if keysets is None:
             return ["there is no keyset file: the targets cannot be linked"]
-        values, _, _ = self.settings()
-        check = check_links(state.spec, state.links, keysets.sets, values)
-        if not check.ok:
-            return ["Recognize refused: " + "; ".join(check.errors)]
-        if self.services.sound_path is None:
+        request = self.request()
+        try:
+            request.check(keysets)
+        except RequestError as exc:
+            return ["Recognize refused: " + str(exc)]
+        if request.sound is None:
             return [self.services.sound_problem or "this track has no sound to recognize"]
+        try:
+            request.plan(keysets)
+        except RequestError as exc:
+            return [str(exc)]
         return []
+
+    def request(self) -> Request:
+        """The run the screen shows now: the chosen recognizer with its settings and
+        links over the range of the sound."""
+        state = self.states[self.name_chosen]
+        values, _, _ = self.settings()
+        return Request(
+            state.spec.name,
+            values,
+            state.links,
+            self.services.sound_path,
+            self.frame_range(),
+            self.session.fps,
+            self.query_one("#text", Input).value or None,
+            str(self.query_one("#mode", Select).value),
+            registry=self.registry,
+        )
 
     def action_run(self) -> None:
         """Run over the range in a thread, or say why not."""
@@ -354,49 +380,30 @@ class RecognizeScreen(ModalScreen):
         if problems:
             self.say(*problems)
             return
-        state = self.states[self.name_chosen]
-        values, texts, _ = self.settings()
-        start, end = self.frame_range()
-        text = self.query_one("#text", Input).value or None
-        self.cancel_event = threading.Event()
+        _, self.texts, _ = self.settings()  # what the keyset file keeps of the run
+        request = self.job = self.request()
+        start, end = request.span
+        cancel = self.cancel_event = threading.Event()
         self.fraction = 0.0
         self.query_one("#progress", ProgressBar).update(progress=0.0)
         self._set_running(True)
-        self.say(f"running {state.spec.name} over frames {start}..{end}...")
-        job = (
-            state.spec.name,
-            values,
-            texts,
-            list(state.links),
-            start,
-            end,
-            text,
-            self.services.sound_path,
-            self.session.fps,
-            self.cancel_event,
-        )
-        self.job = job
+        self.say(f"running {request.name} over frames {start}..{end}...")
         self.worker = self.run_worker(
-            lambda: self._work(*job),
+            lambda: self._work(request, cancel),
             thread=True,
             exclusive=True,
             group="recognize",
             exit_on_error=False,
         )
 
-    def _work(self, name, values, texts, links, start, end, text, path, fps, cancel):
-        """In the worker thread: run the recognizer on the range of the sound (loudness
+    def _work(self, request: Request, cancel: threading.Event):
+        """In the worker thread: the request's run (the range of the sound, loudness
         judged against the whole sound's loudest frame)."""
-        from ..recognizers.apply import run_on_sound_file
-
-        recognizer = self.registry.load(name)
 
         def progress(fraction: float) -> None:
             self.fraction = fraction if math.isfinite(fraction) else 0.0
 
-        return run_on_sound_file(
-            recognizer, path, start, end, fps, values, progress, cancel.is_set, text=text
-        )
+        return request.run(progress, cancel.is_set)
 
     def _show_progress(self) -> None:
         if self.running:
@@ -432,29 +439,16 @@ class RecognizeScreen(ModalScreen):
         self._finish(event.worker.result)
 
     def _finish(self, result) -> None:
-        from ..recognizers.apply import options_from, result_edit
-
-        name, values, texts, links, start, end, _, _, _, _ = self.job
-        mode = str(self.query_one("#mode", Select).value)
-        # only the links of the targets that apply now write (or clear) keytracks
-        active = {t.name for t in self.states[name].spec.active_targets(values)}
-        used = [lk for lk in links if lk.target in active]
-        label = f"recognize {name} {start}..{end}: {len(result.matches)} matches"
+        request = self.job
+        start, end = request.span
+        label = f"recognize {request.name} {start}..{end}: {len(result.matches)} matches"
         if result.notes:
             label += "; " + "; ".join(printable(n) for n in result.notes)
         try:
-            events = result_edit(
-                self.session.track,
-                result,
-                used,
-                start,
-                end,
-                mode=mode,
-                offset=start,
-                label=label,
-                **options_from(values),
+            events = request.edit(result, self.session.track, self.session.keysets, label=label)
+            config = SetRecognizerConfig(
+                self.session.keysets, request.name, self.texts, list(request.links)
             )
-            config = SetRecognizerConfig(self.session.keysets, name, texts, links)
         except (RecognizerError, ValueError) as exc:  # EditError is a ValueError
             self.say(str(exc))
             return

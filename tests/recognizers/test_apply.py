@@ -1,7 +1,7 @@
 import pytest
 
 from soundsync_tui.model import History, Link, dump, parse_track
-from soundsync_tui.recognizers.apply import apply_result, options_from, plan_events
+from soundsync_tui.recognizers.apply import options_from, plan_events, result_edit
 from soundsync_tui.recognizers.base import MarkMatch, Match, RecognizerError, Result
 
 LINKS = [
@@ -20,6 +20,16 @@ begin keytrack head
     event 40 closed flat 1.0
 end
 """
+
+
+def apply_result(track, result, links, start, end, history=None, **options):
+    """Build :func:`result_edit` and apply it (through ``history`` when given)."""
+    edit = result_edit(track, result, links, start, end, **options)
+    if history is not None:
+        history.do(edit)
+    else:
+        edit.apply()
+    return edit
 
 
 def events(track, name="head"):
@@ -101,27 +111,34 @@ def test_options_come_from_settings():
     assert options_from({"smooth": "flat", "value": 0.7}) == {"smooth": "flat", "value": 0.7}
 
 
-def test_recognize_range_checks_links_runs_and_applies(hello, keyset_text):
+def test_a_request_checks_links_runs_and_applies(tmp_path, hello, keyset_text):
+    import soundfile as sf
+
     from soundsync_tui.model import SetRecognizerConfig, parse_keyset
-    from soundsync_tui.recognizers.apply import recognize_range
-    from soundsync_tui.recognizers.links import NotLinked
     from soundsync_tui.recognizers.registry import Registry
+    from soundsync_tui.recognizers.request import Request, RequestError
 
     keyset = parse_keyset(keyset_text, "m.keyset")
     track = parse_track(
         "fps 24\n\nbegin keytrack head\n    event 2 wide flat 1.0\n"
         "    event 60 wide flat 1.0\nend\n"
     )
+    sound = tmp_path / "hello.wav"
+    sf.write(sound, hello.samples, hello.rate, subtype="FLOAT")  # the very samples
     volume = Registry().load("volume")
-    history = History()
-    with pytest.raises(NotLinked) as info:
-        recognize_range(track, keyset, volume, hello.samples, hello.rate, 10, 40, history=history)
+    with pytest.raises(RequestError) as info:
+        Request(volume, {}, [], sound, (10, 40), 24).plan(keyset)
     assert "closed, half, extreme" in str(info.value)
-    assert not history.done
+    with pytest.raises(RequestError, match="not linked: closed, half, extreme"):
+        Request(volume, {}, [], sound, (10, 40), 24).run()
     SetRecognizerConfig(keyset, "volume", {"smooth": "flat", "value": "0.5"}, LINKS[:3]).apply()
-    edit, result = recognize_range(
-        track, keyset, volume, hello.samples, hello.rate, 10, 40, history=history
-    )
+    stored = keyset.recognizer("volume")
+    request = Request(volume, stored.settings, stored.links, sound, (10, 40), 24)
+    plan = request.plan(keyset)
+    assert (plan.start, plan.end, plan.links, plan.whole) == (10, 40, tuple(LINKS[:3]), False)
+    history = History()
+    result = request.run()
+    history.do(request.edit(result, track, keyset))
     frames = [e.frame for e in track.keytrack("head").events]
     assert frames[0] == 2 and frames[-1] == 60 and 10 in frames
     inside = [e for e in track.keytrack("head").events if 10 <= e.frame <= 40]

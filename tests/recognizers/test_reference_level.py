@@ -14,14 +14,10 @@ import soundfile as sf
 
 from soundsync_tui.model import History, Link, SetRecognizerConfig, parse_keyset, parse_track
 from soundsync_tui.model.timing import frame_to_sample
-from soundsync_tui.recognizers.apply import (
-    peak_frame_rms,
-    recognize_range,
-    reference_level,
-    run_on_sound_file,
-)
+from soundsync_tui.recognizers.apply import peak_frame_rms, reference_level
 from soundsync_tui.recognizers.base import Cancelled, Recognizer, RecognizerError, Result
 from soundsync_tui.recognizers.registry import Registry, run_isolated
+from soundsync_tui.recognizers.request import Request
 from soundsync_tui.recognizers.signal import frame_rms
 from soundsync_tui.recognizers.speech import loudness_db
 
@@ -139,16 +135,25 @@ def test_peak_frame_rms_in_blocks_is_the_loudest_frame(rate):
         peak_frame_rms(lambda a, b: x[a:b], len(x), rate, FPS, lambda: True)
 
 
-def test_recognize_range_uses_the_whole_sound(volume):
+def write_sound(path, x, rate, channels=2, subtype="PCM_16"):
+    data = np.stack([x] * channels, axis=1) if channels > 1 else x
+    sf.write(path, data, rate, subtype=subtype)
+
+
+def test_a_request_over_part_of_the_sound_uses_the_whole_sound(tmp_path, volume):
     x = tone(AMPS)
+    path = tmp_path / "s.wav"
+    write_sound(path, x, RATE, channels=1, subtype="FLOAT")  # the very samples of x
     a, b = QUIET
     keyset = parse_keyset(KEYSET, "m.keyset")
     SetRecognizerConfig(keyset, "volume", {}, LINKS).apply()
     whole_track = parse_track("fps 24\n")
-    recognize_range(whole_track, keyset, volume, x, RATE, 0, len(AMPS) - 1)
+    whole = Request(volume, {}, LINKS, path, None, FPS)
+    whole.edit(whole.run(), whole_track, keyset).apply()
     part_track = parse_track("fps 24\n")
     history = History()
-    recognize_range(part_track, keyset, volume, x, RATE, a, b, history=history)
+    part = Request(volume, {}, LINKS, path, (a, b), FPS)
+    history.do(part.edit(part.run(), part_track, keyset))
     expected = track_poses(whole_track, a, b)
     assert set(expected) == {"closed", "open"}
     assert track_poses(part_track, a, b) == expected
@@ -156,51 +161,75 @@ def test_recognize_range_uses_the_whole_sound(volume):
     assert [KEY[t] for t in old] != expected
 
 
-def write_sound(path, x, rate, channels=2):
-    data = np.stack([x] * channels, axis=1) if channels > 1 else x
-    sf.write(path, data, rate, subtype="PCM_16")
-
-
 @pytest.mark.parametrize("rate", [16000, 44100])
 def test_the_editor_path_reads_the_part_and_measures_the_whole(tmp_path, volume, rate):
-    """``run_on_sound_file`` is what the recognizer screen's worker runs."""
+    """``Request.run`` is what the recognizer screen's worker runs."""
     x = tone(AMPS, rate)
     path = tmp_path / "loud-then-quiet.wav"
     write_sound(path, x, rate)
     a, b = QUIET
-    whole = run_on_sound_file(volume, path, 0, len(AMPS) - 1, FPS)
+    whole = Request(volume, {}, LINKS, path, (0, len(AMPS) - 1), FPS).run()
     expected = poses(whole.matches, a, b)
     assert set(expected) == {"closed", "half"}
-    part = run_on_sound_file(volume, path, a, b, FPS)
-    assert poses(part.matches, a, b, offset=a) == expected
+    part = Request(volume, {}, LINKS, path, (a, b), FPS)
+    assert poses(part.run().matches, a, b, offset=a) == expected
     data, _ = sf.read(path, dtype="float32", always_2d=True)
     old = volume.analyse(piece(data, a, b, rate), rate, FPS)
     assert poses(old.matches, a, b, offset=a) != expected
     with pytest.raises(Cancelled):
-        run_on_sound_file(volume, path, a, b, FPS, cancel=lambda: True)
+        part.run(cancelled=lambda: True)
 
 
-def test_the_screen_worker_runs_through_run_on_sound_file(tmp_path, volume):
-    """The screen's ``_work`` gives what ``run_on_sound_file`` gives (called on an
-    unmounted screen: it needs only its registry)."""
-    from soundsync_tui.screens.recognize import RecognizeScreen
+async def test_the_screen_judges_a_selection_against_the_whole_sound(tmp_path, monkeypatch):
+    """Through the editor: a selection over the quiet part, run with volume on the
+    recognizer screen, gets the events the whole sound gives there (computed here
+    from the samples, with the whole sound's loudest frame), not those of the part
+    judged against its own loudest frame."""
+    from textual.widgets import OptionList
 
+    from soundsync_tui.recognizers.signal import frame_rms
+    from tests.editor.conftest import make
+
+    for name in ("SOUNDSYNC_TUI_STATE", "XDG_CONFIG_HOME", "XDG_CACHE_HOME"):
+        monkeypatch.setenv(name, str(tmp_path / name.lower()))
+    folder = tmp_path / "quiet"
+    folder.mkdir()
     x = tone(AMPS)
-    path = tmp_path / "s.wav"
-    write_sound(path, x, RATE)
+    write_sound(folder / "s.wav", x, RATE, channels=1)
+    links = "".join(f"    link {lk.target} {lk.keyset} {lk.key}\n" for lk in LINKS)
+    (folder / "s.keyset").write_text(KEYSET + "\nbegin recognizer volume\n" + links + "end\n")
+    (folder / "s.track").write_text("sound s.wav\nfps 24\n")
+    app, services = make(folder / "s.track", "--keyset", str(folder / "s.keyset"), "--no-images")
+    s = services.session
     a, b = QUIET
-    screen = RecognizeScreen.__new__(RecognizeScreen)  # no app: only _work is used
-    screen.registry = Registry()
-    screen.fraction = 0.0
-
-    class Flag:
-        def is_set(self):
-            return False
-
-    got = screen._work("volume", {}, {}, LINKS, a, b, None, path, FPS, Flag())
-    assert got == run_on_sound_file(volume, path, a, b, FPS)
-    assert screen.fraction == 1.0
-    assert "extreme" not in {m.target for m in got.matches}
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("L", *["l"] * 8, "v", "L", "L", "L", *["l"] * 5, "v")
+        assert s.selection.normalized() == (a, b)
+        await pilot.press("R")
+        await pilot.pause()
+        screen = app.screen
+        assert type(screen).__name__ == "RecognizeScreen"
+        olist = screen.query_one("#recognizers", OptionList)
+        olist.highlighted = screen.registry.names().index("volume")
+        await pilot.pause()
+        assert screen.name_chosen == "volume"
+        await pilot.click("#run")
+        await pilot.pause()
+        await app.workers.wait_for_complete()
+        await pilot.pause()
+        await pilot.pause()
+        assert type(app.screen).__name__ == "EditorScreen"
+        got = [(e.frame, e.key, e.value) for e in s.track.keytrack("head").events]
+    # independently: soundfile's samples, the loudest frame of all of them
+    data, _ = sf.read(folder / "s.wav", dtype="float32")
+    reference = float(frame_rms(data, RATE, FPS).max())
+    i, j = frame_to_sample(a, FPS, RATE), frame_to_sample(b + 1, FPS, RATE)
+    volume = Registry().load("volume")
+    want = volume.analyse(data[i:j], RATE, FPS, reference=reference).matches
+    assert got == [(float(m.frame + a), KEY[m.target], round(m.strength, 4)) for m in want]
+    assert {k for _, k, _ in got} == {"closed", "open"}  # never "extreme" (wide) here
+    alone = volume.analyse(data[i:j], RATE, FPS).matches  # the part against itself
+    assert "extreme" in {m.target for m in alone}
 
 
 class OldAnalyse(Recognizer):
