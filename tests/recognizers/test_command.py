@@ -232,3 +232,36 @@ def test_sound_names_a_track_cannot_hold_are_refused(project, capsys):
     assert rc == 1
     assert "cannot name this sound" in capsys.readouterr().err
     assert not (project / "my line.track").exists()
+
+
+def test_a_long_sound_is_read_a_few_seconds_at_a_time(tmp_path, keyset_text, monkeypatch, capsys):
+    """Ten minutes of tone bursts and silence: the command decodes them in blocks of
+    a few seconds (counted by a wrapped reader), never the whole file at once, and the
+    track still follows the bursts."""
+    from soundsync_tui.audio.source import SoundSource
+    from soundsync_tui.recognizers.request import READ_SECONDS
+
+    rate = 8000
+    sound = tmp_path / "long.wav"
+    with sf.SoundFile(sound, "w", rate, 1, subtype="PCM_16") as f:
+        t = np.arange(rate * 60) / rate
+        minute = (0.5 * np.sin(2 * np.pi * 300 * t) * (t % 10 < 2)).astype(np.float32)
+        for _ in range(10):
+            f.write(minute)  # each 10 s: 2 s of tone, 8 s of silence
+    (tmp_path / "mouth.keyset").write_text(keyset_text)
+    sizes = []
+    original = SoundSource.read
+
+    def read(src, start=0, end=None, dtype="float32"):
+        out = original(src, start, end, dtype)
+        sizes.append(len(out))
+        return out
+
+    monkeypatch.setattr(SoundSource, "read", read)
+    args = ["recognize", str(sound), "-r", "volume", "-k", str(tmp_path / "mouth.keyset")]
+    assert main([*args, *VOLUME, "-fps", "24"]) == 0, capsys.readouterr().err
+    assert "600.0 s of sound" in capsys.readouterr().out
+    assert sum(sizes) == rate * 600 and max(sizes) <= READ_SECONDS * rate < rate * 10
+    opens = [e.frame for e in load_track(tmp_path / "long.track").keytrack("head").events]
+    bursts = sorted({int(f // 240) for f in opens if f % 240 < 60})  # 10 s = 240 frames
+    assert bursts == list(range(60))  # every burst opens the mouth

@@ -203,6 +203,9 @@ async def test_the_screen_judges_a_selection_against_the_whole_sound(tmp_path, m
     s = services.session
     a, b = QUIET
     async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.pause()
+        await app.workers.wait_for_complete()  # the waveform is read
+        await pilot.pause()
         await pilot.press("L", *["l"] * 8, "v", "L", "L", "L", *["l"] * 5, "v")
         assert s.selection.normalized() == (a, b)
         await pilot.press("R")
