@@ -20,27 +20,138 @@ recognizer's settings with their ranges and defaults, and its targets::
 ``setting NAME option DEFAULT CHOICE...``; ``target NAME [IMAGE]``; targets in
 a ``begin targets SETTING VALUE`` block apply only when that option has that
 value.
+
+The text is read with the model's parser (:func:`~soundsync_tui.model.blockfile.parse`),
+so lines, words, comments and blocks are what they are in track and keyset
+files: words are separated by spaces and tabs only (a non-breaking space is
+part of a word), and every error names its line and column.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
+
+from ..model.blockfile import BEGIN, END, STATEMENT, Block, Line, parse
+from ..model.text import shown
 from .base import FloatSetting, IntSetting, OptionSetting, Setting, Spec, Target
 
 
 class ConfigError(Exception):
-    """A problem in a configuration file, with its place."""
+    """A problem in a configuration file, with its place:
+    ``path:line:column: error: message``."""
 
-    def __init__(self, path: str, line: int, message: str) -> None:
-        super().__init__(path, line, message)
-        self.path, self.line, self.message = path, line, message
+    def __init__(self, path: str, line: int, message: str, column: int = 1) -> None:
+        super().__init__(path, line, message, column)
+        self.path, self.line, self.column, self.message = path, line, column, message
 
     def __str__(self) -> str:
-        return f"{self.path}:{self.line}: error: {self.message}"
+        return f"{shown(self.path)}:{self.line}:{self.column}: error: {shown(self.message)}"
 
 
-def _clean(text: str) -> str:
-    """Text safe to show: control characters replaced."""
-    return "".join(c if c.isprintable() else "?" for c in text)
+class _Reader:
+    """Walks the parsed tree, failing at the first problem in file order."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.name: str | None = None
+        self.description = ""
+        self.settings: list[tuple[Setting, Line]] = []
+        self.helps: dict[str, str] = {}
+        self.targets: list[Target] = []
+        self.whens: dict[tuple[str, str], Line] = {}
+
+    def fail(self, line: Line | None, message: str, token: int = 0):
+        if line is None:
+            raise ConfigError(self.path, 1, message)
+        raise ConfigError(self.path, line.lineno, message, line.column(token))
+
+    def top(self, nodes: list) -> None:
+        for node in nodes:
+            if isinstance(node, Block):
+                words = node.words
+                if words[:1] != ["recognizer"]:
+                    self.unexpected(node)
+                if len(words) != 2:
+                    self.fail(node.begin, "expected: begin recognizer NAME", min(len(words) + 1, 3))
+                self.name = words[1]
+                self.block(node, None)
+            else:
+                self.loose(node)
+
+    def block(self, block: Block, when: tuple[str, str] | None) -> None:
+        for node in block.children:
+            if isinstance(node, Block):
+                words = node.words
+                if when is not None or words[:1] != ["targets"]:
+                    self.unexpected(node)
+                if len(words) != 3:
+                    self.fail(
+                        node.begin, "expected: begin targets SETTING VALUE", min(len(words) + 1, 4)
+                    )
+                key = (words[1], words[2])
+                self.whens.setdefault(key, node.begin)
+                self.block(node, key)
+            elif node.kind == STATEMENT:
+                self.statement(node, when)
+            else:
+                self.loose(node)
+        if block.end is None:
+            self.fail(block.begin, "block not closed with end")
+
+    def unexpected(self, block: Block) -> None:
+        if not block.words:
+            self.fail(block.begin, "begin without a block name")
+        self.fail(block.begin, f"unexpected block {' '.join(block.words)!r}", 1)
+
+    def loose(self, line: Line) -> None:
+        """A line outside the recognizer block, or a begin/end the tree left as a line."""
+        if line.kind == END:
+            self.fail(line, "end without begin")
+        if line.kind == BEGIN:  # nested past the parser's depth limit
+            self.fail(line, f"unexpected block {' '.join(line.tokens[1:])!r}", 1)
+        if line.kind == STATEMENT:
+            self.fail(line, f"{line.tokens[0]!r} outside the recognizer block")
+
+    def statement(self, line: Line, when: tuple[str, str] | None) -> None:
+        command, args = line.tokens[0], line.tokens[1:]
+        if command == "description":
+            self.description = _rest(line, 1)
+        elif command == "help" and args:
+            self.helps[args[0]] = _rest(line, 2)
+        elif command == "setting":
+            self.settings.append((_setting(line, self.fail), line))
+        elif command == "target":
+            if len(args) not in (1, 2):
+                self.fail(line, "expected: target NAME [IMAGE]", min(len(args) + 1, 3))
+            self.targets.append(Target(args[0], args[1] if len(args) == 2 else None, when))
+        else:
+            self.fail(line, f"unknown command {command!r}")
+
+    def spec(self) -> Spec:
+        if self.name is None:
+            self.fail(None, "no 'begin recognizer NAME' block")
+        seen = set()
+        for s, line in self.settings:
+            if s.name in seen:
+                self.fail(line, f"setting {s.name!r} declared twice", 1)
+            seen.add(s.name)
+        for (option, value), line in self.whens.items():
+            s = next((x for x, _ in self.settings if x.name == option), None)
+            if not isinstance(s, OptionSetting) or value not in s.options:
+                token = 3 if isinstance(s, OptionSetting) else 2
+                self.fail(line, f"targets block names {option} {value}, not an option value", token)
+        settings = tuple(
+            replace(s, help=self.helps[s.name]) if self.helps.get(s.name) else s
+            for s, _ in self.settings
+        )
+        return Spec(self.name, self.description, settings, tuple(self.targets))
+
+
+def _rest(line: Line, token: int) -> str:
+    """The line's text from word ``token`` on, its own spacing kept."""
+    if len(line.tokens) <= token:
+        return ""
+    return line.raw[line.column(token) - 1 :].rstrip(" \t")
 
 
 def parse_config(text: str, path: str = "<config>") -> Spec:
@@ -49,101 +160,38 @@ def parse_config(text: str, path: str = "<config>") -> Spec:
     Raises
     ------
     ConfigError
-        On the first problem, with its file and line.
+        On the first problem, with its file, line and column.
     """
-    name = None
-    description = ""
-    settings: list[Setting] = []
-    helps: dict[str, str] = {}
-    targets: list[Target] = []
-    stack: list[tuple[str, int, tuple[str, str] | None]] = []
-
-    def fail(line: int, msg: str):
-        raise ConfigError(path, line, _clean(msg))
-
-    for number, raw in enumerate(text.splitlines(), 1):
-        words = raw.split()
-        if not words or words[0].startswith("#"):
-            continue
-        command, args = words[0], words[1:]
-        if command == "begin":
-            if not args:
-                fail(number, "begin without a block name")
-            if args[0] == "recognizer" and not stack:
-                if len(args) != 2:
-                    fail(number, "expected: begin recognizer NAME")
-                name = args[1]
-                stack.append(("recognizer", number, None))
-            elif args[0] == "targets" and stack and stack[-1][0] == "recognizer":
-                if len(args) != 3:
-                    fail(number, "expected: begin targets SETTING VALUE")
-                stack.append(("targets", number, (args[1], args[2])))
-            else:
-                fail(number, f"unexpected block {' '.join(args)!r}")
-        elif command == "end":
-            if not stack:
-                fail(number, "end without begin")
-            stack.pop()
-        elif not stack:
-            fail(number, f"{command!r} outside the recognizer block")
-        elif command == "description":
-            description = raw.strip()[len("description") :].strip()
-        elif command == "help" and args:
-            helps[args[0]] = raw.strip()[len("help") :].strip()[len(args[0]) :].strip()
-        elif command == "setting":
-            settings.append(_setting(args, number, fail))
-        elif command == "target":
-            if len(args) not in (1, 2):
-                fail(number, "expected: target NAME [IMAGE]")
-            when = stack[-1][2]
-            targets.append(Target(args[0], args[1] if len(args) == 2 else None, when))
-        else:
-            fail(number, f"unknown command {command!r}")
-    if stack:
-        fail(stack[-1][1], "block not closed with end")
-    if name is None:
-        raise ConfigError(path, 1, "no 'begin recognizer NAME' block")
-    seen = set()
-    for s in settings:
-        if s.name in seen:
-            raise ConfigError(path, 1, f"setting {s.name!r} declared twice")
-        seen.add(s.name)
-    for option, value in {t.when for t in targets if t.when}:
-        s = next((x for x in settings if x.name == option), None)
-        if not isinstance(s, OptionSetting) or value not in s.options:
-            raise ConfigError(path, 1, f"targets block names {option} {value}, not an option value")
-    settings = [_with_help(s, helps.get(s.name, "")) for s in settings]
-    return Spec(name, description, tuple(settings), tuple(targets))
+    reader = _Reader(path)
+    reader.top(parse(text, path).children)
+    return reader.spec()
 
 
-def _with_help(s: Setting, text: str) -> Setting:
-    from dataclasses import replace
-
-    return replace(s, help=text) if text else s
-
-
-def _setting(args: list[str], number: int, fail) -> Setting:
+def _setting(line: Line, fail) -> Setting:
+    args = line.tokens[1:]
     if len(args) < 3:
-        fail(number, "expected: setting NAME float|int|option ...")
+        fail(line, "expected: setting NAME float|int|option ...", len(args) + 1)
     name, kind, rest = args[0], args[1], args[2:]
-    try:
-        if kind in ("float", "int"):
-            if len(rest) != 3:
-                fail(number, f"expected: setting {name} {kind} MIN MAX DEFAULT")
-            conv = float if kind == "float" else int
-            lo, hi, default = (conv(x) for x in rest)
-            cls = FloatSetting if kind == "float" else IntSetting
-            setting = cls(name, lo, hi, default)
-            if not lo <= default <= hi:
-                fail(number, f"default {default} of {name} is outside {lo}..{hi}")
-            return setting
-        if kind == "option":
-            if len(rest) < 2:
-                fail(number, f"expected: setting {name} option DEFAULT CHOICE...")
-            if rest[0] not in rest[1:]:
-                fail(number, f"default {rest[0]!r} of {name} is not one of its choices")
-            return OptionSetting(name, tuple(rest[1:]), rest[0])
-    except ValueError:
-        fail(number, f"bad number in setting {name}")
-    fail(number, f"setting kind must be float, int or option, not {kind!r}")
+    if kind in ("float", "int"):
+        if len(rest) != 3:
+            fail(line, f"expected: setting {name} {kind} MIN MAX DEFAULT", min(len(rest), 3) + 3)
+        conv = float if kind == "float" else int
+        values = []
+        for i, word in enumerate(rest, 3):
+            try:
+                values.append(conv(word))
+            except ValueError:
+                fail(line, f"bad number in setting {name}", i)
+        lo, hi, default = values
+        if not lo <= default <= hi:
+            fail(line, f"default {default} of {name} is outside {lo}..{hi}", 5)
+        cls = FloatSetting if kind == "float" else IntSetting
+        return cls(name, lo, hi, default)
+    if kind == "option":
+        if len(rest) < 2:
+            fail(line, f"expected: setting {name} option DEFAULT CHOICE...", len(rest) + 3)
+        if rest[0] not in rest[1:]:
+            fail(line, f"default {rest[0]!r} of {name} is not one of its choices", 3)
+        return OptionSetting(name, tuple(rest[1:]), rest[0])
+    fail(line, f"setting kind must be float, int or option, not {kind!r}", 2)
     raise AssertionError  # unreachable

@@ -194,4 +194,4 @@ def test_a_broken_config_is_reported_with_its_file_and_line(tmp_path):
     env = {"PYTHONPATH": str(tmp_path), "PATH": "/usr/bin:/bin"}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert out.returncode == 0, out.stderr
-    assert f"{pkg / 'zap.config'}:2: error: default 7.0 of x is outside 0.0..1.0" in out.stdout
+    assert f"{pkg / 'zap.config'}:2:25: error: default 7.0 of x is outside 0.0..1.0" in out.stdout
