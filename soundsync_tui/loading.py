@@ -9,23 +9,10 @@ from pathlib import Path
 from .model import timing
 from .model.keyset import load_keyset
 from .model.project import NameEscapes, Project
+from .model.sniff import OTHER, sniff_path
 from .model.track import load_track, new_track
-from .model.validate import find_keyset_for, looks_like_keyset
+from .model.validate import find_keyset_for
 from .session import Session
-
-SOUND_MAGIC = (
-    b"RIFF",
-    b"FORM",
-    b"fLaC",
-    b"OggS",
-    b"ID3",
-    b"\xff\xfb",
-    b"\xff\xf3",
-    b"\xff\xf2",
-    b".snd",
-    b"RF64",
-    b"caff",
-)
 
 
 class LoadError(Exception):
@@ -65,19 +52,17 @@ def parser() -> argparse.ArgumentParser:
 
 
 def sniff(path: Path) -> str:
-    """``"sound"``, ``"keyset"`` or ``"track"``, by content."""
+    """``"sound"``, ``"keyset"`` or ``"track"``, by content
+    (:func:`~.model.sniff.sniff_path`); :class:`LoadError` for anything else
+    (binary bytes, UTF-16 text, a folder), so no new track is made beside a
+    file that is not a sound."""
     try:
-        with open(path, "rb") as fh:
-            head = fh.read(4096)
+        found = sniff_path(path)
     except OSError as exc:
         raise LoadError(f"{path}: {exc.strerror or exc}") from None
-    if head.startswith(SOUND_MAGIC):
-        return "sound"
-    if b"\x00" in head[:512]:
-        return "sound"
-    if looks_like_keyset(head):
-        return "keyset"
-    return "track"
+    if found.kind == OTHER:
+        raise LoadError(f"{path}: {found.reason}")
+    return found.kind
 
 
 def load_session(argv, make_player=None):

@@ -1,6 +1,6 @@
 """Shared by the quick-edit commands: reading a file as keyset or track (by
-content, with the editor's rule), finding its project and keyset, parsing frames, saving, and printing
-text from files safely."""
+content, with the editor's rule: :mod:`soundsync_tui.model.sniff`), finding its
+project and keyset, parsing frames, saving, and printing text from files safely."""
 
 from __future__ import annotations
 
@@ -13,8 +13,9 @@ from soundsync_tui.model.diagnostics import Diagnostic, printable
 from soundsync_tui.model.keyset import KeysetFile, load_keyset, read_keyset
 from soundsync_tui.model.numbers import parse_number
 from soundsync_tui.model.project import Project
+from soundsync_tui.model.sniff import KEYSET, SOUND, TRACK, Sniffed, sniff_bytes, sniff_path
 from soundsync_tui.model.track import TrackFile, read_track
-from soundsync_tui.model.validate import find_keyset_for, looks_like_keyset
+from soundsync_tui.model.validate import find_keyset_for
 
 
 class FileProblem(Exception):
@@ -34,10 +35,20 @@ def fail(command: str, message: str) -> int:
 
 
 def kind_of(data: bytes) -> str:
-    """``"track"`` or ``"keyset"`` for a file's bytes: the editor's rule
-    (:func:`~soundsync_tui.model.validate.looks_like_keyset`), so the commands and
-    the editor never disagree about a file."""
-    return "keyset" if looks_like_keyset(data) else "track"
+    """``"track"``, ``"keyset"``, ``"sound"`` or ``"other"`` for a file's bytes:
+    the editor's rule (:func:`~soundsync_tui.model.sniff.sniff_bytes`), so the
+    commands and the editor never disagree about a file."""
+    return sniff_bytes(data).kind
+
+
+def _sniffed(path) -> Sniffed:
+    """What the file at ``path`` is (:class:`FileProblem` when it cannot be read)."""
+    try:
+        return sniff_path(path)
+    except FileNotFoundError:
+        raise FileProblem(f"{path}: no such file") from None
+    except OSError as exc:
+        raise FileProblem(f"{path}: cannot be read ({exc.strerror or exc})") from None
 
 
 def _read_bytes(path) -> bytes:
@@ -58,20 +69,27 @@ def read_doc(path) -> Document:
 
 
 def read_any(path, *, nogeom: bool = True) -> KeysetFile | TrackFile:
-    """The file at ``path`` as a keyset or track file, recognised by content."""
-    data = _read_bytes(path)
-    doc = parse(data, str(path))
-    if kind_of(data) == "keyset":
+    """The file at ``path`` as a keyset or track file, recognised by content;
+    :class:`FileProblem` (one line) for a sound or anything else."""
+    found = _sniffed(path)
+    if found.kind == SOUND:
+        raise FileProblem(f"{path}: {found.reason}, not a track or keyset file")
+    if found.kind not in (TRACK, KEYSET):
+        raise FileProblem(f"{path}: {found.reason}")
+    doc = parse(_read_bytes(path), str(path))
+    if found.kind == KEYSET:
         return read_keyset(doc, nogeom=nogeom)
     return read_track(doc)
 
 
 def read_track_file(path) -> TrackFile:
     """The track file at ``path`` (:class:`FileProblem` when it is not one)."""
-    data = _read_bytes(path)
-    if kind_of(data) != "track":
-        raise FileProblem(f"{path}: is a keyset file, not a track file")
-    return read_track(parse(data, str(path)))
+    found = _sniffed(path)
+    if found.kind in (KEYSET, SOUND):
+        raise FileProblem(f"{path}: is {found.reason}, not a track file")
+    if found.kind != TRACK:
+        raise FileProblem(f"{path}: {found.reason}")
+    return read_track(parse(_read_bytes(path), str(path)))
 
 
 def project_for(path, explicit=None) -> Project:

@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .names import name_problem
+from .sniff import KEYSET, sniff_path
 
 
 class NameEscapes(ValueError):
@@ -80,8 +81,9 @@ class Project:
         return candidates[0]
 
     def keyset_candidates(self, near=None) -> list[Path]:
-        """Files that may be keyset files: ``*.keyset`` beside ``near`` and in the
-        project folder, then other small files there."""
+        """Keyset files beside ``near`` and in the project folder, by content
+        (:func:`~.sniff.sniff_path`): ``*.keyset`` and ``*.ks`` first, then the
+        other files that read as keysets."""
         folders = []
         if near is not None:
             folders.append(Path(near).resolve().parent)
@@ -97,10 +99,9 @@ class Project:
                 if p in seen or not is_file(p):
                     continue
                 seen.add(p)
-                if p.suffix in (".keyset", ".ks"):
-                    first.append(p)
-                elif p.suffix not in (".track", ".wav", ".aiff", ".png", ".py") and _small(p):
-                    rest.append(p)
+                if not _is_keyset(p):
+                    continue
+                (first if p.suffix in (".keyset", ".ks") else rest).append(p)
         return first + rest
 
 
@@ -113,8 +114,8 @@ def is_file(path: Path) -> bool:
         return False
 
 
-def _small(path: Path) -> bool:
+def _is_keyset(path: Path) -> bool:
     try:
-        return path.stat().st_size < 1_000_000
-    except OSError:
+        return sniff_path(path).kind == KEYSET
+    except (OSError, ValueError):
         return False

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 from .diagnostics import Diagnostic, Reporter
 from .keyset import KeysetFile, load_keyset
 from .project import NameEscapes, Project, is_file
+
+# the keyset rule lives in .sniff (the one file-kind rule); kept here for old imports
+from .sniff import HEAD_BYTES as HEAD_BYTES
+from .sniff import looks_like_keyset as looks_like_keyset
 from .track import TrackFile
 
 
@@ -157,55 +160,14 @@ def find_keyset_for(
         if track_path is not None and path == track_path:
             continue
         try:
-            data = path.read_bytes()
+            ks = load_keyset(path, nogeom=nogeom)
         except OSError:
             continue
-        if not looks_like_keyset(data):
-            continue
-        ks = load_keyset(path, nogeom=nogeom)
         names = set(ks.sets) | set(ks.rejected)
         score = len(wanted & names) if wanted else len(names)
         if score > best_score:
             best, best_score = ks, score
     return best
-
-
-HEAD_BYTES = 4096
-_BLANKS = re.compile(rb"[ \t]+")
-_KEYSET_BLOCKS = (b"keyset", b"shapeset")
-
-
-def looks_like_keyset(data: bytes) -> bool:
-    """Whether the start of a file reads as a keyset file (else a track).
-
-    Only the first :data:`HEAD_BYTES` bytes are looked at (a line cut there is
-    left out, so the whole file and its first 4 KB read the same way). A keyset
-    file's first statement is ``wire``, or one of its lines begins a ``keyset``
-    or ``shapeset`` block. Lines are read as the model reads them
-    (FORMAT-NOTES §1, §3): tokens split by spaces or tabs, LF or CRLF, a UTF-8
-    byte order mark before the first line, and a line whose first token starts
-    with ``#`` a comment (the format has no comments after tokens), so
-    ``# begin keyset mouth`` in a track's comment does not make it a keyset.
-    """
-    head = data[:HEAD_BYTES]
-    if len(head) == HEAD_BYTES and not head.endswith(b"\n"):
-        head = head[: head.rfind(b"\n") + 1]
-    if b"begin" not in head and b"wire" not in head:
-        return False
-    if head.startswith(b"\xef\xbb\xbf"):
-        head = head[3:]
-    first = True
-    for line in head.split(b"\n"):
-        tokens = _BLANKS.split(line.removesuffix(b"\r").strip(b" \t"), 2)
-        word = tokens[0]
-        if not word or word.startswith(b"#"):
-            continue
-        if first and word == b"wire":
-            return True
-        first = False
-        if word == b"begin" and len(tokens) > 1 and tokens[1] in _KEYSET_BLOCKS:
-            return True
-    return False
 
 
 def fresh_diagnostics(file) -> list[Diagnostic]:
