@@ -4,172 +4,146 @@ Keyboard first: type a path (Tab completes its last part) or move with
 Up/Down, Enter opens a file or enters a folder, Backspace on an empty field
 goes up, ctrl+t shows every file, Esc cancels.  Folders come first, then
 tracks, keysets and sounds; each track or keyset says what its first 4 KB read
-as (:func:`~soundsync_tui.loading.sniff`).
+as (the one content rule, :mod:`soundsync_tui.model.sniff`).
 
-File names are untrusted: they are shown through
-:func:`~soundsync_tui.images.labels.printable` as plain text, never as markup.
-The folder is read in a thread, and rows are drawn only when visible, so a
-folder of many thousand files opens without holding up the keys."""
+The list is Textual's :class:`~textual.widgets.OptionList`; what it lists,
+what each file reads as and what Tab completes are pure functions of
+:mod:`soundsync_tui.model.folder_listing`.  File names are untrusted: they are
+shown through :func:`~soundsync_tui.model.text.shown` as plain
+:class:`rich.text.Text`, never as markup.  The folder is read in a thread,
+and the kinds are read in a thread too, the visible rows first, so a folder of
+many thousand files opens without holding up the keys."""
 
 from __future__ import annotations
 
 import os
 import stat
-from dataclasses import dataclass
 from pathlib import Path
 
 from rich.text import Text
-from textual import work
+from textual import events, work
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical
-from textual.geometry import Size
-from textual.message import Message
-from textual.reactive import reactive
 from textual.screen import ModalScreen
-from textual.scroll_view import ScrollView
 from textual.strip import Strip
-from textual.widgets import Input, Label
+from textual.visual import Visual
+from textual.widgets import Input, Label, OptionList
+from textual.widgets.option_list import Option
 from textual.worker import get_current_worker
 
-from ..images.labels import printable
+from ..model.folder_listing import Entry, complete, read_folder, resolve, shown_path, what_is
+from ..model.text import shown
 
-TRACK_SUFFIXES = (".track",)
-KEYSET_SUFFIXES = (".keyset", ".ks")
-SOUND_SUFFIXES = (
-    ".wav",
-    ".aif",
-    ".aiff",
-    ".aifc",
-    ".flac",
-    ".ogg",
-    ".mp3",
-    ".au",
-    ".snd",
-    ".caf",
-    ".rf64",
-    ".w64",
-)
-_ORDER = {"up": 0, "folder": 1, "track": 2, "keyset": 2, "sound": 2, "other": 3}
+__all__ = ["EntryList", "FilePicker", "read_folder"]
+
 HINT = "up/down move · enter open · backspace up · tab complete · ctrl+t all · esc cancel"
 
 
-@dataclass(slots=True)
-class Entry:
-    """One row: ``name`` as the system gives it, ``group`` one of ``up``,
-    ``folder``, ``track``, ``keyset``, ``sound``, ``other``."""
+class _Row(Visual):
+    """One entry drawn at the list's width: its name (cut with an ellipsis)
+    and, right-aligned, what it is.  Rows are one line high, so the list
+    never measures ten thousand names to lay itself out."""
 
-    name: str
-    group: str
-    link: bool = False
+    __slots__ = ("owner", "index", "entry")
 
-    @property
-    def label(self) -> str:
-        return printable(self.name) + ("/" if self.group in ("folder", "up") else "")
+    def __init__(self, owner: EntryList, index: int, entry: Entry) -> None:
+        self.owner, self.index, self.entry = owner, index, entry
 
+    def get_optimal_width(self, rules, container_width: int) -> int:
+        return len(self.entry.label) + EntryList.KIND_WIDTH + 3
 
-def group_of(name: str, is_dir: bool) -> str:
-    if is_dir:
-        return "folder"
-    suffix = os.path.splitext(name)[1].lower()
-    if suffix in TRACK_SUFFIXES:
-        return "track"
-    if suffix in KEYSET_SUFFIXES:
-        return "keyset"
-    if suffix in SOUND_SUFFIXES:
-        return "sound"
-    return "other"
+    def get_height(self, rules, width: int) -> int:
+        return 1
 
-
-def read_folder(
-    folder: Path, show_all: bool = False, cancelled=lambda: False
-) -> tuple[list[Entry], int]:
-    """The entries of ``folder`` in the picker's order and how many are hidden
-    (names starting with ``.``, files the editor does not open).  Raises
-    ``OSError`` when the folder cannot be read."""
-    entries, hidden = [], 0
-    with os.scandir(folder) as it:
-        for n, de in enumerate(it):
-            if n % 512 == 0 and cancelled():
-                break
-            try:
-                is_dir = de.is_dir()
-                link = de.is_symlink()
-            except OSError:
-                is_dir, link = False, False
-            group = group_of(de.name, is_dir)
-            if not show_all and (de.name.startswith(".") or group == "other"):
-                hidden += 1
-                continue
-            entries.append(Entry(de.name, group, link))
-    entries.sort(key=lambda e: (_ORDER[e.group], e.name.casefold(), e.name))
-    if folder.parent != folder:
-        entries.insert(0, Entry("..", "up"))
-    return entries, hidden
+    def render_strips(self, width: int, height, style, options) -> list[Strip]:
+        owner, entry = self.owner, self.entry
+        base = style.rich_style
+        row = Text(no_wrap=True, overflow="ellipsis", end="")
+        name = Text(" " + entry.label, end="")
+        if entry.group in ("folder", "up"):
+            name.stylize(owner.get_component_rich_style("entry-list--folder"))
+        name.truncate(max(1, width - owner.KIND_WIDTH - 2), overflow="ellipsis", pad=True)
+        row.append_text(name)
+        kind = owner.kind_of(self.index, entry)
+        row.append(
+            " " + kind.rjust(owner.KIND_WIDTH)[: owner.KIND_WIDTH] + " ",
+            style=owner.get_component_rich_style("entry-list--kind"),
+        )
+        if self.index == owner.highlighted:
+            row.stylize(base)  # the cursor's colours over the name's and the kind's
+        strip = Strip(list(row.render(owner.app.console))).apply_style(base)
+        return [strip.adjust_cell_length(width, base)]
 
 
-def what_is(path: Path) -> str:
-    """What a track or keyset file reads as, from its first 4 KB only."""
-    from ..loading import LoadError, sniff
+class EntryList(OptionList, can_focus=False):
+    """The folder's entries, one option a row (the path field keeps the focus).
 
-    try:
-        if not stat.S_ISREG(os.stat(path).st_mode):
-            return "not a file"  # a fifo would block the read
-        return sniff(path)
-    except (OSError, LoadError):
-        return "unreadable"
+    ``entries`` holds the :class:`Entry` of each option; ``kinds`` what each
+    track and keyset reads as, filled in by the picker's thread; ``wanted``
+    the drawn rows whose kind is not known yet, which that thread reads
+    first, and ``waiting`` those rows until they are drawn again."""
 
-
-class EntryList(ScrollView, can_focus=False):
-    """The folder's entries, one a row, drawn only when visible."""
-
-    COMPONENT_CLASSES = {
-        "entry-list--cursor",
+    COMPONENT_CLASSES = OptionList.COMPONENT_CLASSES | {
         "entry-list--folder",
         "entry-list--kind",
     }
     DEFAULT_CSS = """
-    EntryList { height: 1fr; }
-    EntryList > .entry-list--cursor { background: $accent; color: $text; text-style: bold; }
+    EntryList, EntryList:focus { height: 1fr; max-height: 100%; border: none; padding: 0;
+        background: transparent; background-tint: transparent 0%; }
+    EntryList > .option-list--option { padding: 0; }
+    EntryList > .option-list--option-highlighted,
+    EntryList:focus > .option-list--option-highlighted {
+        background: $accent; color: $text; text-style: bold; }
     EntryList > .entry-list--folder { color: $text-primary; text-style: bold; }
     EntryList > .entry-list--kind { color: $text-muted; }
     """
     KIND_WIDTH = 16
 
-    cursor: reactive[int] = reactive(0, always_update=True)
-
-    class Chosen(Message):
-        """An entry was clicked while highlighted."""
-
-        def __init__(self, index: int) -> None:
-            super().__init__()
-            self.index = index
-
     def __init__(self, **kwargs) -> None:
-        super().__init__(**kwargs)
+        super().__init__(markup=False, **kwargs)
         self.entries: list[Entry] = []
         self.kinds: dict[str, str] = {}  # file name -> what it reads as
-        self.wanted: list[int] = []  # visible rows whose kind is not known yet
+        self.wanted: list[int] = []  # drawn rows whose kind is not known yet, to read first
+        self.waiting: set[int] = set()  # rows drawn with "…": drawn again once known
 
     def set_entries(self, entries: list[Entry], cursor: int = 0) -> None:
-        self.entries, self.kinds, self.wanted = entries, {}, []
-        self.virtual_size = Size(self.size.width, len(entries))
-        self.cursor = max(0, min(cursor, len(entries) - 1))
-        self.scroll_to(y=max(0, self.cursor - self.size.height // 2), animate=False)
-        self.refresh()
+        self.entries, self.kinds, self.wanted, self.waiting = entries, {}, [], set()
+        self.set_options(Option(_Row(self, i, e)) for i, e in enumerate(entries))
+        if entries:
+            self.highlighted = max(0, min(cursor, len(entries) - 1))
+            self.scroll_to(y=max(0, self.highlighted - self.size.height // 2), animate=False)
 
-    def validate_cursor(self, value: int) -> int:
-        return max(0, min(value, len(self.entries) - 1)) if self.entries else 0
+    def kind_of(self, index: int, entry: Entry) -> str:
+        """The kind column of row ``index``; ``…`` (and the row wanted) while
+        a track's or keyset's content is not read yet."""
+        link = " link" if entry.link else ""
+        if entry.group in ("track", "keyset"):
+            kind = self.kinds.get(entry.name)
+            if kind is None:
+                self.wanted.append(index)
+                self.waiting.add(index)
+                return "…"
+            return kind + link
+        if entry.group == "up":
+            return "parent"
+        return entry.group + link if entry.group != "other" else ("file" + link)
 
-    def watch_cursor(self, old: int, new: int) -> None:
-        if not self.entries:
-            return
-        top, height = self.scroll_offset.y, self.scrollable_content_region.height
-        if new < top:
-            self.scroll_to(y=new, animate=False)
-        elif height and new >= top + height:
-            self.scroll_to(y=new - height + 1, animate=False)
-        self.refresh()
+    def kinds_changed(self) -> None:
+        """Draw again the rows whose kinds were read (the rows' drawings are
+        cached by the list: replacing one prompt clears them all)."""
+        if self.option_count:
+            index = self.highlighted or 0
+            self.replace_option_prompt_at_index(index, self.options[index].prompt)
+
+    @property
+    def cursor(self) -> int:
+        return self.highlighted or 0
+
+    @cursor.setter
+    def cursor(self, value: int) -> None:
+        if self.entries:
+            self.highlighted = max(0, min(value, len(self.entries) - 1))
 
     @property
     def current(self) -> Entry | None:
@@ -178,68 +152,16 @@ class EntryList(ScrollView, can_focus=False):
     def page(self) -> int:
         return max(1, self.scrollable_content_region.height - 1)
 
-    def render_line(self, y: int) -> Strip:
-        width = self.scrollable_content_region.width
-        index = y + self.scroll_offset.y
-        base = self.rich_style
-        if index >= len(self.entries):
-            return Strip.blank(width, base)
-        entry = self.entries[index]
-        row = Text(no_wrap=True, overflow="ellipsis", end="")
-        kind = self._kind(index, entry)
-        name_width = max(1, width - self.KIND_WIDTH - 2)
-        name = Text(" " + entry.label, end="")
-        if entry.group in ("folder", "up"):
-            name.stylize(self.get_component_rich_style("entry-list--folder"))
-        name.truncate(name_width, overflow="ellipsis", pad=True)
-        row.append_text(name)
-        row.append(
-            " " + kind.rjust(self.KIND_WIDTH)[: self.KIND_WIDTH] + " ",
-            style=self.get_component_rich_style("entry-list--kind"),
-        )
-        if index == self.cursor:
-            row.stylize(self.get_component_rich_style("entry-list--cursor"))
-        segments = list(row.render(self.app.console))
-        strip = Strip(segments).apply_style(base)
-        return strip.adjust_cell_length(width, base)
-
-    def _kind(self, index: int, entry: Entry) -> str:
-        link = " link" if entry.link else ""
-        if entry.group in ("track", "keyset"):
-            kind = self.kinds.get(entry.name)
-            if kind is None:
-                self.wanted.append(index)
-                return "…"
-            return kind + link
-        if entry.group == "up":
-            return "parent"
-        return entry.group + link if entry.group != "other" else ("file" + link)
-
-    def on_click(self, event) -> None:
-        index = event.y + self.scroll_offset.y
-        if 0 <= index < len(self.entries):
-            if index == self.cursor:
-                self.post_message(self.Chosen(index))
-            else:
-                self.cursor = index
-
-
-def shown_path(folder: Path) -> str:
-    """``folder`` to show: under the home folder as ``~/…``, made printable."""
-    try:
-        rel = folder.relative_to(Path.home())
-    except (ValueError, RuntimeError):
-        return printable(str(folder))
-    return printable("~" if str(rel) == "." else f"~/{rel}")
-
-
-def safe_prefix(text: str) -> str:
-    """``text`` up to its first character :func:`printable` would replace (the
-    path field shows what it holds as it is, so nothing else goes in it)."""
-    for i, ch in enumerate(text):
-        if printable(ch) != ch:
-            return text[:i]
-    return text
+    def on_click(self, event: events.Click) -> None:
+        """A click highlights a row; a click on the highlighted row opens it."""
+        event.prevent_default()  # not the list's own select-on-first-click
+        index = event.style.meta.get("option")
+        if index is None or not 0 <= index < len(self.entries):
+            return
+        if index == self.highlighted:
+            self.action_select()
+        else:
+            self.highlighted = index
 
 
 # no control or direction-changing characters in the path field, typed or pasted
@@ -344,31 +266,38 @@ class FilePicker(ModalScreen):
         self._sniff(folder, entries, worker)
 
     def _sniff(self, folder: Path, entries: list[Entry], worker) -> None:
-        """What each track and keyset reads as: the visible rows first."""
+        """What each track and keyset reads as: the drawn rows first.  The
+        list is drawn again only when a row drawn with ``…`` learns its kind
+        (the others are drawn right when they come into view)."""
         view = self.entries
         if view.entries is not entries:
             return
-        kinds = view.kinds
-        order = iter([e.name for e in entries if e.group in ("track", "keyset")])
-        done = 0
+        kinds, waiting = view.kinds, view.waiting
+        order = iter([i for i, e in enumerate(entries) if e.group in ("track", "keyset")])
+        stale, done = False, 0
         while not worker.is_cancelled and view.entries is entries:
-            name, urgent = None, False
-            while view.wanted and name is None:
-                index = view.wanted.pop()
-                if index < len(entries) and entries[index].name not in kinds:
-                    name, urgent = entries[index].name, True
-            if name is None:
-                name = next(order, None)
-                if name is None:
+            index = None
+            while view.wanted and index is None:
+                i = view.wanted.pop()
+                if i < len(entries) and entries[i].name not in kinds:
+                    index = i
+            if index is None:
+                index = next(order, None)
+                if index is None:
                     break
-                if name in kinds:
+                if entries[index].name in kinds:
                     continue
+            name = entries[index].name
             kinds[name] = what_is(folder / name)
             done += 1
-            if (urgent and not view.wanted) or done % 64 == 0:
-                self._call(view.refresh)
+            if index in waiting:
+                waiting.discard(index)
+                stale = True
+            if stale and (not view.wanted or done % 64 == 0):
+                self._call(view.kinds_changed)
+                stale = False
         if not worker.is_cancelled and view.entries is entries:
-            self._call(view.refresh)
+            self._call(view.kinds_changed)  # once more: a row may have been drawn meanwhile
 
     def _call(self, callback, *args) -> None:
         try:
@@ -399,7 +328,7 @@ class FilePicker(ModalScreen):
         if folder != self.folder or self not in self.app.screen_stack:
             return
         self.entries.set_entries([Entry("..", "up")] if folder.parent != folder else [])
-        self._status(f"cannot read this folder: {printable(reason)} (backspace goes up)")
+        self._status(f"cannot read this folder: {shown(reason)} (backspace goes up)")
 
     def _status(self, text: str) -> None:
         self.query_one("#status", Label).update(Text(text))
@@ -426,39 +355,16 @@ class FilePicker(ModalScreen):
 
     def action_complete(self) -> None:
         field = self.query_one("#path", Input)
-        typed = field.value
-        head, _, prefix = typed.rpartition("/")
-        base = self._resolve(head + "/") if head or typed.startswith("/") else self.folder
-        try:
-            with os.scandir(base) as it:
-                names = [(de.name, _is_dir(de)) for de in it if de.name.startswith(prefix)]
-        except OSError as exc:
-            self._status(
-                f"cannot read {printable(str(base))}: {printable(exc.strerror or str(exc))}"
-            )
+        done = complete(field.value, self.folder)
+        if done.status is not None:
+            self._status(done.status)
+        if done.highlight is not None:
+            self._highlight(done.highlight)
+        if done.value is None:
             return
-        if not prefix.startswith("."):
-            names = [(n, d) for n, d in names if not n.startswith(".")]
-        if not names:
-            self._status("nothing starts with that")
-            return
-        common = os.path.commonprefix([n for n, _ in names])
-        safe = safe_prefix(common)
-        completed = (head + "/" if head or typed.startswith("/") else "") + safe
-        if len(names) == 1 and safe != common:
-            self._status("that name has control characters: pick it in the list")
-            if base == self.folder:
-                self._highlight(names[0][0])
-                completed = ""
-        elif len(names) == 1 and names[0][1]:
-            completed += "/"
-        elif len(names) > 1:
-            shown = ", ".join(printable(n, 30) for n, _ in sorted(names)[:8])
-            more = f" and {len(names) - 8} more" if len(names) > 8 else ""
-            self._status(f"{len(names)} match: {shown}{more}")
-        self._completed = completed  # its Changed message keeps the status shown
-        field.value = completed
-        field.cursor_position = len(completed)
+        self._completed = done.value  # its Changed message keeps the status shown
+        field.value = done.value
+        field.cursor_position = len(done.value)
 
     def _highlight(self, name: str) -> None:
         view = self.entries
@@ -466,12 +372,6 @@ class FilePicker(ModalScreen):
             if e.name == name:
                 view.cursor = i
                 return
-
-    def _resolve(self, typed: str) -> Path:
-        p = Path(os.path.expanduser(typed))
-        if not p.is_absolute():
-            p = self.folder / p
-        return Path(os.path.normpath(p))
 
     def _open_entry(self, entry: Entry) -> None:
         if entry.group == "up":
@@ -485,12 +385,10 @@ class FilePicker(ModalScreen):
         try:
             regular = stat.S_ISREG(os.stat(path).st_mode)
         except OSError as exc:
-            self._status(
-                f"cannot open {printable(path.name)}: {printable(exc.strerror or str(exc))}"
-            )
+            self._status(f"cannot open {shown(path.name)}: {shown(exc.strerror or str(exc))}")
             return
         if not regular:
-            self._status(f"{printable(path.name)} is not a regular file")
+            self._status(f"{shown(path.name)} is not a regular file")
             return
         self.dismiss(str(path))
 
@@ -517,7 +415,7 @@ class FilePicker(ModalScreen):
             if entry is not None:
                 self._open_entry(entry)
             return
-        target = self._resolve(typed)
+        target = resolve(self.folder, typed)
         field = self.query_one("#path", Input)
         if target.is_dir():
             field.value = ""
@@ -533,14 +431,9 @@ class FilePicker(ModalScreen):
             field.value = ""
             self._open_entry(entry)  # the entry typing highlighted
         else:
-            self._status(f"no such file: {printable(str(target))}")
+            self._status(f"no such file: {shown(str(target))}")
 
-    def on_entry_list_chosen(self, event: EntryList.Chosen) -> None:
-        self._open_entry(self.entries.entries[event.index])
-
-
-def _is_dir(de: os.DirEntry) -> bool:
-    try:
-        return de.is_dir()
-    except OSError:
-        return False
+    def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
+        event.stop()
+        if 0 <= event.option_index < len(self.entries.entries):
+            self._open_entry(self.entries.entries[event.option_index])

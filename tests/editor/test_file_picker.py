@@ -106,7 +106,7 @@ async def test_hostile_file_names_are_listed_literally(demo):
         picker = await _open_picker(pilot)
         text = screen_text(app)
         assert "[@click=app.quit]x.track" in text
-        assert "[b]x[red]y?[31m.track" in text
+        assert "[b]x[red]y\\x1b[31m.track" in text  # the ESC as a visible escape
         assert "[b]x[/" in text  # the folder
         assert not any("\x1b" in seg for seg in screen_segments(app))
         # click the @click entry twice (highlight, then open): nothing quits
@@ -123,7 +123,7 @@ async def test_hostile_file_names_are_listed_literally(demo):
         await pilot.press("enter")
         await _ready(pilot)
         text = screen_text(app)
-        assert "[b]x[" in text and "b]?[31m.track" in text
+        assert "[b]x[" in text and "b]\\x1b[31m.track" in text
         assert not any("\x1b" in seg for seg in screen_segments(app))
         # Tab does not put the control character into the path field: it highlights
         await pilot.press("b", "tab")
@@ -324,3 +324,52 @@ async def test_a_fifo_is_named_and_not_opened(demo):
         await _ready(pilot)
         assert app.screen is picker and "not a regular file" in screen_text(app)
         assert services.session.track.path == str(demo)
+
+
+async def test_each_track_says_what_it_reads_as_and_odd_ones_are_refused(demo):
+    """The kind column comes from the one content rule (``model.sniff``): a
+    track saved as UTF-16 and a file of binary bytes named ``.track`` say so,
+    and opening one gives a one-line refusal, not a new track beside it."""
+    folder = demo.parent
+    (folder / "wide.track").write_bytes(OTHER.encode("utf-16"))
+    (folder / "noise.track").write_bytes(bytes(range(256)) * 4)
+    app, services = make(demo)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        picker = await _open_picker(pilot)
+        await _ready(pilot)
+        rows = {
+            name: line
+            for line in screen_text(app).splitlines()
+            for name in ("wide.track", "noise.track", "frog.keyset")
+            if f" {name} " in line
+        }
+        assert "UTF-16 text" in rows["wide.track"]
+        assert "binary" in rows["noise.track"]
+        assert "keyset" in rows["frog.keyset"]
+        before = sorted(p.name for p in folder.iterdir())
+        picker.entries.cursor = _names(picker).index("noise.track")
+        await pilot.press("enter")
+        await _ready(pilot)
+        s = services.session
+        assert s.track.path == str(demo)  # nothing else opened
+        assert s.message == f"{folder / 'noise.track'}: not a track, keyset or sound file"
+        assert sorted(p.name for p in folder.iterdir()) == before
+
+
+async def test_the_list_is_an_option_list_moved_from_the_path_field(demo):
+    from textual.widgets import OptionList
+
+    app, _ = make(demo)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        picker = await _open_picker(pilot)
+        view = picker.entries
+        assert isinstance(view, OptionList) and view.option_count == len(view.entries)
+        assert app.focused is picker.query_one("#path")  # the field keeps the focus
+        start = view.highlighted
+        await pilot.press("up")
+        assert view.highlighted == start - 1 and view.current.name == _names(picker)[start - 1]
+        await pilot.press("pagedown")
+        assert view.highlighted == len(view.entries) - 1  # a short list: to its end
+        assert app.focused is picker.query_one("#path")
