@@ -189,3 +189,27 @@ def test_folders_fifos_and_missing_files(tmp_path):
     assert sniff_path(fifo) == ("other", "not a regular file", "not a file")
     with pytest.raises(FileNotFoundError):
         sniff_path(tmp_path / "gone.track")
+
+
+def test_the_project_search_for_keysets_goes_by_content(tmp_path):
+    """A keyset named ``.track`` is found; a ``.ks`` that holds a track, a sound
+    and binary bytes are not candidates (the names once decided this)."""
+    from soundsync_tui.model.project import Project
+    from soundsync_tui.model.track import load_track
+    from soundsync_tui.model.validate import find_keyset_for
+
+    (tmp_path / "a.track").write_text(TRACK)
+    (tmp_path / "shapes.track").write_text(KEYSET)
+    (tmp_path / "old.ks").write_text(TRACK)
+    (tmp_path / "z.keyset").write_bytes(TRACK.encode("utf-16"))
+    (tmp_path / "frog.wav").write_bytes((DEMO / "sound" / "frog.wav").read_bytes())
+    (tmp_path / "noise").write_bytes(bytes(range(256)))
+    (tmp_path / "more.keyset").write_text(KEYSET.replace("head", "brow"))
+    project = Project(tmp_path)
+    track = load_track(tmp_path / "a.track")
+    assert project.keyset_candidates(tmp_path / "a.track") == [
+        tmp_path / "more.keyset",  # the keyset names first
+        tmp_path / "shapes.track",
+    ]
+    found = find_keyset_for(track, project)
+    assert found is not None and found.path == str(tmp_path / "shapes.track")
