@@ -63,19 +63,29 @@ def _read_bytes(path) -> bytes:
         raise FileProblem(f"{path}: cannot be read ({exc.strerror or exc})") from None
 
 
-def read_doc(path) -> Document:
-    """Parse the file at ``path``; :class:`FileProblem` when it cannot be read."""
-    return parse(_read_bytes(path), str(path))
-
-
-def read_any(path, *, nogeom: bool = True) -> KeysetFile | TrackFile:
-    """The file at ``path`` as a keyset or track file, recognised by content;
+def _block_file(path) -> Sniffed:
+    """What the file at ``path`` is, when it is a track or keyset file;
     :class:`FileProblem` (one line) for a sound or anything else."""
     found = _sniffed(path)
     if found.kind == SOUND:
         raise FileProblem(f"{path}: {found.reason}, not a track or keyset file")
     if found.kind not in (TRACK, KEYSET):
         raise FileProblem(f"{path}: {found.reason}")
+    return found
+
+
+def read_doc(path) -> Document:
+    """Parse the track or keyset file at ``path``; :class:`FileProblem` when it
+    cannot be read or is a sound or other file (so ``fmt --write`` never
+    rewrites one)."""
+    _block_file(path)
+    return parse(_read_bytes(path), str(path))
+
+
+def read_any(path, *, nogeom: bool = True) -> KeysetFile | TrackFile:
+    """The file at ``path`` as a keyset or track file, recognised by content;
+    :class:`FileProblem` (one line) for a sound or anything else."""
+    found = _block_file(path)
     doc = parse(_read_bytes(path), str(path))
     if found.kind == KEYSET:
         return read_keyset(doc, nogeom=nogeom)

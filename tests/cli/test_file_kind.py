@@ -167,3 +167,24 @@ def test_the_editor_opens_a_sound_with_a_new_track_beside_it(tmp_path):
     assert services.session.track_is_new
     assert services.session.track.path == str(tmp_path / "frog.track")
     assert services.sound_path == path
+
+
+def test_fmt_write_never_rewrites_a_sound_or_other_file(tmp_path):
+    """Before: ``fmt --write frog.wav`` "reformatted" the sound's bytes."""
+    for name, data in (("frog.wav", DEMO_WAV.read_bytes()), ("wide.track", UTF16_TRACK)):
+        path = tmp_path / name
+        path.write_bytes(data)
+        r = _run("fmt", "--write", str(path))
+        assert r.returncode == 1
+        assert r.stderr.startswith(f"soundsync-tui fmt: error: {path}: ")
+        assert len(r.stderr.splitlines()) == 1
+        assert path.read_bytes() == data
+
+
+def test_a_sound_given_as_the_keyset_is_refused(tmp_path):
+    track = tmp_path / "frog.track"
+    track.write_bytes(FILES["frog.track"])
+    (tmp_path / "frog.wav").write_bytes(DEMO_WAV.read_bytes())
+    r = _run("info", str(track), "--keyset", str(tmp_path / "frog.wav"))
+    assert r.returncode == 1
+    assert "frog.wav: a sound file (WAVE), not a track or keyset file" in r.stderr

@@ -1,5 +1,5 @@
-"""``looks_like_keyset`` reads the head of a file as the model reads lines:
-comments (a line whose first non-blank character is ``#``, FORMAT-NOTES §3) do
+"""``looks_like_keyset`` (in ``model.sniff``, the one file-kind rule) reads the
+head of a file as the model reads lines: comments (a line whose first non-blank character is ``#``, FORMAT-NOTES §3) do
 not count, CRLF and a UTF-8 byte order mark are accepted, and the parsed file
 agrees with the guess."""
 
@@ -8,7 +8,7 @@ from __future__ import annotations
 import pytest
 
 from soundsync_tui.model import parse_keyset, parse_track
-from soundsync_tui.model.validate import HEAD_BYTES, looks_like_keyset
+from soundsync_tui.model.sniff import HEAD_BYTES, looks_like_keyset
 
 TRACK = (
     "# begin keyset mouth\n"
@@ -132,3 +132,10 @@ def test_only_the_head_is_read_and_a_cut_line_is_left_out():
 )
 def test_odd_heads_never_raise(data):
     assert looks_like_keyset(data) is (data == b"wire")
+
+
+def test_the_old_import_is_the_same_rule():
+    from soundsync_tui.model import validate
+
+    assert validate.looks_like_keyset is looks_like_keyset
+    assert validate.HEAD_BYTES == HEAD_BYTES
