@@ -9,8 +9,10 @@ of four kinds, with a one-line reason:
 ``"sound"``
     The header of a format libsndfile reads (the magic numbers of
     :data:`SOUND_FORMATS`; an MP3 by its ID3 tag or an MPEG audio frame
-    header).  Headerless formats (raw PCM, HTK, Akai MPC 2000, SD2 resource
-    forks) have no magic number and are not recognised.
+    header; and, as libsndfile does by the name, a file named ``.mp3``
+    whose head holds two MPEG frames one after the other, whatever comes
+    before them).  Headerless formats (raw PCM, HTK, Akai MPC 2000, SD2
+    resource forks) have no magic number and are not recognised.
 ``"keyset"``
     Text whose first statement is ``wire`` or that begins a ``keyset`` or
     ``shapeset`` block (:func:`looks_like_keyset`).
@@ -119,12 +121,19 @@ def sniff_path(path) -> Sniffed:
             size += len(chunk)
     finally:
         os.close(fd)
-    return sniff_bytes(b"".join(chunks))
+    return sniff_bytes(b"".join(chunks), os.fspath(path))
 
 
-def sniff_bytes(data: bytes) -> Sniffed:
+def sniff_bytes(data: bytes, name: str = "") -> Sniffed:
     """What a file whose content starts with ``data`` is (only the first
-    :data:`HEAD_BYTES` bytes are looked at)."""
+    :data:`HEAD_BYTES` bytes are looked at).
+
+    ``name``, the file's name, counts in one case only, as it does for
+    libsndfile: an MP3 with something before its first frame (padding, a
+    broken tag) is read when it is named ``.mp3``, so bytes that are not
+    text, in a file so named, whose head holds two MPEG audio frames one
+    after the other, are a sound.
+    """
     head = data[:HEAD_BYTES]
     # a byte order mark first: FF FE is also the start of an MPEG frame header
     wide = _wide_text(head, bom=True)
@@ -135,6 +144,8 @@ def sniff_bytes(data: bytes) -> Sniffed:
     if wide:
         return Sniffed(OTHER, f"{wide} text; save it as UTF-8", _SHORT[wide])
     if not _is_text(head):
+        if name.lower().endswith(".mp3") and _mpeg_frames(head):
+            return Sniffed(SOUND, "a sound file (MP3)", SOUND)
         return _BINARY
     return _KEYSET if looks_like_keyset(head) else _TRACK
 
@@ -167,6 +178,50 @@ def sound_format(head: bytes) -> str | None:
     if b0 == 0xF0 and b1 == 0x7E and b3 == 0x01 and b2 & 0x80 == 0:
         return "MIDI sample dump"
     return None
+
+
+# MPEG audio bit rates in kbit/s by [MPEG-1?][layer 1, 2, 3][index 1..14]
+_KBITS = {
+    (True, 1): (32, 64, 96, 128, 160, 192, 224, 256, 288, 320, 352, 384, 416, 448),
+    (True, 2): (32, 48, 56, 64, 80, 96, 112, 128, 160, 192, 224, 256, 320, 384),
+    (True, 3): (32, 40, 48, 56, 64, 80, 96, 112, 128, 160, 192, 224, 256, 320),
+    (False, 1): (32, 48, 56, 64, 80, 96, 112, 128, 144, 160, 176, 192, 224, 256),
+    (False, 2): (8, 16, 24, 32, 40, 48, 56, 64, 80, 96, 112, 128, 144, 160),
+    (False, 3): (8, 16, 24, 32, 40, 48, 56, 64, 80, 96, 112, 128, 144, 160),
+}
+_RATES = {3: (44100, 48000, 32000), 2: (22050, 24000, 16000), 0: (11025, 12000, 8000)}
+
+
+def _frame_length(head: bytes, i: int) -> int:
+    """The length of the MPEG audio frame whose header starts at ``i``, or 0
+    when no valid header (with a bit rate, not free format) starts there."""
+    if i + 4 > len(head) or head[i] != 0xFF:
+        return 0
+    b1, b2 = head[i + 1], head[i + 2]
+    version, layer = (b1 >> 3) & 3, 4 - ((b1 >> 1) & 3)
+    index, rate = b2 >> 4, (b2 >> 2) & 3
+    if b1 & 0xE0 != 0xE0 or version == 1 or layer == 4 or index in (0, 15) or rate == 3:
+        return 0
+    mpeg1 = version == 3
+    bits = _KBITS[mpeg1, layer][index - 1] * 1000
+    rate_hz = _RATES[version][rate]
+    pad = (b2 >> 1) & 1
+    if layer == 1:
+        return (12 * bits // rate_hz + pad) * 4
+    per = 72 if layer == 3 and not mpeg1 else 144
+    return per * bits // rate_hz + pad
+
+
+def _mpeg_frames(head: bytes) -> bool:
+    """Whether ``head`` holds an MPEG audio frame header followed right after
+    its frame by another (the way decoders find the first frame)."""
+    i = head.find(b"\xff")
+    while 0 <= i:
+        n = _frame_length(head, i)
+        if n and _frame_length(head, i + n):
+            return True
+        i = head.find(b"\xff", i + 1)
+    return False
 
 
 def _ascii_share(text: str) -> float:

@@ -213,3 +213,31 @@ def test_the_project_search_for_keysets_goes_by_content(tmp_path):
     ]
     found = find_keyset_for(track, project)
     assert found is not None and found.path == str(tmp_path / "shapes.track")
+
+
+# MPEG-1 layer III frames at 128 kbit/s and 44.1 kHz: 417 bytes each
+FRAMES = (b"\xff\xfb\x90\xc4" + bytes(413)) * 4
+
+
+@pytest.mark.parametrize("before", [bytes(100), b"junk" * 10, bytes(3000)])
+def test_an_mp3_with_something_before_its_first_frame(tmp_path, before):
+    """libsndfile reads it when it is named .mp3 (by its name), so the sniffer
+    does too, when two frames follow each other; under another name it is
+    binary bytes."""
+    data = before + FRAMES
+    assert sniff_bytes(data, "song.mp3") == ("sound", "a sound file (MP3)", "sound")
+    assert sniff_bytes(data, "song.MP3").kind == "sound"
+    assert sniff_bytes(data, "song.track").kind == "other"
+    assert sniff_bytes(data).kind == "other"
+    (tmp_path / "song.mp3").write_bytes(data)
+    assert sniff_path(tmp_path / "song.mp3").kind == "sound"
+    # one frame header alone, or frames that do not follow each other, are not enough
+    lone = before + b"\xff\xfb\x90\xc4" + bytes(1000)
+    assert sniff_bytes(lone, "song.mp3").kind == "other"
+
+
+def test_random_bytes_named_mp3_are_other():
+    rng = random.Random(3)
+    for _ in range(100):
+        data = bytes(rng.randrange(256) for _ in range(HEAD_BYTES))
+        assert sniff_bytes(data, "noise.mp3").kind == "other"
