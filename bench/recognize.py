@@ -25,18 +25,22 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
-from soundsync_tui.recognizers import sphinx
-from soundsync_tui.recognizers.base import Match
-from soundsync_tui.recognizers.evaluation.corpus import (
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # soundsync_dev is not installed
+
+from soundsync_dev.evaluation.corpus import (
     HARVARD,
     HARVARD_TUNING,
     TUNING_VOICES,
     VOICES,
 )
-from soundsync_tui.recognizers.evaluation.espeak import synthesize
-from soundsync_tui.recognizers.evaluation.scoring import Score, score_matches
+from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.scoring import Score, score_matches
+from soundsync_tui.recognizers import sphinx
+from soundsync_tui.recognizers.base import Match
 from soundsync_tui.recognizers.registry import Registry
 from soundsync_tui.recognizers.shapes import RHUBARB, phone_shapes
 

@@ -39,7 +39,7 @@ import soundfile as sf
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from soundsync_tui.audio.capture import capture_env, make_capture_home  # noqa: E402
+from soundsync_dev.capture import capture_env, make_capture_home  # noqa: E402
 from soundsync_tui.audio.peaks_build import build_pyramid  # noqa: E402
 from soundsync_tui.audio.peaks_cache import load_or_build_pyramid  # noqa: E402
 from soundsync_tui.audio.source import open_sound  # noqa: E402

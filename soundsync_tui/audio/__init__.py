@@ -1,6 +1,6 @@
 """Sound: open files (``source``), the waveform pyramid (``peaks``, ``peaks_cache``)
-and playback (``player``, with a silent fallback in ``silent`` and a recording
-fake for UI tests in ``fake``).
+and playback (``player``, with a silent fallback in ``silent``; the recording fake
+for UI tests is ``soundsync_dev.fake_player``, outside the package).
 
 This package never imports Textual, and importing it does not import
 ``sounddevice`` (that happens in :func:`make_player`), so it works where

@@ -90,33 +90,3 @@ def phone_shapes(phones: list[str], table: dict[str, str], default: str) -> list
         p = normalise_phone(phones[i])
         following = out[i] if p != SILENCE else default
     return out
-
-
-# espeak-ng's English phoneme mnemonics -> ARPAbet (used to build ground truth).
-ESPEAK_TO_ARPABET: dict[str, str] = {
-    "a": "AE", "a#": "AH", "A:": "AA", "A@": "AA", "0": "AA", "aa": "AE", "a2": "AH",
-    "aI": "AY", "aI@": "AY", "aI3": "AY", "aU": "AW", "aU@": "AW",
-    "@": "AH", "@-": "AH", "@2": "AH", "@5": "AH", "@L": "L", "@r": "ER",
-    "3": "ER", "3:": "ER", "e@": "EH", "E": "EH", "E2": "EH", "E@": "EH", "eI": "EY",
-    "i": "IY", "i:": "IY", "i@": "IY", "i@3": "IY", "I": "IH", "I#": "IH", "I2": "IH",
-    "O:": "AO", "O@": "AO", "O": "AO", "O2": "AO", "OI": "OY", "o@": "AO", "oU": "OW",
-    "oU#": "OW", "U": "UH", "U@": "UH", "u:": "UW", "V": "AH",
-    "p": "P", "b": "B", "t": "T", "d": "D", "k": "K", "g": "G", "m": "M", "n": "N",
-    "N": "NG", "f": "F", "v": "V", "T": "TH", "D": "DH", "s": "S", "z": "Z", "S": "SH",
-    "Z": "ZH", "h": "HH", "tS": "CH", "dZ": "JH", "l": "L", "r": "R", "w": "W", "j": "Y",
-    "?": "T", "t#": "T", "d#": "D", "n-": "N", "m-": "M", "l/": "L", "r-": "R", "x": "HH",
-    "W": "W", "z#": "Z", "s#": "S",
-}  # fmt: skip
-
-
-def espeak_to_arpabet(name: str) -> str:
-    """ARPAbet for an espeak-ng English phoneme (``SIL`` for pauses ``_``, ``_:`` ...)."""
-    name = name.strip()
-    if not name or name.startswith("_"):
-        return SILENCE
-    if name in ESPEAK_TO_ARPABET:
-        return ESPEAK_TO_ARPABET[name]
-    for cut in range(len(name) - 1, 0, -1):  # "oU;" -> "oU"
-        if name[:cut] in ESPEAK_TO_ARPABET:
-            return ESPEAK_TO_ARPABET[name[:cut]]
-    return "T"  # an unknown consonant-like sound; B in Rhubarb's set

@@ -17,7 +17,7 @@ import pytest
 from audio_play_scenarios import signal
 from scipy.signal import correlate
 
-from soundsync_tui.audio.capture import capture_env, make_capture_home, read_captures
+from soundsync_dev.capture import capture_env, make_capture_home, read_captures
 from soundsync_tui.model import timing
 
 HERE = Path(__file__).parent

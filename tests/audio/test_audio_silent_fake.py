@@ -6,12 +6,13 @@ from __future__ import annotations
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from soundsync_dev.fake_player import FakePlayer
 from soundsync_tui.audio import player as player_mod
-from soundsync_tui.audio.fake import FakePlayer
 from soundsync_tui.audio.player import Device, find_device, make_player
 from soundsync_tui.audio.silent import SilentPlayer, as_playable
 from soundsync_tui.audio.voice import Renderer, make_play_voice, make_scrub_voice
@@ -195,10 +196,13 @@ def test_fake_player_records_calls():
 
 def test_audio_package_imports_neither_textual_nor_sounddevice():
     code = (
-        "import sys, soundsync_tui.audio, soundsync_tui.audio.player, soundsync_tui.audio.fake\n"
+        "import sys, soundsync_tui.audio, soundsync_tui.audio.player, soundsync_dev.fake_player\n"
         "print('textual' in sys.modules, 'sounddevice' in sys.modules)\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    root = Path(__file__).resolve().parents[2]  # soundsync_dev is imported from the repository
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60, cwd=root
+    )
     assert out.stdout.split() == ["False", "False"], out.stderr
 
 

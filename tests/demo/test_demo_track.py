@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 import soundfile as sf
 
+from soundsync_dev.evaluation.espeak import PhonemeSegment, Utterance
 from soundsync_tui.demo import make_frog
 from soundsync_tui.model import load_keyset, load_track, save
-from soundsync_tui.recognizers.evaluation.espeak import PhonemeSegment, Utterance
 
 DEMO = Path(__file__).resolve().parents[2] / "soundsync_tui" / "demo" / "frog"
 README = DEMO / "sound" / "README.txt"
@@ -25,7 +25,7 @@ TOLERANCE = 2  # frames
 SYNTH = """
 import json, sys
 import numpy as np
-from soundsync_tui.recognizers.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.espeak import synthesize
 u = synthesize(sys.argv[2], voice="en", rate_wpm=150, pitch=30)
 np.save(sys.argv[1] + ".npy", u.samples)
 with open(sys.argv[1] + ".json", "w") as f:

@@ -3,8 +3,8 @@
 
 import soundfile as sf
 
+from soundsync_dev.fake_player import FakePlayer
 from soundsync_tui.app import make_app
-from soundsync_tui.audio.fake import FakePlayer
 from soundsync_tui.loading import load_session
 from soundsync_tui.model import timing
 

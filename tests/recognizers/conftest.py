@@ -1,7 +1,7 @@
 import pytest
 
+from soundsync_dev.evaluation.espeak import synthesize
 from soundsync_tui.model import parse_keyset
-from soundsync_tui.recognizers.evaluation.espeak import synthesize
 
 KEYSET = """wire mywirefile 0
 

@@ -5,9 +5,9 @@ bench/RESULTS.md for the figures on the larger corpus)."""
 
 import pytest
 
-from soundsync_tui.recognizers.evaluation.corpus import HARVARD, VOICES
-from soundsync_tui.recognizers.evaluation.espeak import synthesize
-from soundsync_tui.recognizers.evaluation.scoring import Score, score_matches
+from soundsync_dev.evaluation.corpus import HARVARD, VOICES
+from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.scoring import Score, score_matches
 from soundsync_tui.recognizers.registry import Registry
 
 FPS = 24

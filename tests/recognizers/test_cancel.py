@@ -5,11 +5,11 @@ import threading
 import numpy as np
 import pytest
 
+from soundsync_dev.evaluation.corpus import HARVARD
+from soundsync_dev.evaluation.espeak import synthesize
 from soundsync_tui.recognizers import sphinx
 from soundsync_tui.recognizers.base import Cancelled
 from soundsync_tui.recognizers.dialog import ALIGN_OPTIONS, dictionary_words
-from soundsync_tui.recognizers.evaluation.corpus import HARVARD
-from soundsync_tui.recognizers.evaluation.espeak import synthesize
 from soundsync_tui.recognizers.registry import Registry
 from soundsync_tui.recognizers.text import words_of
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from soundsync_tui.recognizers.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.espeak import synthesize
 
 
 def test_espeak_reports_phonemes_with_their_audio_positions(hello):

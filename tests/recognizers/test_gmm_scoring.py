@@ -4,8 +4,8 @@ adapting the model's means to a voice (unsupervised MLLR)."""
 import numpy as np
 import pytest
 
+from soundsync_dev.evaluation.scoring import score_matches
 from soundsync_tui.recognizers import phoneme, sphinx, sphinx_model
-from soundsync_tui.recognizers.evaluation.scoring import score_matches
 from soundsync_tui.recognizers.gmm_scoring import Scorer, as_scores, features
 from soundsync_tui.recognizers.phone_loop import LoopSettings
 from soundsync_tui.recognizers.registry import Registry

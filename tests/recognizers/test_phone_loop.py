@@ -168,7 +168,7 @@ def test_frame_posteriors_sum_per_animation_frame_and_hh_takes_the_next_shape():
 
 
 def test_both_decodings_recognise_real_speech(hello):
-    from soundsync_tui.recognizers.evaluation.scoring import score_matches
+    from soundsync_dev.evaluation.scoring import score_matches
 
     rec = Registry().load("phoneme")
     post = rec.recognize(hello.samples, hello.rate, 24)

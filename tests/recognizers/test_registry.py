@@ -2,6 +2,7 @@ import subprocess
 import sys
 import textwrap
 from importlib.metadata import EntryPoint
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -153,10 +154,13 @@ def test_core_does_not_import_textual():
         "import sys, soundsync_tui.recognizers.registry, soundsync_tui.recognizers.apply, "
         "soundsync_tui.recognizers.links, soundsync_tui.recognizers.phoneme, "
         "soundsync_tui.recognizers.dialog, soundsync_tui.recognizers.volume, "
-        "soundsync_tui.recognizers.onset, soundsync_tui.recognizers.evaluation.scoring; "
+        "soundsync_tui.recognizers.onset, soundsync_dev.evaluation.scoring; "
         "print('textual' in sys.modules)"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    root = Path(__file__).resolve().parents[2]  # soundsync_dev is imported from the repository
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
+    )
     assert out.stdout.strip() == "False"
 
 

@@ -1,12 +1,8 @@
 import pytest
 
+from soundsync_dev.evaluation.espeak import espeak_to_arpabet
 from soundsync_tui.recognizers.rules import Rules, apply_rules, frame_shapes, frames_to_matches
-from soundsync_tui.recognizers.shapes import (
-    RHUBARB,
-    espeak_to_arpabet,
-    normalise_phone,
-    phone_shapes,
-)
+from soundsync_tui.recognizers.shapes import RHUBARB, normalise_phone, phone_shapes
 
 
 def test_phones_map_to_rhubarb_shapes():

@@ -1,13 +1,13 @@
 import numpy as np
 
-from soundsync_tui.recognizers.base import Match
-from soundsync_tui.recognizers.evaluation.espeak import PhonemeSegment, Utterance
-from soundsync_tui.recognizers.evaluation.scoring import (
+from soundsync_dev.evaluation.espeak import PhonemeSegment, Utterance
+from soundsync_dev.evaluation.scoring import (
     matches_to_frames,
     reference_frames,
     score,
     score_matches,
 )
+from soundsync_tui.recognizers.base import Match
 
 
 def utterance():

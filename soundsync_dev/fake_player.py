@@ -16,8 +16,8 @@ one only to check what the UI asks for.
 
 from __future__ import annotations
 
-from .silent import as_playable
-from .voice import make_play_voice, make_scrub_voice
+from soundsync_tui.audio.silent import as_playable
+from soundsync_tui.audio.voice import make_play_voice, make_scrub_voice
 
 
 class FakePlayer:

@@ -6,10 +6,10 @@ from collections import Counter
 from dataclasses import dataclass, field
 
 from soundsync_tui.model.timing import frames_in
+from soundsync_tui.recognizers.base import Match
+from soundsync_tui.recognizers.shapes import REST, SHAPE_SETS, phone_shapes
 
-from ..base import Match
-from ..shapes import REST, SHAPE_SETS, espeak_to_arpabet, phone_shapes
-from .espeak import Utterance
+from .espeak import Utterance, espeak_to_arpabet
 
 
 def reference_frames(utt: Utterance, fps: float, shape_set: str = "rhubarb") -> list[str]:
