@@ -8,7 +8,8 @@ import sys
 from pathlib import Path
 
 from soundsync_tui.model import timing
-from soundsync_tui.model.blockfile import Document, parse
+from soundsync_tui.model.blockfile import Document
+from soundsync_tui.model.blockparse import parse
 from soundsync_tui.model.diagnostics import Diagnostic, printable
 from soundsync_tui.model.keyset import KeysetFile, load_keyset, read_keyset
 from soundsync_tui.model.numbers import parse_number

@@ -2,7 +2,8 @@
 time, curves and undoable edits.  Knows nothing of audio, images or Textual."""
 
 from . import timing
-from .blockfile import Block, Document, Line, dump, dump_bytes, parse
+from .blockfile import Block, Document, Line, dump, dump_bytes
+from .blockparse import parse
 from .curves import dominant_key, weights_at
 from .diagnostics import ERROR, WARNING, Diagnostic, has_errors
 from .edits import (

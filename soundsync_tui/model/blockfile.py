@@ -4,21 +4,25 @@ Every line is a :class:`Line` that keeps its raw text and its line ending;
 ``begin``/``end`` pairs become :class:`Block` nodes.  ``dump(parse(text))``
 gives back ``text`` byte for byte, whatever it holds (CRLF, tabs, comments,
 no final newline, invalid UTF-8, unbalanced blocks).  An edit replaces only the
-nodes it touches; :func:`new_line` formats a new line in the style of its
-neighbours.  Nothing here recurses, so any nesting depth is safe.
+nodes it touches; :func:`block_style` gives a new line the style of its
+neighbours.  :func:`.blockparse.parse` reads text into this tree.  Nothing
+here recurses, so any nesting depth is safe.
 """
 
 from __future__ import annotations
 
+import gc
 import re
 import threading
 from collections import Counter
+from contextlib import contextmanager
 from itertools import chain
 
 from .diagnostics import Diagnostic
 
 BLANK, COMMENT, STATEMENT, BEGIN, END = range(5)
 MAX_DEPTH = 64
+_KINDS = {"begin": BEGIN, "end": END}
 _MAKING = threading.Lock()
 
 _SEP_RE = re.compile(r"([ \t]+)")
@@ -118,8 +122,6 @@ class Block:
     def children(self) -> list:
         c = self._children
         if c is None:
-            from .blockparse import materialize
-
             with _MAKING:  # two threads reading at once make the lines once
                 c = self._children
                 if c is None:
@@ -136,8 +138,6 @@ class Block:
         """Up to ``n`` first children, without turning kept text into lines."""
         if self._children is not None:
             return self._children[:n]
-        from .blockparse import materialize
-
         text, first, _ = self._lazy
         cut = 0
         for _ in range(n):
@@ -331,40 +331,53 @@ def dump_bytes(doc: Document) -> bytes:
     return dump(doc).encode("utf-8", "surrogateescape")
 
 
-def decode(data: bytes | str) -> tuple[str, bool]:
-    """Text of ``data`` and whether it held bytes that are not UTF-8 (kept)."""
-    if isinstance(data, str):
-        return data, False
+@contextmanager
+def gc_paused():
+    """Pause the cyclic garbage collector (it would rescan every new object of
+    a large file many times over); restore it afterwards."""
+    if not gc.isenabled():
+        yield
+        return
+    gc.disable()
     try:
-        return data.decode("utf-8"), False
-    except UnicodeDecodeError:
-        return data.decode("utf-8", "surrogateescape"), True
+        yield
+    finally:
+        gc.enable()
 
 
-def parse(data: bytes | str, path: str = "<text>") -> Document:
-    """Parse a block file into its lossless tree (see :mod:`.blockparse`).
+def lines_of(raws: list[str], first: int, crlf: bool) -> list[Line]:
+    """Lines of plain text ``raws`` (without ``\\n``), numbered from ``first``."""
+    out = []
+    append = out.append
+    new = Line.__new__
+    kinds = _KINDS
+    for raw in raws:
+        line = new(Line)
+        if crlf and raw[-1:] == "\r":
+            raw = raw[:-1]
+            line.eol = "\r\n"
+        else:
+            line.eol = "\n"
+        line.raw = raw
+        line.lineno = first
+        first += 1
+        tokens = line.tokens = raw.split()
+        if tokens:
+            head = tokens[0]
+            kind = kinds.get(head, STATEMENT)
+            line.kind = COMMENT if kind == STATEMENT and head[0] == "#" else kind
+        else:
+            line.kind = BLANK
+        append(line)
+    return out
 
-    Parameters
-    ----------
-    data : bytes or str
-        The file's content; bytes that are not UTF-8 are kept (and reported).
-    path : str
-        The name diagnostics give the file.
 
-    Returns
-    -------
-    Document
-        The tree, with ``diagnostics`` for structure, control characters and
-        encoding.  Never raises on content; ``dump(parse(data)) == data``.
-    """
-    from .blockparse import parse as _parse
-
-    return _parse(data, path)
-
-
-def new_line(tokens: list[str], *, indent: str = "", sep: str = " ", eol: str = "\n") -> Line:
-    """A new line of ``tokens`` with the given indent, separator and ending."""
-    return Line(indent + sep.join(tokens), eol)
+def materialize(text: str, first: int) -> list[Line]:
+    """The lines of a block's content kept as text (see :class:`~.blockfile.Block`)."""
+    raws = text.split("\n")
+    raws.pop()  # the content always ends with its last line's newline
+    with gc_paused():
+        return lines_of(raws, first, "\r" in text)
 
 
 def block_style(doc: Document, children: list, parent: Block | None) -> tuple[str, str]:

@@ -5,8 +5,9 @@ Two paths give the same tree:
 - *plain* text (ASCII printable, tabs, LF or CRLF: what the tools write) is
   cut at its ``begin``/``end`` lines only, found by one regular-expression
   scan; the content of a block without nested blocks is kept as its exact
-  text and turned into :class:`~.blockfile.Line` objects only when someone
-  reads ``block.children`` (``dump`` writes it back without doing so);
+  text and turned into :class:`~.blockfile.Line` objects (by
+  :func:`~.blockfile.materialize`) only when someone reads ``block.children``
+  (``dump`` writes it back without doing so);
 - any other text goes line by line, reporting control characters, invalid
   UTF-8 and lone carriage returns with their line and column.
 
@@ -16,13 +17,12 @@ paused while the many small objects of a large file are made.
 
 from __future__ import annotations
 
-import gc
 import re
-from contextlib import contextmanager
 
 from .blockfile import (
     _BAD_BYTE_RE,
     _CONTROL_RE,
+    _KINDS,
     _TOKEN_RE,
     BEGIN,
     BLANK,
@@ -33,29 +33,15 @@ from .blockfile import (
     Block,
     Document,
     Line,
-    decode,
+    gc_paused,
+    lines_of,
 )
 from .diagnostics import Reporter
 
-_KINDS = {"begin": BEGIN, "end": END}
 _PRINTABLE_ASCII = bytes(range(0x20, 0x7F)) + b"\t\n"
 # a line (after a newline) whose first token is begin or end
 _STRUCT_RE = re.compile(r"\n[ \t]*(?:begin|end)(?=[ \t\r\n]|\Z)")
 _FIRST_STRUCT_RE = re.compile(r"[ \t]*(?:begin|end)(?=[ \t\r\n]|\Z)")
-
-
-@contextmanager
-def gc_paused():
-    """Pause the cyclic garbage collector (it would rescan every new object of
-    a large file many times over); restore it afterwards."""
-    if not gc.isenabled():
-        yield
-        return
-    gc.disable()
-    try:
-        yield
-    finally:
-        gc.enable()
 
 
 def is_plain(text: str, data: bytes | None = None) -> bool:
@@ -73,6 +59,16 @@ def is_plain(text: str, data: bytes | None = None) -> bool:
     if not rest:
         return True
     return rest.count(b"\r") == len(rest) and text.count("\r") == text.count("\r\n")
+
+
+def decode(data: bytes | str) -> tuple[str, bool]:
+    """Text of ``data`` and whether it held bytes that are not UTF-8 (kept)."""
+    if isinstance(data, str):
+        return data, False
+    try:
+        return data.decode("utf-8"), False
+    except UnicodeDecodeError:
+        return data.decode("utf-8", "surrogateescape"), True
 
 
 def parse(data: bytes | str, path: str = "<text>") -> Document:
@@ -122,41 +118,6 @@ def structural_starts(text: str) -> list[int]:
             i = find(word, after)
     starts.sort()
     return starts
-
-
-def lines_of(raws: list[str], first: int, crlf: bool) -> list[Line]:
-    """Lines of plain text ``raws`` (without ``\\n``), numbered from ``first``."""
-    out = []
-    append = out.append
-    new = Line.__new__
-    kinds = _KINDS
-    for raw in raws:
-        line = new(Line)
-        if crlf and raw[-1:] == "\r":
-            raw = raw[:-1]
-            line.eol = "\r\n"
-        else:
-            line.eol = "\n"
-        line.raw = raw
-        line.lineno = first
-        first += 1
-        tokens = line.tokens = raw.split()
-        if tokens:
-            head = tokens[0]
-            kind = kinds.get(head, STATEMENT)
-            line.kind = COMMENT if kind == STATEMENT and head[0] == "#" else kind
-        else:
-            line.kind = BLANK
-        append(line)
-    return out
-
-
-def materialize(text: str, first: int) -> list[Line]:
-    """The lines of a block's content kept as text (see :class:`~.blockfile.Block`)."""
-    raws = text.split("\n")
-    raws.pop()  # the content always ends with its last line's newline
-    with gc_paused():
-        return lines_of(raws, first, "\r" in text)
 
 
 def _structural_line(text: str, start: int, lineno: int, crlf: bool) -> tuple[Line, int]:

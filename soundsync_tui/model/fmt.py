@@ -11,7 +11,8 @@ layout changes: the tokens, and their order outside keytracks, stay the same.
 
 from __future__ import annotations
 
-from .blockfile import BLANK, COMMENT, Block, Document, Line, parse
+from .blockfile import BLANK, COMMENT, Block, Document, Line
+from .blockparse import parse
 from .numbers import parse_number
 
 STRUCTURE_CODES = frozenset({"unclosed-block", "unmatched-end", "end-mismatch", "nesting-too-deep"})

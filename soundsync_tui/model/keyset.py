@@ -10,7 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .blockfile import BEGIN, STATEMENT, Block, Document, Line, parse
+from .blockfile import BEGIN, STATEMENT, Block, Document, Line
+from .blockparse import parse
 from .diagnostics import Diagnostic, Reporter
 from .names import name_problem
 from .numbers import number_problem, parse_number
@@ -109,7 +110,7 @@ def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
     Parameters
     ----------
     doc : Document
-        A tree from :func:`~.blockfile.parse`.
+        A tree from :func:`~.blockparse.parse`.
     nogeom : bool
         Without geometry (the terminal editor always is): a key without an
         image is an error.

@@ -6,8 +6,7 @@ from __future__ import annotations
 import threading
 from bisect import bisect_left, bisect_right
 
-from .blockfile import Block, Line
-from .blockparse import gc_paused
+from .blockfile import Block, Line, gc_paused
 
 _MAKING = threading.Lock()
 

@@ -12,7 +12,8 @@ from bisect import bisect_left, bisect_right
 from pathlib import Path
 
 from . import timing
-from .blockfile import STATEMENT, Block, Document, Line, parse
+from .blockfile import STATEMENT, Block, Document, Line
+from .blockparse import parse
 from .columns import read_columns
 from .diagnostics import Diagnostic, Reporter
 from .keytrack import _SMOOTH, SMOOTH_TYPES, Event, Keytrack, Mark
@@ -120,7 +121,7 @@ def read_track(doc: Document) -> TrackFile:
     Parameters
     ----------
     doc : Document
-        A tree from :func:`~.blockfile.parse`.
+        A tree from :func:`~.blockparse.parse`.
 
     Returns
     -------

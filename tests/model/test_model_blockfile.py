@@ -18,8 +18,8 @@ from soundsync_tui.model.blockfile import (
     block_style,
     dump,
     dump_bytes,
-    parse,
 )
+from soundsync_tui.model.blockparse import parse
 
 MANUAL_KEYSET = """wire mywirefile 0
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from soundsync_tui.model.blockfile import parse
+from soundsync_tui.model.blockparse import parse
 from soundsync_tui.model.fmt import format_bytes, format_text
 
 
