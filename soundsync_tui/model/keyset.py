@@ -15,6 +15,7 @@ from .blockparse import parse
 from .diagnostics import Diagnostic, Reporter
 from .names import name_problem
 from .numbers import number_problem, parse_number
+from .project import NameEscapes, Project, is_file
 from .recognizer_links import RecognizerConfig, read_recognizer
 
 
@@ -89,19 +90,39 @@ def parse_keyset(data: bytes | str, path: str = "<text>", *, nogeom: bool = True
     return read_keyset(parse(data, path), nogeom=nogeom)
 
 
-def load_keyset(path, *, nogeom: bool = True, project=None) -> KeysetFile:
+def load_keyset(path, *, nogeom: bool = True, project: Project | None = None) -> KeysetFile:
     """Read the keyset file at ``path``.  With ``project`` (a
     :class:`~.project.Project`), images that cannot be found there are added
     to its diagnostics as warnings."""
     path = Path(path)
     ks = parse_keyset(path.read_bytes(), str(path), nogeom=nogeom)
     if project is not None:
-        from .validate import check_project_files
-
         ks.diagnostics = sorted(
-            ks.diagnostics + check_project_files(ks, project), key=lambda d: (d.line, d.column)
+            ks.diagnostics + missing_images(ks, project), key=lambda d: (d.line, d.column)
         )
     return ks
+
+
+def missing_images(ks: KeysetFile, project: Project) -> list[Diagnostic]:
+    """``image-not-found`` warnings for the images of ``ks``'s keys that are not
+    in ``project``'s ``pix/`` (names that would leave it are errors of the file)."""
+    rep = Reporter(ks.path)
+    for keyset in ks.sets.values():
+        for key in keyset.keys:
+            if key.image is None:
+                continue
+            try:
+                path = project.image_path(key.image)
+            except NameEscapes:
+                continue  # already an error of the file itself
+            if not is_file(path):
+                rep.warning(
+                    key.line.lineno,
+                    key.line.column(3),
+                    "image-not-found",
+                    f"image '{key.image}' of key '{key.name}' is not in {project.pix}",
+                )
+    return rep.finish()
 
 
 def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:

@@ -5,10 +5,11 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from .blockfile import dump
 from .diagnostics import Diagnostic, Reporter
-from .keyset import KeysetFile, load_keyset
+from .keyset import KeysetFile, load_keyset, missing_images, parse_keyset
 from .project import NameEscapes, Project, is_file
-from .track import TrackFile
+from .track import TrackFile, parse_track
 
 
 def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Diagnostic]:
@@ -110,24 +111,10 @@ def check_project_files(file, project: Project) -> list[Diagnostic]:
     list of Diagnostic
         ``image-not-found`` and ``sound-not-found`` warnings.
     """
-    rep = Reporter(file.path)
     if isinstance(file, KeysetFile):
-        for ks in file.sets.values():
-            for key in ks.keys:
-                if key.image is None:
-                    continue
-                try:
-                    path = project.image_path(key.image)
-                except NameEscapes:
-                    continue  # already an error of the file itself
-                if not is_file(path):
-                    rep.warning(
-                        key.line.lineno,
-                        key.line.column(3),
-                        "image-not-found",
-                        f"image '{key.image}' of key '{key.name}' is not in {project.pix}",
-                    )
-    elif isinstance(file, TrackFile) and file.sound and file.sound_line is not None:
+        return missing_images(file, project)
+    rep = Reporter(file.path)
+    if isinstance(file, TrackFile) and file.sound and file.sound_line is not None:
         try:
             path = project.sound_path(file.sound, file.path)
         except NameEscapes:
@@ -224,10 +211,6 @@ def fresh_diagnostics(file) -> list[Diagnostic]:
         Those of the file's current text, with its current line numbers (the
         text is read again; the file and its tree are left as they are).
     """
-    from .blockfile import dump
-    from .keyset import parse_keyset
-    from .track import parse_track
-
     text = dump(file.doc)
     if isinstance(file, KeysetFile):
         return parse_keyset(text, file.path).diagnostics
