@@ -19,16 +19,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from soundsync_tui.model.timing import check_fps
+
+from .errors import Cancelled as Cancelled  # re-exported: the contract's errors
+from .errors import RecognizerError
+from .signal import as_mono
+
 Progress = Callable[[float], None]
 Cancel = Callable[[], bool]
-
-
-class RecognizerError(Exception):
-    """A recognizer could not run (bad settings, unusable sound...)."""
-
-
-class Cancelled(RecognizerError):
-    """The caller asked the recognizer to stop."""
 
 
 @dataclass(frozen=True)
@@ -245,10 +243,6 @@ class Recognizer:
         quiet selection is not measured against its own loudest frame.  None: the
         samples are the whole sound.
         """
-        from soundsync_tui.model.timing import check_fps
-
-        from .signal import as_mono
-
         try:
             fps = check_fps(fps)
         except ValueError as exc:

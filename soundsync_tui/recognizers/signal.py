@@ -9,7 +9,7 @@ from scipy.signal import resample_poly
 
 from soundsync_tui.model.timing import frame_to_sample, frames_in
 
-from .base import RecognizerError
+from .errors import RecognizerError
 
 
 def as_mono(samples) -> np.ndarray:
