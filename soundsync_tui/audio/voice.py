@@ -17,7 +17,6 @@ import numpy as np
 
 from soundsync_tui.model import timing
 
-SPEEDS = (1.0, 1.25)
 SCRUB_FADE_S = 0.002  # fade in/out of a scrubbed frame
 STOP_FADE_S = 0.003  # fade-out of a voice that is cut off (stop, or replaced)
 MAX_BLOCK = 8192

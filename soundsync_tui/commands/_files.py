@@ -11,7 +11,7 @@ from soundsync_tui.model import timing
 from soundsync_tui.model.blockfile import Document
 from soundsync_tui.model.blockparse import parse
 from soundsync_tui.model.diagnostics import Diagnostic, printable
-from soundsync_tui.model.keyset import KeysetFile, load_keyset, read_keyset
+from soundsync_tui.model.keyset import KeysetFile, read_keyset
 from soundsync_tui.model.numbers import parse_number
 from soundsync_tui.model.project import Project
 from soundsync_tui.model.track import TrackFile, read_track
@@ -90,13 +90,6 @@ def keyset_for(
     if project is None:
         project = project_for(track.path)
     return find_keyset_for(track, project, nogeom=nogeom)
-
-
-def load_keyset_file(path, *, nogeom: bool = True) -> KeysetFile:
-    try:
-        return load_keyset(path, nogeom=nogeom)
-    except OSError as exc:
-        raise FileProblem(f"{path}: cannot be read ({exc.strerror or exc})") from None
 
 
 def frame_arg(text: str, fps: float) -> float:

@@ -96,8 +96,3 @@ def dominant_key(events, frame: float) -> str | None:
     i = bisect_right(events, frame, key=_frame)
     later = events[i].key if i < len(events) else None
     return max(weights, key=lambda k: (weights[k], k == later))
-
-
-def active_event_index(events, frame: float) -> int:
-    """Index of the event in force at ``frame`` (the last at or before it), or -1."""
-    return bisect_right(events, frame, key=_frame) - 1

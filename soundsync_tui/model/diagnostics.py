@@ -77,10 +77,6 @@ class Diagnostic:
     def to_json(self) -> dict:
         return asdict(self)
 
-    @property
-    def is_error(self) -> bool:
-        return self.severity == ERROR
-
 
 def printable(text: str) -> str:
     """``text`` with every character that is not printable (control, format,

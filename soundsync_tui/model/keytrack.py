@@ -119,18 +119,3 @@ class Keytrack:
     def prev_before(self, frame: float) -> Event | None:
         i = bisect_left(self.frames, frame) - 1
         return self.events[i] if i >= 0 else None
-
-    # -- used by edits: keep events and frames in step ---------------------
-    def _insert(self, event: Event) -> int:
-        i = bisect_right(self.frames, event.frame)
-        self.events.insert(i, event)
-        self.frames.insert(i, event.frame)
-        return i
-
-    def _remove(self, event: Event) -> int:
-        i = bisect_left(self.frames, event.frame)
-        while self.events[i] is not event:
-            i += 1
-        del self.events[i]
-        del self.frames[i]
-        return i

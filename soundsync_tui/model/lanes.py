@@ -115,7 +115,6 @@ class LaneChange:
         ]
         self.label = label
         self._saved = None
-        self._new_lines: dict[int, Line] = {}
 
     # -- checks ----------------------------------------------------------
     def _check(self) -> None:

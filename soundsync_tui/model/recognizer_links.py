@@ -30,9 +30,6 @@ class RecognizerConfig:
     links: list[Link] = field(default_factory=list)
     block: Block | None = None
 
-    def link_for(self, target: str) -> Link | None:
-        return next((lk for lk in self.links if lk.target == target), None)
-
 
 def read_recognizer(block: Block, rep: Reporter) -> RecognizerConfig:
     words = block.words
@@ -78,10 +75,3 @@ def read_recognizer(block: Block, rep: Reporter) -> RecognizerConfig:
                 f"unknown statement '{t[0]}' in recognizer '{name}' is kept but not read",
             )
     return config
-
-
-def recognizer_lines(config: RecognizerConfig) -> list[list[str]]:
-    """The statements of a recognizer block, as token lists."""
-    rows = [["set", k, v] for k, v in config.settings.items()]
-    rows += [["link", lk.target, lk.keyset, lk.key] for lk in config.links]
-    return rows

@@ -78,20 +78,6 @@ class TrackFile:
     def recognizer(self, name: str) -> RecognizerConfig | None:
         return next((r for r in self.recognizers if r.name == name), None)
 
-    def _insert_mark(self, mark: Mark) -> int:
-        i = bisect_right(self.mark_frames, mark.frame)
-        self.marks.insert(i, mark)
-        self.mark_frames.insert(i, mark.frame)
-        return i
-
-    def _remove_mark(self, mark: Mark) -> int:
-        i = bisect_left(self.mark_frames, mark.frame)
-        while self.marks[i] is not mark:
-            i += 1
-        del self.marks[i]
-        del self.mark_frames[i]
-        return i
-
 
 def parse_track(data: bytes | str, path: str = "<text>") -> TrackFile:
     """The track file held in ``data`` (see :func:`read_track`)."""

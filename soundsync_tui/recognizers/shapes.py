@@ -48,14 +48,8 @@ SHAPE_SETS: dict[str, tuple[dict[str, str], tuple[str, ...]]] = {
     "preston": (PRESTON, PRESTON_SHAPES),
 }
 
-# The shape a mouth rests in, and the "more open" order used for tweens.
+# The shape a mouth rests in.
 REST = {"rhubarb": "X", "preston": "rest"}
-OPENNESS = {
-    "rhubarb": {"X": 0, "A": 0, "B": 1, "G": 1, "H": 2, "F": 1, "E": 2, "C": 2, "D": 3},
-    "preston": {
-        "rest": 0, "MBP": 0, "etc": 1, "FV": 1, "WQ": 1, "U": 1, "L": 2, "E": 2, "O": 2, "AI": 3,
-    },
-}  # fmt: skip
 # Tweens: going from the first shape to the second passes through the third.
 TWEENS = {
     "rhubarb": {

@@ -22,7 +22,6 @@ class Playback:
         self.scrub = False
         self._cancel = threading.Event()
         self._timer = None
-        self._play_end = None
         self._samples = None
 
     @property
@@ -187,7 +186,6 @@ class Playback:
             start, end, loop=self.loop, speed=1.25 if self.fast else 1.0, reverse=self.reverse
         )
         info.playing = "▶ playing" if not self.reverse else "◀ playing"
-        self._play_end = (a, b)
         if self._timer is None:
             self._timer = self.screen.set_interval(1 / 30, self._tick)
         self.screen.changed(follow=False)

@@ -272,19 +272,6 @@ class Timeline(Widget, can_focus=True):
         text = (text[: GUTTER - 1]).ljust(GUTTER - 1) + " "
         return text, style
 
-    def _overlay_columns(self, kind: RowKind) -> tuple[range | None, range | None]:
-        s = self.session
-        play = self._frame_cols(s.playhead, s.playhead)
-        sel = None
-        if s.selection is not None:
-            a, b = s.selection.normalized()
-            in_lane = (
-                s.selection.all_lanes or kind.lane == s.lane or kind.kind in ("labels", "ticks")
-            )
-            if in_lane:
-                sel = self._frame_cols(a, b)
-        return play, sel
-
     def get_line_filters(self):
         """The app's filters without the ANSI-to-truecolor one: every style here is
         truecolor already (the filter would rebuild each segment of each line)."""
