@@ -13,6 +13,8 @@ import argparse
 import importlib
 import sys
 
+from soundsync_tui.commands import UsageError  # also soundsync_tui.cli.UsageError
+
 # name -> (module, one-line help)
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "check": ("check", "check keyset and track files; print FILE:LINE:COL diagnostics"),
@@ -26,10 +28,6 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "image": ("image", "print a keyshape image as terminal cells"),
     "recognize": ("recognize", "run a recognizer over sound files and write tracks"),
 }
-
-
-class UsageError(Exception):
-    """Bad usage: exit code 2."""
 
 
 class _Parser(argparse.ArgumentParser):

@@ -7,6 +7,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from soundsync_tui.commands import UsageError
 from soundsync_tui.model import timing
 from soundsync_tui.model.blockfile import Document
 from soundsync_tui.model.blockparse import parse
@@ -142,8 +143,6 @@ def apply_and_save(command: str, track: TrackFile, make_edit) -> int:
 
 def usage_value(parse, *args):
     """Call ``parse(*args)``; a ``ValueError`` becomes a usage error (exit 2)."""
-    from soundsync_tui.cli import UsageError
-
     try:
         return parse(*args)
     except ValueError as exc:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 
+from soundsync_tui.commands import UsageError
 from soundsync_tui.model.diagnostics import ERROR, Diagnostic
 from soundsync_tui.model.keyset import KeysetFile
 from soundsync_tui.model.validate import (
@@ -60,8 +61,6 @@ def check_file(path: str, keyset_path=None, project_dir=None) -> tuple[str, list
 
 def run(args) -> int:
     """Check every file; 1 when any error is found."""
-    from soundsync_tui.cli import UsageError
-
     if args.keyset is not None:
         try:
             open(args.keyset, "rb").close()

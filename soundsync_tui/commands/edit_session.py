@@ -30,7 +30,7 @@ def main(argv: list[str]) -> int:
 
     services.recovery = Recovery.for_session(services.session)
     if services.images and not services.ascii_only:
-        from soundsync_tui.images.graphics import choose_protocol
+        from soundsync_tui.widgets.graphics import choose_protocol
 
         services.graphics = choose_protocol()
     app = make_app(services)

@@ -14,6 +14,7 @@ block).  Exit 1 when the edit cannot be made, 2 on bad usage.
 
 from __future__ import annotations
 
+from soundsync_tui.commands import UsageError
 from soundsync_tui.model.edits import DeleteEvents, InsertEvent, MoveEvents
 from soundsync_tui.model.track import SMOOTH_TYPES
 
@@ -84,8 +85,6 @@ def _check_key(args, track) -> str | None:
 
 def run(args) -> int:
     """Make the edit and save; 1 when it cannot be made."""
-    from soundsync_tui.cli import UsageError
-
     command = f"event {args.action}"
     track = open_track(command, args.track)
     if track is None:

@@ -8,6 +8,7 @@ frames; refused when two events of a keytrack would share a frame).
 
 from __future__ import annotations
 
+from soundsync_tui.commands import UsageError
 from soundsync_tui.model.edits import ChangeFps
 
 from ._files import apply_and_save, number_arg, open_track, usage_value
@@ -36,7 +37,6 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     """Change the rate and save; 1 when it cannot be done."""
-    from soundsync_tui.cli import UsageError
     from soundsync_tui.model.timing import check_fps
 
     track = open_track("fps", args.track)

@@ -12,6 +12,7 @@ import os
 import shutil
 import sys
 
+from soundsync_tui.commands import UsageError
 from soundsync_tui.images.labels import printable
 from soundsync_tui.images.load import ImageLoadError, load_image
 from soundsync_tui.images.render import image_cells, render_cells, to_ansi
@@ -47,8 +48,6 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     """Print the image; 1 when it cannot be loaded, 2 on bad sizes."""
-    from soundsync_tui.cli import UsageError
-
     if args.width is not None and not 1 <= args.width <= 1000:
         raise UsageError("--width must be between 1 and 1000")
     if args.height is not None and not 1 <= args.height <= 1000:

@@ -7,6 +7,7 @@ timecodes or seconds (``1.5s``).  Written atomically; only those lines change.
 
 from __future__ import annotations
 
+from soundsync_tui.commands import UsageError
 from soundsync_tui.model.edits import DeleteMarks, InsertMark
 from soundsync_tui.model.track import mark_problem
 
@@ -27,8 +28,6 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     """Make the edit and save; 1 when it cannot be made."""
-    from soundsync_tui.cli import UsageError
-
     command = f"mark {args.action}"
     track = open_track(command, args.track)
     if track is None:

@@ -7,6 +7,7 @@ event would land on a frame another event keeps or before frame 0.
 
 from __future__ import annotations
 
+from soundsync_tui.commands import UsageError
 from soundsync_tui.model.edits import ShiftRange
 
 from ._files import apply_and_save, frame_arg, number_arg, open_track, usage_value
@@ -22,8 +23,6 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     """Shift and save; 1 when the shift cannot be made."""
-    from soundsync_tui.cli import UsageError
-
     track = open_track("shift", args.track)
     if track is None:
         return 1

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from soundsync_tui.images.demo_art import DEMO_PIX
-from soundsync_tui.images.graphics import choose_protocol
 from soundsync_tui.images.sequence import find_sequence
+from soundsync_tui.widgets.graphics import choose_protocol
 
 
 def test_demo_reference_sequence():
