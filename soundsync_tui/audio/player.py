@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import contextlib
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -141,7 +142,7 @@ class RealPlayer:
         self.device = device
         self.available = True
         self.reason = f"playing on {device.name}"
-        self._stream = None
+        self._stream: Any = None  # a sounddevice.OutputStream (no type information)
         self._renderer: Renderer | None = None
         self._silent: SilentPlayer | None = None
         self.rate = 0

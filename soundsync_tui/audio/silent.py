@@ -95,7 +95,7 @@ class SilentPlayer:
         v = self._voice
         if v is None:
             return False
-        return v.loop or self._elapsed_samples() < (v.end - v.start)
+        return v.loop or self._elapsed_samples(v) < (v.end - v.start)
 
     @property
     def position(self) -> int:
@@ -103,7 +103,7 @@ class SilentPlayer:
         v = self._voice
         if v is None:
             return self._last
-        travelled = self._elapsed_samples()
+        travelled = self._elapsed_samples(v)
         span = v.end - v.start
         if v.loop:
             travelled %= span
@@ -125,8 +125,8 @@ class SilentPlayer:
         self._voice = voice
         self._t0 = time.perf_counter()
 
-    def _elapsed_samples(self) -> float:
-        v = self._voice
+    def _elapsed_samples(self, v: Voice) -> float:
+        """Samples travelled since voice ``v`` (the one playing) started."""
         return (time.perf_counter() - self._t0) * self.rate * abs(v.step)
 
     def __enter__(self):

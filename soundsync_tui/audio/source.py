@@ -157,7 +157,7 @@ class SoundSource:
                     got = len(self._file.read(len(out), dtype=want, out=out))
             except _OPEN_ERRORS as exc:
                 self._reopen()  # libsndfile's handle may be unusable after a failed read
-                raise SoundError(self.path, f"cannot read samples: {_clean(exc)}") from exc
+                raise SoundError(self.path, f"cannot read samples: {_clean(str(exc))}") from exc
         return got
 
     def _reopen(self) -> None:
@@ -217,7 +217,7 @@ def open_sound(path: str | os.PathLike) -> SoundSource:
     try:
         handle = sf.SoundFile(str(p))
     except _OPEN_ERRORS as exc:
-        reason = _clean(exc)
+        reason = _clean(str(exc))
         # soundfile prefixes "Error opening '<path>': "; keep libsndfile's part.
         if ": " in reason and reason.startswith("Error opening"):
             reason = reason.split("': ", 1)[-1]

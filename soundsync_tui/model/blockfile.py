@@ -114,9 +114,10 @@ class Block:
 
     def __init__(self, begin: Line, children=None, end: Line | None = None):
         self.begin = begin
-        self._children = [] if children is None else children
+        self._children: list | None = [] if children is None else children
         self.end = end
-        self._lazy = None
+        # (text, first line number, number of lines) while the content is kept as text
+        self._lazy: tuple[str, int, int] | None = None
 
     @property
     def children(self) -> list:
@@ -125,6 +126,7 @@ class Block:
             with _MAKING:  # two threads reading at once make the lines once
                 c = self._children
                 if c is None:
+                    assert self._lazy is not None  # no children: kept as text
                     c = self._children = materialize(*self._lazy[:2])
                     self._lazy = None
         return c
@@ -138,6 +140,7 @@ class Block:
         """Up to ``n`` first children, without turning kept text into lines."""
         if self._children is not None:
             return self._children[:n]
+        assert self._lazy is not None  # no children: kept as text
         text, first, _ = self._lazy
         cut = 0
         for _ in range(n):
@@ -193,7 +196,7 @@ class Document:
         """The file's line ending (the more frequent of LF and CRLF)."""
         if self._eol is not None:
             return self._eol
-        counts = Counter()
+        counts: Counter[str] = Counter()
         for i, line in enumerate(self.sample_lines()):
             if line.eol:
                 counts[line.eol] += 1
@@ -295,6 +298,7 @@ def dump(doc: Document) -> str:
     parts = [doc.bom]
     append = parts.append
     open_end = False
+    lines: tuple[Line, ...]
     stack = [iter(doc.children)]
     while stack:
         node = next(stack[-1], None)
@@ -347,7 +351,7 @@ def gc_paused():
 
 def lines_of(raws: list[str], first: int, crlf: bool) -> list[Line]:
     """Lines of plain text ``raws`` (without ``\\n``), numbered from ``first``."""
-    out = []
+    out: list[Line] = []
     append = out.append
     new = Line.__new__
     kinds = _KINDS

@@ -77,16 +77,17 @@ def parse(data: bytes | str, path: str = "<text>") -> Document:
     text, bad_utf8 = decode(data)
     rep = Reporter(path)
     bom = ""
+    raw = data if isinstance(data, bytes) else None  # checked for plainness when given
     if text.startswith("\ufeff"):
         bom, text = "\ufeff", text[1:]
-        data = None
+        raw = None
     eol = "\n"
     if "\r" in text:
         crlf_n = text.count("\r\n")
         if crlf_n > text.count("\n") - crlf_n:
             eol = "\r\n"
     with gc_paused():
-        if not bad_utf8 and is_plain(text, data if isinstance(data, bytes) else None):
+        if not bad_utf8 and is_plain(text, raw):
             root = _parse_plain(text, rep)
         else:
             root = _parse_lines(text, rep, bad_utf8)
@@ -159,8 +160,9 @@ def _parse_plain(text: str, rep: Reporter) -> list:
                 builder.children.extend(lines_of(raws, lineno, crlf))
         builder.place(line)
         opened = None
-        if line.kind == BEGIN and not builder.overflow and builder.stack[-1][0].begin is line:
-            opened = builder.stack[-1][0]
+        top = builder.stack[-1][0]
+        if line.kind == BEGIN and not builder.overflow and top is not None and top.begin is line:
+            opened = top
         pos, lineno = after, lineno + gap_lines + 1
     if pos < len(text):
         raws = text[pos:].split("\n")
@@ -220,6 +222,7 @@ def _parse_lines(text: str, rep: Reporter, bad_utf8: bool) -> list:
             line.kind = BLANK
             builder.children.append(line)
     if last:
+        assert line is not None  # the last line is in raws
         if line.raw != last:
             # a last line ending in a lone "\r" (a CRLF file cut short): the
             # "\r" is its line ending, kept on save, and worth a warning
@@ -265,10 +268,10 @@ class _Builder:
                 return
             if len(line.tokens) < 2:
                 rep.error(line.lineno, 1, "block-without-name", "'begin' without a block name")
-            block = Block(line)
-            self.children.append(block)
-            stack.append((block, block._children))
-            self.children = block._children
+            children: list = []
+            self.children.append(Block(line, children))
+            stack.append((self.children[-1], children))
+            self.children = children
             return
         # END
         if self.overflow:
@@ -281,13 +284,16 @@ class _Builder:
             return
         words = line.tokens[1:]
         block = stack[-1][0]
+        assert block is not None  # only the root's entry has none, and len(stack) > 1
         if words and words != block.words:
             # does it close an outer block?  Then the inner ones were never closed.
             for depth in range(len(stack) - 2, 0, -1):
                 outer = stack[depth][0]
+                assert outer is not None  # depth >= 1
                 if words == outer.words:
                     while len(stack) - 1 > depth:
                         inner = stack.pop()[0]
+                        assert inner is not None
                         rep.error(
                             inner.begin.lineno,
                             1,
@@ -311,6 +317,7 @@ class _Builder:
 
     def finish(self, last_lineno: int) -> None:
         for block, _ in self.stack[1:]:
+            assert block is not None  # past the root's entry
             self.rep.error(
                 block.begin.lineno,
                 1,

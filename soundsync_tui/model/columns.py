@@ -7,6 +7,7 @@ import math
 import re
 from itertools import islice
 from operator import lt
+from typing import cast
 
 from .numbers import parse_number
 
@@ -50,8 +51,11 @@ def read_columns(text: str, n: int):
     if "".join(raw_frames).isdigit():  # ASCII digits only: the text is plain
         frames = list(map(float, raw_frames))
     else:
-        frames = list(map(parse_number, raw_frames))
-        if None in frames or min(frames) < 0:
+        parsed = list(map(parse_number, raw_frames))
+        if None in parsed:
+            return None
+        frames = cast("list[float]", parsed)  # no None in it
+        if min(frames) < 0:
             return None
     if not all(map(lt, frames, islice(frames, 1, None))) or frames[-1] == math.inf:
         return None  # not strictly ascending (unsorted, a frame twice), or too many digits

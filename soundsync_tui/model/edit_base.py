@@ -210,6 +210,7 @@ def _add_block(edit: Edit, doc, words: list[str], index: int | None = None) -> B
         last = doc.last_line()
         if last is not None and last.eol in ("", "\r"):
             if last.eol == "":  # keep the file without a final newline
+                assert block.end is not None  # a new block has its end line
                 block.end.eol = ""
             edit.step(_SetEol(last, eol))
     edit.step(_Insert(top, index, nodes))

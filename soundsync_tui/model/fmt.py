@@ -11,6 +11,8 @@ layout changes: the tokens, and their order outside keytracks, stay the same.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 from .blockfile import BLANK, COMMENT, Block, Document, Line
 from .blockparse import parse
 from .numbers import parse_number
@@ -21,7 +23,8 @@ STRUCTURE_CODES = frozenset({"unclosed-block", "unmatched-end", "end-mismatch", 
 def _sorted_events(children: list) -> list:
     """``children`` of a keytrack with its event lines sorted by frame, each
     taking the place of an event line (other lines stay where they are)."""
-    slots, events = [], []
+    slots: list[int] = []
+    events: list[tuple[float, int, Line]] = []
     for i, child in enumerate(children):
         if (
             child.__class__ is Line
@@ -72,7 +75,7 @@ def format_text(doc: Document) -> str:
         blank_pending = False
         out.append("\t" * depth + text + eol)
 
-    stack = [(iter(doc.children), 0, None)]
+    stack: list[tuple[Iterator, int, Block | None]] = [(iter(doc.children), 0, None)]
     while stack:
         it, depth, block = stack[-1]
         node = next(it, None)

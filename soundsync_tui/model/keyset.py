@@ -116,6 +116,7 @@ def missing_images(ks: KeysetFile, project: Project) -> list[Diagnostic]:
             except NameEscapes:
                 continue  # already an error of the file itself
             if not is_file(path):
+                assert key.line is not None  # a key read from the file
                 rep.warning(
                     key.line.lineno,
                     key.line.column(3),
@@ -183,26 +184,29 @@ def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
         if len(sets) == 1:
             ks.sets[name] = sets[0]
             continue
-        lines = [s.block.begin.lineno for s in sets]
+        blocks = [s.block for s in sets if s.block is not None]  # all: read from the file
+        lines = [b.begin.lineno for b in blocks]
         ks.rejected[name] = lines
         where = ", ".join(str(n) for n in lines)
-        for s in sets:
+        for block in blocks:
             rep.error(
-                s.block.begin.lineno,
-                s.block.begin.column(2),
+                block.begin.lineno,
+                block.begin.column(2),
                 "duplicate-keyset",
                 f"'{name}' is defined more than once (lines {where}); it is not loaded",
             )
     if wires:
         ks.wire = wires[0]
+        first = wires[0].line
         for w in wires[1:]:
+            assert first is not None and w.line is not None  # wires read from the file
             if w.neutral_frame != wires[0].neutral_frame:
                 rep.error(
                     w.line.lineno,
                     w.line.column(2),
                     "neutral-frame",
                     f"neutral frame {w.line.tokens[2]} differs from "
-                    f"{wires[0].line.tokens[2]} (line {wires[0].line.lineno}): "
+                    f"{first.tokens[2]} (line {first.lineno}): "
                     "all keysets must share one neutral frame",
                 )
             else:
@@ -210,7 +214,7 @@ def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
                     w.line.lineno,
                     1,
                     "duplicate-statement",
-                    f"a second 'wire' line; the first (line {wires[0].line.lineno}) is used",
+                    f"a second 'wire' line; the first (line {first.lineno}) is used",
                 )
     else:
         rep.warning(1, 1, "missing-wire", "no 'wire <wirefile> <neutral-frame>' line")

@@ -65,7 +65,9 @@ class Keytrack:
         self.name = name
         self.block = block
         self._events: list[Event] = []
-        self._columns = None  # keys, smooths and values until events are made
+        # keys, smooths and values until events are made, and the set of the keys
+        self._columns: tuple | None = None
+        self._key_set: set[str] = set()
         self.frames: list[float] = []
 
     @property
@@ -90,6 +92,7 @@ class Keytrack:
             if self._columns is None:
                 return
             keys, smooths, (raw_values, numbers) = self._columns
+            assert self.block is not None  # columns are read from a block
             lines = self.block.children
             with gc_paused():
                 values = map(numbers.__getitem__, raw_values)

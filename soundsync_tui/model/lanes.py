@@ -114,7 +114,8 @@ class LaneChange:
             (item, {k: _as_written(k, v) for k, v in fields.items()}) for item, fields in changes
         ]
         self.label = label
-        self._saved = None
+        # (children, items, changed lines, added lines) before apply, for revert
+        self._saved: tuple[list, list, list, list] | None = None
 
     # -- checks ----------------------------------------------------------
     def _check(self) -> None:
@@ -233,6 +234,7 @@ class LaneChange:
         lane.set_items(items)
 
     def revert(self) -> None:
+        assert self._saved is not None  # applied before
         children, items, changed, added = self._saved
         block = self.lane.block
         block.children[:] = children

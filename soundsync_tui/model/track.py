@@ -236,6 +236,7 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
         )
     existing = tf.keytrack(name)
     if existing is not None:
+        assert existing.block is not None  # read from the file
         rep.error(
             block.begin.lineno,
             block.begin.column(2),
@@ -245,7 +246,7 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
         )
         return
     kt = Keytrack(name, block)
-    if block._children is None:
+    if block._lazy is not None:  # content kept as text (no children yet)
         columns = read_columns(block._lazy[0], block._lazy[2])
         if columns is not None:
             kt.frames, kt._columns, kt._key_set = columns[0], columns[1:4], columns[4]
@@ -287,6 +288,7 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
     kt.frames = frames
     for a, b in zip(events, events[1:], strict=False):
         if a.frame == b.frame:
+            assert a.line is not None and b.line is not None  # events read from the file
             rep.error(
                 b.line.lineno,
                 b.line.column(1),
@@ -296,6 +298,7 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
             )
     if frames and frames[0] < 0:
         first = events[0]
+        assert first.line is not None  # read from the file
         rep.warning(
             first.line.lineno,
             first.line.column(1),

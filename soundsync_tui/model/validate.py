@@ -32,6 +32,7 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
     if keysets is None:
         if track.keytracks:
             kt = track.keytracks[0]
+            assert kt.block is not None  # keytracks read from the file
             rep.warning(
                 kt.block.begin.lineno,
                 1,
@@ -42,6 +43,7 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
         return rep.finish()
     for kt in track.keytracks:
         ks = keysets.sets.get(kt.name)
+        assert kt.block is not None  # keytracks read from the file
         begin = kt.block.begin
         if ks is None:
             if kt.name in keysets.rejected:
@@ -60,6 +62,7 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
             continue
         for ev in kt.events:
             if ev.key in unknown:
+                assert ev.line is not None  # events read from the file
                 rep.error(
                     ev.line.lineno,
                     ev.line.column(2),
