@@ -106,8 +106,7 @@ class Block:
 
     A block read from plain text without nested blocks keeps its content as
     text (``_lazy``: the text, its first line number and its number of lines)
-    until ``children`` is
-    first read; :func:`dump` writes that text back as it is.
+    until ``children`` is first read; :func:`dump` writes that text back as it is.
     """
 
     __slots__ = ("begin", "_children", "end", "_lazy")
