@@ -3,6 +3,7 @@ not check: module sizes, and that importing the core leaves the UI unloaded."""
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -57,3 +58,16 @@ print(len(names), " ".join(loaded))
     count, _, loaded = out.stdout.strip().partition(" ")
     assert int(count) > 40  # every module of the core was imported
     assert loaded == ""
+
+
+def test_every_format_note_the_code_cites_is_in_docs_format_md():
+    notes = (ROOT / "docs" / "format.md").read_text(encoding="utf-8")
+    written = set(re.findall(r"^### §(\d+)\. ", notes, flags=re.M))
+    cited = {}
+    for path in [*PACKAGE.rglob("*.py"), *(ROOT / "tests").rglob("*.py")]:
+        text = path.read_text(encoding="utf-8")
+        for group in re.findall(r"FORMAT-NOTES((?:[\s,]+§\d+)+)", text):
+            for n in re.findall(r"§(\d+)", group):
+                cited.setdefault(n, path.relative_to(ROOT))
+    assert {"1", "10", "13"} <= set(cited)  # the scan finds the citations
+    assert {n: str(p) for n, p in cited.items() if n not in written} == {}
