@@ -103,7 +103,7 @@ class SilentPlayer:
         v = self._voice
         if v is None:
             return False
-        return v.loop or self._elapsed_samples() < (v.end - v.start)
+        return v.loop or self._elapsed_samples(v) < (v.end - v.start)
 
     @property
     def position(self) -> int:
@@ -111,7 +111,7 @@ class SilentPlayer:
         v = self._voice
         if v is None:
             return self._last
-        travelled = self._elapsed_samples()
+        travelled = self._elapsed_samples(v)
         span = v.end - v.start
         if v.loop:
             travelled %= span
@@ -133,8 +133,8 @@ class SilentPlayer:
         self._voice = voice
         self._t0 = self._clock()
 
-    def _elapsed_samples(self) -> float:
-        v = self._voice
+    def _elapsed_samples(self, v: Voice) -> float:
+        """Samples travelled since voice ``v`` (the one playing) started."""
         return (self._clock() - self._t0) * self.rate * abs(v.step)
 
     def __enter__(self):

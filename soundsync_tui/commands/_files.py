@@ -7,10 +7,12 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from soundsync_tui.commands import UsageError
 from soundsync_tui.model import timing
-from soundsync_tui.model.blockfile import Document, parse
+from soundsync_tui.model.blockfile import Document
+from soundsync_tui.model.blockparse import parse
 from soundsync_tui.model.diagnostics import Diagnostic, printable
-from soundsync_tui.model.keyset import KeysetFile, load_keyset, read_keyset
+from soundsync_tui.model.keyset import KeysetFile, read_keyset
 from soundsync_tui.model.numbers import parse_number
 from soundsync_tui.model.project import Project
 from soundsync_tui.model.sniff import KEYSET, SOUND, TRACK, Sniffed, sniff_bytes, sniff_path
@@ -119,13 +121,6 @@ def keyset_for(
     return find_keyset_for(track, project, nogeom=nogeom)
 
 
-def load_keyset_file(path, *, nogeom: bool = True) -> KeysetFile:
-    try:
-        return load_keyset(path, nogeom=nogeom)
-    except OSError as exc:
-        raise FileProblem(f"{path}: cannot be read ({exc.strerror or exc})") from None
-
-
 def frame_arg(text: str, fps: float) -> float:
     """A frame given on the command line: a number (``24``, ``12.5``), a timecode
     (``00:00:01:00``) or seconds (``1.5s``).  ``ValueError`` otherwise."""
@@ -176,8 +171,6 @@ def apply_and_save(command: str, track: TrackFile, make_edit) -> int:
 
 def usage_value(parse, *args):
     """Call ``parse(*args)``; a ``ValueError`` becomes a usage error (exit 2)."""
-    from soundsync_tui.cli import UsageError
-
     try:
         return parse(*args)
     except ValueError as exc:

@@ -18,7 +18,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from soundsync_tui.cli import UsageError
+from soundsync_tui.commands import UsageError
 from soundsync_tui.model.text import shown
 
 

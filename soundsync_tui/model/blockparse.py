@@ -5,8 +5,9 @@ Two paths give the same tree:
 - *plain* text (ASCII printable, tabs, LF or CRLF: what the tools write) is
   cut at its ``begin``/``end`` lines only, found by one regular-expression
   scan; the content of a block without nested blocks is kept as its exact
-  text and turned into :class:`~.blockfile.Line` objects only when someone
-  reads ``block.children`` (``dump`` writes it back without doing so);
+  text and turned into :class:`~.blockfile.Line` objects (by
+  :func:`~.blockfile.materialize`) only when someone reads ``block.children``
+  (``dump`` writes it back without doing so);
 - any other text goes line by line, reporting control characters, invalid
   UTF-8 and lone carriage returns with their line and column.
 
@@ -16,13 +17,12 @@ paused while the many small objects of a large file are made.
 
 from __future__ import annotations
 
-import gc
 import re
-from contextlib import contextmanager
 
 from .blockfile import (
     _BAD_BYTE_RE,
     _CONTROL_RE,
+    _KINDS,
     _TOKEN_RE,
     BEGIN,
     BLANK,
@@ -33,29 +33,15 @@ from .blockfile import (
     Block,
     Document,
     Line,
-    decode,
+    gc_paused,
+    lines_of,
 )
 from .diagnostics import Reporter
 
-_KINDS = {"begin": BEGIN, "end": END}
 _PRINTABLE_ASCII = bytes(range(0x20, 0x7F)) + b"\t\n"
 # a line (after a newline) whose first token is begin or end
 _STRUCT_RE = re.compile(r"\n[ \t]*(?:begin|end)(?=[ \t\r\n]|\Z)")
 _FIRST_STRUCT_RE = re.compile(r"[ \t]*(?:begin|end)(?=[ \t\r\n]|\Z)")
-
-
-@contextmanager
-def gc_paused():
-    """Pause the cyclic garbage collector (it would rescan every new object of
-    a large file many times over); restore it afterwards."""
-    if not gc.isenabled():
-        yield
-        return
-    gc.disable()
-    try:
-        yield
-    finally:
-        gc.enable()
 
 
 def is_plain(text: str, data: bytes | None = None) -> bool:
@@ -75,22 +61,33 @@ def is_plain(text: str, data: bytes | None = None) -> bool:
     return rest.count(b"\r") == len(rest) and text.count("\r") == text.count("\r\n")
 
 
+def decode(data: bytes | str) -> tuple[str, bool]:
+    """Text of ``data`` and whether it held bytes that are not UTF-8 (kept)."""
+    if isinstance(data, str):
+        return data, False
+    try:
+        return data.decode("utf-8"), False
+    except UnicodeDecodeError:
+        return data.decode("utf-8", "surrogateescape"), True
+
+
 def parse(data: bytes | str, path: str = "<text>") -> Document:
     """Parse ``data`` into a lossless :class:`~.blockfile.Document`.  Never
     raises on content: problems become the document's diagnostics."""
     text, bad_utf8 = decode(data)
     rep = Reporter(path)
     bom = ""
+    raw = data if isinstance(data, bytes) else None  # checked for plainness when given
     if text.startswith("\ufeff"):
         bom, text = "\ufeff", text[1:]
-        data = None
+        raw = None
     eol = "\n"
     if "\r" in text:
         crlf_n = text.count("\r\n")
         if crlf_n > text.count("\n") - crlf_n:
             eol = "\r\n"
     with gc_paused():
-        if not bad_utf8 and is_plain(text, data if isinstance(data, bytes) else None):
+        if not bad_utf8 and is_plain(text, raw):
             root = _parse_plain(text, rep)
         else:
             root = _parse_lines(text, rep, bad_utf8)
@@ -122,41 +119,6 @@ def structural_starts(text: str) -> list[int]:
             i = find(word, after)
     starts.sort()
     return starts
-
-
-def lines_of(raws: list[str], first: int, crlf: bool) -> list[Line]:
-    """Lines of plain text ``raws`` (without ``\\n``), numbered from ``first``."""
-    out = []
-    append = out.append
-    new = Line.__new__
-    kinds = _KINDS
-    for raw in raws:
-        line = new(Line)
-        if crlf and raw[-1:] == "\r":
-            raw = raw[:-1]
-            line.eol = "\r\n"
-        else:
-            line.eol = "\n"
-        line.raw = raw
-        line.lineno = first
-        first += 1
-        tokens = line.tokens = raw.split()
-        if tokens:
-            head = tokens[0]
-            kind = kinds.get(head, STATEMENT)
-            line.kind = COMMENT if kind == STATEMENT and head[0] == "#" else kind
-        else:
-            line.kind = BLANK
-        append(line)
-    return out
-
-
-def materialize(text: str, first: int) -> list[Line]:
-    """The lines of a block's content kept as text (see :class:`~.blockfile.Block`)."""
-    raws = text.split("\n")
-    raws.pop()  # the content always ends with its last line's newline
-    with gc_paused():
-        return lines_of(raws, first, "\r" in text)
 
 
 def _structural_line(text: str, start: int, lineno: int, crlf: bool) -> tuple[Line, int]:
@@ -198,8 +160,9 @@ def _parse_plain(text: str, rep: Reporter) -> list:
                 builder.children.extend(lines_of(raws, lineno, crlf))
         builder.place(line)
         opened = None
-        if line.kind == BEGIN and not builder.overflow and builder.stack[-1][0].begin is line:
-            opened = builder.stack[-1][0]
+        top = builder.stack[-1][0]
+        if line.kind == BEGIN and not builder.overflow and top is not None and top.begin is line:
+            opened = top
         pos, lineno = after, lineno + gap_lines + 1
     if pos < len(text):
         raws = text[pos:].split("\n")
@@ -259,6 +222,7 @@ def _parse_lines(text: str, rep: Reporter, bad_utf8: bool) -> list:
             line.kind = BLANK
             builder.children.append(line)
     if last:
+        assert line is not None  # the last line is in raws
         if line.raw != last:
             # a last line ending in a lone "\r" (a CRLF file cut short): the
             # "\r" is its line ending, kept on save, and worth a warning
@@ -304,10 +268,10 @@ class _Builder:
                 return
             if len(line.tokens) < 2:
                 rep.error(line.lineno, 1, "block-without-name", "'begin' without a block name")
-            block = Block(line)
-            self.children.append(block)
-            stack.append((block, block._children))
-            self.children = block._children
+            children: list = []
+            self.children.append(Block(line, children))
+            stack.append((self.children[-1], children))
+            self.children = children
             return
         # END
         if self.overflow:
@@ -320,13 +284,16 @@ class _Builder:
             return
         words = line.tokens[1:]
         block = stack[-1][0]
+        assert block is not None  # only the root's entry has none, and len(stack) > 1
         if words and words != block.words:
             # does it close an outer block?  Then the inner ones were never closed.
             for depth in range(len(stack) - 2, 0, -1):
                 outer = stack[depth][0]
+                assert outer is not None  # depth >= 1
                 if words == outer.words:
                     while len(stack) - 1 > depth:
                         inner = stack.pop()[0]
+                        assert inner is not None
                         rep.error(
                             inner.begin.lineno,
                             1,
@@ -350,6 +317,7 @@ class _Builder:
 
     def finish(self, last_lineno: int) -> None:
         for block, _ in self.stack[1:]:
+            assert block is not None  # past the root's entry
             self.rep.error(
                 block.begin.lineno,
                 1,

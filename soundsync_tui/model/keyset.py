@@ -10,10 +10,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .blockfile import BEGIN, STATEMENT, Block, Document, Line, parse
+from .blockfile import BEGIN, STATEMENT, Block, Document, Line
+from .blockparse import parse
 from .diagnostics import Diagnostic, Reporter
 from .names import name_problem
 from .numbers import number_problem, parse_number
+from .project import NameEscapes, Project, is_file
 from .recognizer_links import RecognizerConfig, read_recognizer
 
 
@@ -88,19 +90,40 @@ def parse_keyset(data: bytes | str, path: str = "<text>", *, nogeom: bool = True
     return read_keyset(parse(data, path), nogeom=nogeom)
 
 
-def load_keyset(path, *, nogeom: bool = True, project=None) -> KeysetFile:
+def load_keyset(path, *, nogeom: bool = True, project: Project | None = None) -> KeysetFile:
     """Read the keyset file at ``path``.  With ``project`` (a
     :class:`~.project.Project`), images that cannot be found there are added
     to its diagnostics as warnings."""
     path = Path(path)
     ks = parse_keyset(path.read_bytes(), str(path), nogeom=nogeom)
     if project is not None:
-        from .validate import check_project_files
-
         ks.diagnostics = sorted(
-            ks.diagnostics + check_project_files(ks, project), key=lambda d: (d.line, d.column)
+            ks.diagnostics + missing_images(ks, project), key=lambda d: (d.line, d.column)
         )
     return ks
+
+
+def missing_images(ks: KeysetFile, project: Project) -> list[Diagnostic]:
+    """``image-not-found`` warnings for the images of ``ks``'s keys that are not
+    in ``project``'s ``pix/`` (names that would leave it are errors of the file)."""
+    rep = Reporter(ks.path)
+    for keyset in ks.sets.values():
+        for key in keyset.keys:
+            if key.image is None:
+                continue
+            try:
+                path = project.image_path(key.image)
+            except NameEscapes:
+                continue  # already an error of the file itself
+            if not is_file(path):
+                assert key.line is not None  # a key read from the file
+                rep.warning(
+                    key.line.lineno,
+                    key.line.column(3),
+                    "image-not-found",
+                    f"image '{key.image}' of key '{key.name}' is not in {project.pix}",
+                )
+    return rep.finish()
 
 
 def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
@@ -109,7 +132,7 @@ def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
     Parameters
     ----------
     doc : Document
-        A tree from :func:`~.blockfile.parse`.
+        A tree from :func:`~.blockparse.parse`.
     nogeom : bool
         Without geometry (the terminal editor always is): a key without an
         image is an error.
@@ -161,26 +184,29 @@ def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
         if len(sets) == 1:
             ks.sets[name] = sets[0]
             continue
-        lines = [s.block.begin.lineno for s in sets]
+        blocks = [s.block for s in sets if s.block is not None]  # all: read from the file
+        lines = [b.begin.lineno for b in blocks]
         ks.rejected[name] = lines
         where = ", ".join(str(n) for n in lines)
-        for s in sets:
+        for block in blocks:
             rep.error(
-                s.block.begin.lineno,
-                s.block.begin.column(2),
+                block.begin.lineno,
+                block.begin.column(2),
                 "duplicate-keyset",
                 f"'{name}' is defined more than once (lines {where}); it is not loaded",
             )
     if wires:
         ks.wire = wires[0]
+        first = wires[0].line
         for w in wires[1:]:
+            assert first is not None and w.line is not None  # wires read from the file
             if w.neutral_frame != wires[0].neutral_frame:
                 rep.error(
                     w.line.lineno,
                     w.line.column(2),
                     "neutral-frame",
                     f"neutral frame {w.line.tokens[2]} differs from "
-                    f"{wires[0].line.tokens[2]} (line {wires[0].line.lineno}): "
+                    f"{first.tokens[2]} (line {first.lineno}): "
                     "all keysets must share one neutral frame",
                 )
             else:
@@ -188,7 +214,7 @@ def read_keyset(doc: Document, *, nogeom: bool = True) -> KeysetFile:
                     w.line.lineno,
                     1,
                     "duplicate-statement",
-                    f"a second 'wire' line; the first (line {wires[0].line.lineno}) is used",
+                    f"a second 'wire' line; the first (line {first.lineno}) is used",
                 )
     else:
         rep.warning(1, 1, "missing-wire", "no 'wire <wirefile> <neutral-frame>' line")

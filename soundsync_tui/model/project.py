@@ -89,7 +89,8 @@ class Project:
             folders.append(Path(near).resolve().parent)
         folders.append(self.root)
         seen: set[Path] = set()
-        first, rest = [], []
+        first: list[Path] = []
+        rest: list[Path] = []
         for folder in folders:
             try:
                 entries = sorted(folder.iterdir())

@@ -4,14 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .blockfile import dump
 from .diagnostics import Diagnostic, Reporter
-from .keyset import KeysetFile, load_keyset
+from .keyset import KeysetFile, load_keyset, missing_images, parse_keyset
 from .project import NameEscapes, Project, is_file
-
-# the keyset rule lives in .sniff (the one file-kind rule); kept here for old imports
-from .sniff import HEAD_BYTES as HEAD_BYTES
-from .sniff import looks_like_keyset as looks_like_keyset
-from .track import TrackFile
+from .track import TrackFile, parse_track
 
 
 def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Diagnostic]:
@@ -34,6 +31,7 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
     if keysets is None:
         if track.keytracks:
             kt = track.keytracks[0]
+            assert kt.block is not None  # keytracks read from the file
             rep.warning(
                 kt.block.begin.lineno,
                 1,
@@ -44,6 +42,7 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
         return rep.finish()
     for kt in track.keytracks:
         ks = keysets.sets.get(kt.name)
+        assert kt.block is not None  # keytracks read from the file
         begin = kt.block.begin
         if ks is None:
             if kt.name in keysets.rejected:
@@ -62,6 +61,7 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
             continue
         for ev in kt.events:
             if ev.key in unknown:
+                assert ev.line is not None  # events read from the file
                 rep.error(
                     ev.line.lineno,
                     ev.line.column(2),
@@ -113,24 +113,10 @@ def check_project_files(file, project: Project) -> list[Diagnostic]:
     list of Diagnostic
         ``image-not-found`` and ``sound-not-found`` warnings.
     """
-    rep = Reporter(file.path)
     if isinstance(file, KeysetFile):
-        for ks in file.sets.values():
-            for key in ks.keys:
-                if key.image is None:
-                    continue
-                try:
-                    path = project.image_path(key.image)
-                except NameEscapes:
-                    continue  # already an error of the file itself
-                if not is_file(path):
-                    rep.warning(
-                        key.line.lineno,
-                        key.line.column(3),
-                        "image-not-found",
-                        f"image '{key.image}' of key '{key.name}' is not in {project.pix}",
-                    )
-    elif isinstance(file, TrackFile) and file.sound and file.sound_line is not None:
+        return missing_images(file, project)
+    rep = Reporter(file.path)
+    if isinstance(file, TrackFile) and file.sound and file.sound_line is not None:
         try:
             path = project.sound_path(file.sound, file.path)
         except NameEscapes:
@@ -186,10 +172,6 @@ def fresh_diagnostics(file) -> list[Diagnostic]:
         Those of the file's current text, with its current line numbers (the
         text is read again; the file and its tree are left as they are).
     """
-    from .blockfile import dump
-    from .keyset import parse_keyset
-    from .track import parse_track
-
     text = dump(file.doc)
     if isinstance(file, KeysetFile):
         return parse_keyset(text, file.path).diagnostics

@@ -31,7 +31,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from ..model.blockfile import BEGIN, END, STATEMENT, Block, Line, parse
+from ..model.blockfile import BEGIN, END, STATEMENT, Block, Line
+from ..model.blockparse import parse
 from ..model.text import shown
 from .base import FloatSetting, IntSetting, OptionSetting, Setting, Spec, Target
 

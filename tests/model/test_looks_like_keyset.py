@@ -133,9 +133,3 @@ def test_only_the_head_is_read_and_a_cut_line_is_left_out():
 def test_odd_heads_never_raise(data):
     assert looks_like_keyset(data) is (data == b"wire")
 
-
-def test_the_old_import_is_the_same_rule():
-    from soundsync_tui.model import validate
-
-    assert validate.looks_like_keyset is looks_like_keyset
-    assert validate.HEAD_BYTES == HEAD_BYTES

@@ -2,7 +2,7 @@ import importlib.resources
 
 import pytest
 
-from soundsync_tui.model.blockfile import parse
+from soundsync_tui.model.blockparse import parse
 from soundsync_tui.recognizers.base import FloatSetting, IntSetting, OptionSetting, RecognizerError
 from soundsync_tui.recognizers.config import ConfigError, parse_config
 
