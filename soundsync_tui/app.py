@@ -12,7 +12,7 @@ from pathlib import Path
 from textual.app import App, SystemCommand
 from textual.screen import Screen
 
-from .images.labels import printable
+from .model.text import shown
 from .screens.editor import EditorScreen
 from .screens.keymap import KEYMAP, load_user_keymap
 from .session import Session
@@ -126,7 +126,7 @@ class Services:
                 if m.line.lineno == line:
                     s.set_lane(-1)
                     s.move_to(m.frame)
-        s.message = printable(str(diagnostic))
+        s.message = shown(str(diagnostic))
         screen.changed()
 
 

@@ -13,6 +13,8 @@ import argparse
 import importlib
 import sys
 
+from soundsync_tui.model.text import shown
+
 # name -> (module, one-line help)
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "check": ("check", "check keyset and track files; print FILE:LINE:COL diagnostics"),
@@ -34,8 +36,9 @@ class UsageError(Exception):
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str):  # argparse API
+        # the message quotes the arguments, which may hold escape sequences
         self.print_usage(sys.stderr)
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(2, f"{self.prog}: error: {shown(message)}\n")
 
 
 def _subcommand(name: str, argv: list[str]) -> int:
@@ -47,7 +50,7 @@ def _subcommand(name: str, argv: list[str]) -> int:
     try:
         return int(module.run(args) or 0)
     except UsageError as exc:
-        print(f"soundsync-tui {name}: error: {exc}", file=sys.stderr)
+        print(shown(f"soundsync-tui {name}: error: {exc}"), file=sys.stderr)
         return 2
 
 

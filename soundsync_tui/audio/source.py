@@ -22,6 +22,7 @@ import numpy as np
 import soundfile as sf
 
 from soundsync_tui.model import timing
+from soundsync_tui.model.text import shown
 
 MAX_CHANNELS = 32
 MIN_RATE = 1_000
@@ -42,11 +43,6 @@ class SoundError(Exception):
         self.path = str(path)
         self.reason = reason
         super().__init__(f"{self.path}: {reason}")
-
-
-def _clean(text: str) -> str:
-    """Drop control characters from a message that may quote file content."""
-    return "".join(ch if ch.isprintable() else "?" for ch in str(text))
 
 
 class SoundSource:
@@ -157,7 +153,7 @@ class SoundSource:
                     got = len(self._file.read(len(out), dtype=want, out=out))
             except _OPEN_ERRORS as exc:
                 self._reopen()  # libsndfile's handle may be unusable after a failed read
-                raise SoundError(self.path, f"cannot read samples: {_clean(exc)}") from exc
+                raise SoundError(self.path, f"cannot read samples: {shown(exc)}") from exc
         return got
 
     def _reopen(self) -> None:
@@ -217,7 +213,7 @@ def open_sound(path: str | os.PathLike) -> SoundSource:
     try:
         handle = sf.SoundFile(str(p))
     except _OPEN_ERRORS as exc:
-        reason = _clean(exc)
+        reason = shown(exc)
         # soundfile prefixes "Error opening '<path>': "; keep libsndfile's part.
         if ": " in reason and reason.startswith("Error opening"):
             reason = reason.split("': ", 1)[-1]

@@ -9,10 +9,11 @@ from pathlib import Path
 
 from soundsync_tui.model import timing
 from soundsync_tui.model.blockfile import Document, parse
-from soundsync_tui.model.diagnostics import Diagnostic, printable
+from soundsync_tui.model.diagnostics import Diagnostic
 from soundsync_tui.model.keyset import KeysetFile, load_keyset, read_keyset
 from soundsync_tui.model.numbers import parse_number
 from soundsync_tui.model.project import Project
+from soundsync_tui.model.text import shown, shown_lines
 from soundsync_tui.model.track import TrackFile, read_track
 from soundsync_tui.model.validate import find_keyset_for, looks_like_keyset
 
@@ -22,14 +23,18 @@ class FileProblem(Exception):
 
 
 def say(text: str, *, err: bool = False) -> None:
-    """Print ``text`` with anything unprintable escaped (text from files)."""
+    """Print ``text`` with anything unprintable escaped (text from files); its
+    own line breaks are kept, so a text that quotes a file name goes through
+    :func:`~soundsync_tui.model.text.shown` first (a newline in a name is then
+    shown as ``\\x0a``, not as a line of its own)."""
     stream = sys.stderr if err else sys.stdout
-    print("\n".join(printable(part) for part in text.split("\n")), file=stream)
+    print(shown_lines(text), file=stream)
 
 
 def fail(command: str, message: str) -> int:
-    """Print ``soundsync-tui COMMAND: error: MESSAGE`` on stderr; return 1."""
-    say(f"soundsync-tui {command}: error: {message}", err=True)
+    """Print ``soundsync-tui COMMAND: error: MESSAGE`` on stderr, as one line
+    (the message names files); return 1."""
+    say(shown(f"soundsync-tui {command}: error: {message}"), err=True)
     return 1
 
 
@@ -115,7 +120,7 @@ def number_arg(text: str, what: str) -> float:
 
 
 def format_diagnostic(d: Diagnostic) -> str:
-    return printable(str(d))
+    return shown(str(d))
 
 
 def open_track(command: str, path):
@@ -142,7 +147,7 @@ def apply_and_save(command: str, track: TrackFile, make_edit) -> int:
         save(track)
     except OSError as exc:
         return fail(command, f"{track.path}: cannot be written ({exc.strerror or exc})")
-    say(f"{track.path}: {edit.label}")
+    say(shown(f"{track.path}: {edit.label}"))
     return 0
 
 
@@ -153,4 +158,4 @@ def usage_value(parse, *args):
     try:
         return parse(*args)
     except ValueError as exc:
-        raise UsageError(printable(str(exc))) from None
+        raise UsageError(shown(str(exc))) from None

@@ -4,6 +4,21 @@ from __future__ import annotations
 
 import sys
 
+from soundsync_tui.model.text import shown
+
+
+def _check_usage(parser, argv: list[str]) -> None:
+    """Parse ``argv`` with the editor's ``parser``: bad usage exits 2 with
+    argparse's message, escaped (it quotes the arguments, which may hold
+    escape sequences)."""
+
+    def error(message: str):
+        parser.print_usage(sys.stderr)
+        parser.exit(2, f"{parser.prog}: error: {shown(message)}\n")
+
+    parser.error = error
+    parser.parse_args(argv)
+
 
 def main(argv: list[str]) -> int:
     from soundsync_tui.loading import LoadError, load_session, parser
@@ -13,17 +28,17 @@ def main(argv: list[str]) -> int:
 
         devices = list_devices()
         for d in devices:
-            print(d)
+            print(shown(d))
         if not devices:
             from soundsync_tui.audio.player import make_player
 
-            print(f"no output devices: {make_player().reason}")
+            print(shown(f"no output devices: {make_player().reason}"))
         return 0
-    parser()  # argparse errors exit 2 before anything opens
+    _check_usage(parser(), argv)  # argparse errors exit 2 before anything opens
     try:
         services = load_session(argv)
     except LoadError as exc:
-        print(f"soundsync-tui: {exc}", file=sys.stderr)
+        print(shown(f"soundsync-tui: {exc}"), file=sys.stderr)
         return 1
     from soundsync_tui.app import make_app
     from soundsync_tui.recovery import Recovery

@@ -14,6 +14,7 @@ import sys
 from soundsync_tui.model.diagnostics import ERROR
 from soundsync_tui.model.fmt import STRUCTURE_CODES, format_text
 from soundsync_tui.model.save import atomic_write
+from soundsync_tui.model.text import shown
 
 from ._files import FileProblem, fail, format_diagnostic, read_doc, say
 
@@ -45,9 +46,9 @@ def run(args) -> int:
             old = fh.read()
         if old != data:
             atomic_write(args.file, data)
-            say(f"reformatted {args.file}")
+            say(shown(f"reformatted {args.file}"))
         else:
-            say(f"{args.file} is already formatted")
+            say(shown(f"{args.file} is already formatted"))
     elif sys.stdout.isatty():
         for line in text.splitlines():
             say(line)

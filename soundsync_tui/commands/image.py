@@ -12,9 +12,9 @@ import os
 import shutil
 import sys
 
-from soundsync_tui.images.labels import printable
 from soundsync_tui.images.load import ImageLoadError, load_image
 from soundsync_tui.images.render import image_cells, render_cells, to_ansi
+from soundsync_tui.model.text import shown
 
 
 def add_arguments(parser) -> None:
@@ -56,7 +56,7 @@ def run(args) -> int:
     try:
         picture = load_image(args.file)
     except ImageLoadError as exc:
-        print(f"soundsync-tui image: error: {printable(str(exc))}", file=sys.stderr)
+        print(f"soundsync-tui image: error: {shown(str(exc))}", file=sys.stderr)
         return 1
     width = args.width
     if width is None:  # the terminal's width, never enlarging past a cell per pixel

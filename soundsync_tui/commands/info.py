@@ -13,6 +13,7 @@ import math
 from soundsync_tui.model import timing
 from soundsync_tui.model.diagnostics import ERROR
 from soundsync_tui.model.keyset import KeysetFile
+from soundsync_tui.model.text import shown
 from soundsync_tui.model.track import TrackFile
 
 from ._files import FileProblem, fail, keyset_for, read_any, say
@@ -154,5 +155,5 @@ def run(args) -> int:
             keysets = keyset_for(file, args.keyset)
         except FileProblem as exc:
             return fail("info", str(exc))
-    say("\n".join(summary(file, keysets)))
+    say("\n".join(shown(line) for line in summary(file, keysets)))  # one line each
     return 1 if any(d.severity == ERROR for d in file.diagnostics) else 0

@@ -8,7 +8,7 @@ timecodes or seconds (``1.5s``).  Written atomically; only those lines change.
 from __future__ import annotations
 
 from soundsync_tui.model.edits import DeleteMarks, InsertMark
-from soundsync_tui.model.track import mark_problem
+from soundsync_tui.model.text import mark_problem
 
 from ._files import apply_and_save, fail, frame_arg, open_track, usage_value
 

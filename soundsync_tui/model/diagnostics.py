@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
+from .text import shown
+
 ERROR = "error"
 WARNING = "warning"
 
@@ -82,27 +84,6 @@ class Diagnostic:
         return self.severity == ERROR
 
 
-def printable(text: str) -> str:
-    """``text`` with every character that is not printable (control, format,
-    separator other than the space, lone surrogates from invalid UTF-8) shown as
-    an escape such as ``\\x1b`` or ``\\u202e``, so it is safe on a terminal."""
-    if text.isprintable():
-        return text
-    out = []
-    for c in text:
-        if c.isprintable():
-            out.append(c)
-        else:
-            n = ord(c)
-            if 0xDC80 <= n <= 0xDCFF:  # an invalid byte kept by surrogateescape
-                out.append(f"\\x{n - 0xDC00:02x}")
-            elif n < 0x100:
-                out.append(f"\\x{n:02x}")
-            else:
-                out.append(f"\\u{n:04x}")
-    return "".join(out)
-
-
 class Reporter:
     """Collects diagnostics for one file, capping each code so a hostile file
     (a million bad lines) cannot flood the output."""
@@ -124,7 +105,7 @@ class Reporter:
                 self._first_dropped[code] = (line, column, severity)
             self._dropped[code] = self._dropped.get(code, 0) + 1
             return
-        self.items.append(Diagnostic(self.path, line, column, severity, code, printable(message)))
+        self.items.append(Diagnostic(self.path, line, column, severity, code, shown(message)))
 
     def error(self, line: int, column: int, code: str, message: str) -> None:
         self.add(line, column, ERROR, code, message)

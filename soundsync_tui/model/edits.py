@@ -24,7 +24,8 @@ from .edit_base import (
 )
 from .lanes import EventLane, LaneChange, MarkLane
 from .range_edits import ChangeFps, ReplaceRange, SetRecognizerConfig, ShiftRange
-from .track import Event, Mark, TrackFile, mark_problem
+from .text import mark_problem
+from .track import Event, Mark, TrackFile
 
 __all__ = [
     "Edit",

@@ -25,7 +25,8 @@ from .edit_base import (
 )
 from .lanes import EventLane, LaneChange, MarkLane
 from .recognizer_links import Link, RecognizerConfig
-from .track import Event, Mark, TrackFile, mark_problem
+from .text import mark_problem
+from .track import Event, Mark, TrackFile
 
 __all__ = ["ShiftRange", "ChangeFps", "ReplaceRange", "SetRecognizerConfig"]
 

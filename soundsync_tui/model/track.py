@@ -7,7 +7,6 @@ read from; edits (:mod:`.edits`) change the view and the tree together.
 
 from __future__ import annotations
 
-import unicodedata
 from bisect import bisect_left, bisect_right
 from pathlib import Path
 
@@ -19,6 +18,7 @@ from .keytrack import _SMOOTH, SMOOTH_TYPES, Event, Keytrack, Mark
 from .names import name_problem
 from .numbers import number_problem, parse_number
 from .recognizer_links import RecognizerConfig, read_recognizer
+from .text import mark_problem
 
 __all__ = [
     "SMOOTH_TYPES",
@@ -30,7 +30,6 @@ __all__ = [
     "load_track",
     "new_track",
     "read_track",
-    "mark_problem",
 ]
 
 
@@ -364,16 +363,6 @@ def _read_event_slow(line: Line, track: str, rep: Reporter) -> Event | None:
             line.lineno, line.column(5), "bad-arguments", "extra words after the value are ignored"
         )
     return Event(frame, t[2], smooth, value, line)
-
-
-def mark_problem(char: str) -> str | None:
-    """Why ``char`` cannot be a mark (one printable, non-space character), or None."""
-    if len(char) != 1:
-        return f"a mark is one character, not '{char}' ({len(char)} characters)"
-    cat = unicodedata.category(char)
-    if cat[0] in "CZ" or cat in ("Mn", "Me", "Mc"):
-        return f"U+{ord(char):04X} is not a printable character"
-    return None
 
 
 def _read_marktrack(tf: TrackFile, block: Block, rep: Reporter) -> None:

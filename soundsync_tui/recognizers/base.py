@@ -19,6 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..model.text import mark_problem
+
 Progress = Callable[[float], None]
 Cancel = Callable[[], bool]
 
@@ -291,8 +293,11 @@ def _check_result(name: str, result, targets: set[str]) -> None:
             raise RecognizerError(f"recognizer {name!r} proposed an unusable match: {m!r}"[:300])
     for mk in result.marks:
         ok = isinstance(mk, MarkMatch) and isinstance(mk.frame, int | np.integer) and mk.frame >= 0
-        if not ok or not isinstance(mk.char, str) or len(mk.char) != 1 or not mk.char.isprintable():
-            raise RecognizerError(f"recognizer {name!r} proposed an unusable mark: {mk!r}"[:300])
+        problem = mark_problem(mk.char) if ok and isinstance(mk.char, str) else "not a mark"
+        if problem:
+            raise RecognizerError(
+                f"recognizer {name!r} proposed an unusable mark ({problem}): {mk!r}"[:300]
+            )
 
 
 class _Job:

@@ -1,6 +1,7 @@
 """Small modal dialogs: go to, edit an event, choose a key, confirm quit,
-fps choice.  Every text from a file is shown as Rich ``Text`` (the ctrl+o
-file picker is in file_picker.py)."""
+fps choice.  Every text from a file is shown as Rich ``Text``, escaped by
+:func:`~soundsync_tui.model.text.shown` (the ctrl+o file picker is in
+file_picker.py)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from textual.screen import ModalScreen
 from textual.widgets import Button, Input, Label, OptionList, Select
 from textual.widgets.option_list import Option
 
-from ..images.labels import printable
+from ..model.text import shown, shown_lines
 from ..model.track import SMOOTH_TYPES
 
 DIALOG_CSS = """
@@ -45,7 +46,7 @@ class TextPrompt(_Dialog):
 
     def compose(self) -> ComposeResult:
         with Vertical():
-            yield Label(Text(self.title_text))
+            yield Label(Text(shown_lines(self.title_text)))
             yield Input(value=self.value, placeholder=self.placeholder, id="prompt")
 
     def on_input_submitted(self, event: Input.Submitted) -> None:
@@ -63,7 +64,7 @@ class Choice(_Dialog):
 
     def compose(self) -> ComposeResult:
         with Vertical():
-            yield Label(Text(self.question))
+            yield Label(Text(shown_lines(self.question)))
             with Horizontal():
                 for ident, label in self.choices:
                     yield Button(label, id=ident)
@@ -86,11 +87,11 @@ class KeyChooser(_Dialog):
 
     def compose(self) -> ComposeResult:
         with Vertical():
-            yield Label(Text(f"key of {printable(self.keyset.name)}"))
+            yield Label(Text(f"key of {shown(self.keyset.name)}"))
             options = []
             for i, key in enumerate(self.keyset.keys):
                 t = Text(f"{i + 1 if i < 9 else ' '} ", style="bold")
-                t.append(printable(key.name))
+                t.append(shown(key.name))
                 options.append(Option(t, id=str(i)))
             yield OptionList(*options, id="keys")
 
@@ -114,7 +115,7 @@ class EventDialog(_Dialog):
             yield Label("key")
             keys = self.keys or [self.key]
             yield Select(
-                [(Text(printable(k)), k) for k in keys],
+                [(Text(shown(k)), k) for k in keys],
                 value=self.key if self.key in keys else keys[0],
                 allow_blank=False,
                 id="key",

@@ -10,7 +10,7 @@ from textual.containers import Horizontal, Vertical
 from textual.screen import Screen
 from textual.widgets import Footer, Static
 
-from ..images.labels import printable
+from ..model.text import mark_problem, shown
 from ..model.timing import parse_time
 from ..session import MARK_LANE
 from ..widgets.diagnostics_panel import DiagnosticsPanel
@@ -79,7 +79,7 @@ class EditorScreen(Screen):
             return text
         for i, key in enumerate(ks.keys[:9]):
             text.append(f"{i + 1} ", style="bold")
-            text.append(printable(key.name) + "\n")
+            text.append(shown(key.name) + "\n")
         return text
 
     async def reload(self, services) -> None:
@@ -327,8 +327,9 @@ class EditorScreen(Screen):
         event.prevent_default()
         char = event.character
         self.pending_mark = False
-        if not char or not char.isprintable() or char.isspace():
-            self.session.message = "a mark is one printable character"
+        problem = mark_problem(char) if char else "a mark is one printable character"
+        if problem:
+            self.session.message = problem
             self.changed(follow=False)
             return
         self._edit(self.session.insert_mark, char)

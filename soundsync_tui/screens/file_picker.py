@@ -32,7 +32,7 @@ from textual.strip import Strip
 from textual.widgets import Input, Label
 from textual.worker import get_current_worker
 
-from ..images.labels import printable
+from ..model.text import shown as printable
 
 TRACK_SUFFIXES = (".track",)
 KEYSET_SUFFIXES = (".keyset", ".ks")

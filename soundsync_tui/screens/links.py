@@ -20,9 +20,9 @@ from textual.strip import Strip
 from textual.widget import Widget
 from textual.widgets import Button, Label, Select
 
-from ..images.labels import printable
 from ..images.load import DEFAULT_CACHE, ThumbnailCache
 from ..model.recognizer_links import Link
+from ..model.text import shown
 from ..widgets.palette import image_strips
 
 IMAGE_SIZE = (8, 4)  # cells
@@ -67,7 +67,7 @@ class ImageBox(Widget):
         """Draw the image at ``path`` (loaded in a thread unless cached)."""
         self.path, self.empty, self.error = path, empty, None
         self._strips = None
-        self.tooltip = Text(printable(empty)) if empty and path is None else None
+        self.tooltip = Text(shown(empty)) if empty and path is None else None
         if path is not None:
             w, h = IMAGE_SIZE
             thumb = self.cache.peek(path, w, 2 * h)
@@ -91,7 +91,7 @@ class ImageBox(Widget):
         self._strips = image_strips(thumb, IMAGE_SIZE[0], IMAGE_SIZE[1], self.mode)
         self.error = thumb.error
         if thumb.error:
-            self.tooltip = Text(printable(thumb.error))
+            self.tooltip = Text(shown(thumb.error))
         self.refresh()
 
     def render_line(self, y: int) -> Strip:
@@ -101,7 +101,7 @@ class ImageBox(Widget):
             return self._strips[y].apply_style(base).adjust_cell_length(width, base)
         if self._strips is None:
             text = self.empty if self.path is None else ("loading" if y == 0 else "")
-            lines = Text(printable(text), style=base + Style(color="grey62")).wrap(
+            lines = Text(shown(text), style=base + Style(color="grey62")).wrap(
                 self.app.console, max(width, 1), overflow="ellipsis"
             )
             if y < len(lines):
@@ -185,7 +185,7 @@ class LinkDialog(ModalScreen):
         with Vertical():
             yield Label(
                 Text(
-                    f"Links of recognizer {printable(self.recognizer)}: each target to a keyshape",
+                    f"Links of recognizer {shown(self.recognizer)}: each target to a keyshape",
                     style="bold",
                 )
             )
@@ -194,13 +194,13 @@ class LinkDialog(ModalScreen):
                     with Horizontal(classes="link-row"):
                         if self.images and any(img is not None for _, img in self.targets):
                             yield ImageBox(image, "no standard image", mode=self.mode)
-                        yield Label(Text(printable(target, 12), style="bold"))
+                        yield Label(Text(shown(target, 12), style="bold"))
                         yield Label("->" if mode == "ascii" else "→", classes="arrow")
-                        options = [(Text(printable(f"{ks}.{k}")), (ks, k)) for ks, k in choices]
+                        options = [(Text(shown(f"{ks}.{k}")), (ks, k)) for ks, k in choices]
                         now = self.current.get(target)
                         if now is not None and now not in choices:
                             options.append(
-                                (Text(printable(f"{now[0]}.{now[1]} (missing)"), style="red"), now)
+                                (Text(shown(f"{now[0]}.{now[1]} (missing)"), style="red"), now)
                             )
                         yield Select(
                             options,

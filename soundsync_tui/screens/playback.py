@@ -7,6 +7,7 @@ from __future__ import annotations
 import threading
 
 from ..model import timing
+from ..model.text import shown
 
 
 class Playback:
@@ -35,7 +36,7 @@ class Playback:
         info.audio = "audio: starting…" if self.player is None else self._audio_text()
         tl = self.screen.timeline
         if self.services.sound_path is None:
-            tl.wave_status = self.services.sound_problem or "no sound"
+            tl.wave_status = shown(self.services.sound_problem or "no sound")
         else:
             tl.wave_status = "reading the sound…"
         # one worker, in order: the sound and its waveform first, then PortAudio
@@ -118,7 +119,7 @@ class Playback:
 
     def _failed(self, reason: str) -> None:
         tl = self.screen.timeline
-        tl.wave_status = reason
+        tl.wave_status = shown(reason)  # it names the file: text from the track
         tl.wave_version += 1
         tl.refresh()
 

@@ -26,8 +26,8 @@ from textual.widgets.option_list import Option
 from textual.worker import Worker, WorkerState
 
 from ..audio.source import SoundError, open_sound
-from ..images.labels import printable
 from ..model.edits import Compound, SetRecognizerConfig
+from ..model.text import shown
 from ..recognizers.base import RecognizerError
 from ..recognizers.links import check_links, uninstalled
 from ..recognizers.registry import default_registry
@@ -103,7 +103,7 @@ class RecognizeScreen(ModalScreen):
             yield Label(Text(f"Recognize {self.range_text()}", style="bold"), id="title")
             with Horizontal(id="main"):
                 yield OptionList(
-                    *[Option(Text(printable(n, 16)), id=f"r{i}") for i, n in enumerate(names)],
+                    *[Option(Text(shown(n, 16)), id=f"r{i}") for i, n in enumerate(names)],
                     id="recognizers",
                 )
                 with Vertical(id="right"):
@@ -166,16 +166,16 @@ class RecognizeScreen(ModalScreen):
         candidate = path.with_suffix(".txt")
         try:
             with open(candidate, encoding="utf-8", errors="replace") as f:
-                return printable(" ".join(f.read(65536).split()))  # a transcript, not a book
+                return shown(" ".join(f.read(65536).split()))  # a transcript, not a book
         except OSError:
             return ""
 
     def _notes_text(self) -> Text:
-        return Text("\n".join(printable(n) for n in self.not_installed))
+        return Text("\n".join(shown(n) for n in self.not_installed))
 
     def say(self, *lines: str) -> None:
         """Show ``lines`` (untrusted text) under the options, after the file notes."""
-        text = [*(printable(n) for n in self.not_installed), *(printable(x) for x in lines)]
+        text = [*(shown(n) for n in self.not_installed), *(shown(x) for x in lines)]
         self.message_text = Text("\n".join(text))
         self.query_one("#message", Static).update(self.message_text)
 
@@ -207,11 +207,11 @@ class RecognizeScreen(ModalScreen):
         await self.pane.show(state.spec, state.values)
         description = self.query_one("#description", Static)
         if state.spec is None:
-            description.update(Text(printable(state.problem or ""), style="red"))
+            description.update(Text(shown(state.problem or ""), style="red"))
             self.query_one("#links", Static).update("")
             self.say()
             return
-        description.update(Text(printable(state.spec.description)))
+        description.update(Text(shown(state.spec.description)))
         self.show_links()
         self.say(*state.notes)
 
@@ -231,7 +231,7 @@ class RecognizeScreen(ModalScreen):
     def on_descendant_focus(self, event) -> None:
         help_text = self.pane.help_for(event.widget)
         self.query_one("#help", Static).update(
-            Text(printable(help_text)) if help_text is not None else self.keys_hint()
+            Text(shown(help_text)) if help_text is not None else self.keys_hint()
         )
 
     def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
@@ -271,15 +271,15 @@ class RecognizeScreen(ModalScreen):
         for i, target in enumerate(self.active_targets()):
             if i:
                 text.append(", ")
-            text.append(printable(target.name))
+            text.append(shown(target.name))
             lk = by_target.get(target.name)
             keysets = self.session.keysets
             if lk is None:
                 text.append(arrow + "(not linked)", style="red")
             elif keysets is None or keysets.find_key(lk.keyset, lk.key) is None:
-                text.append(arrow + printable(f"{lk.keyset}.{lk.key}") + " (missing)", style="red")
+                text.append(arrow + shown(f"{lk.keyset}.{lk.key}") + " (missing)", style="red")
             else:
-                text.append(arrow + printable(f"{lk.keyset}.{lk.key}"), style="green")
+                text.append(arrow + shown(f"{lk.keyset}.{lk.key}"), style="green")
         self.query_one("#links", Static).update(text)
 
     def action_links(self) -> None:
@@ -441,7 +441,7 @@ class RecognizeScreen(ModalScreen):
         used = [lk for lk in links if lk.target in active]
         label = f"recognize {name} {start}..{end}: {len(result.matches)} matches"
         if result.notes:
-            label += "; " + "; ".join(printable(n) for n in result.notes)
+            label += "; " + "; ".join(shown(n) for n in result.notes)
         try:
             events = result_edit(
                 self.session.track,

@@ -17,8 +17,8 @@ from textual.binding import Binding
 from textual.containers import Horizontal, VerticalScroll
 from textual.widgets import Input, Label, Select
 
-from ..images.labels import printable
 from ..model.recognizer_links import Link
+from ..model.text import shown
 from ..recognizers.base import RecognizerError, Spec
 
 
@@ -120,7 +120,7 @@ class SettingsPane(VerticalScroll):
         for setting in spec.settings:
             text = values.get(setting.name, setting.format(setting.default))
             if setting.kind == "option":
-                options = [(Text(printable(o)), o) for o in setting.options]
+                options = [(Text(shown(o)), o) for o in setting.options]
                 value = text if text in setting.options else setting.default
                 widget = Select(options, value=value, allow_blank=False)
                 hint = ""
@@ -128,11 +128,11 @@ class SettingsPane(VerticalScroll):
                 widget = NumberInput(setting, text)
                 hint = f"{setting.min:g}..{setting.max:g} " + ("+-" if self.ascii else "↑↓")
             problem = Label("", classes="problem")
-            widget.tooltip = Text(printable(setting.help)) if setting.help else None
+            widget.tooltip = Text(shown(setting.help)) if setting.help else None
             self.rows.append((setting, widget, problem))
             rows.append(
                 Horizontal(
-                    Label(Text(printable(setting.name, 15)), classes="name"),
+                    Label(Text(shown(setting.name, 15)), classes="name"),
                     widget,
                     Label(hint, classes="range"),
                     problem,
@@ -179,7 +179,7 @@ class SettingsPane(VerticalScroll):
         try:
             setting.parse(widget.value)
         except ValueError as exc:
-            problem.update(Text(printable(str(exc))))
+            problem.update(Text(shown(str(exc))))
             return False
         problem.update("")
         return True

@@ -9,7 +9,7 @@ from textual.message import Message
 from textual.widgets import OptionList
 from textual.widgets.option_list import Option
 
-from ..images.labels import printable
+from ..model.text import shown
 
 
 class DiagnosticsPanel(OptionList):
@@ -39,8 +39,8 @@ class DiagnosticsPanel(OptionList):
             colour = "#ff6b6b" if d.severity == "error" else "#ffcc66"
             text = Text(no_wrap=True, overflow="ellipsis")
             text.append(f"{d.severity:<8}", style=f"bold {colour}")
-            text.append(f"{printable(Path(d.path).name)}:{d.line}:{d.column} ", style="dim")
-            text.append(printable(d.message))
+            text.append(f"{shown(Path(d.path).name)}:{d.line}:{d.column} ", style="dim")
+            text.append(shown(d.message))
             text.append(f" [{d.code}]", style="dim")
             options.append(Option(text, id=str(i)))
         self.add_options(options)

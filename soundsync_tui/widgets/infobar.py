@@ -6,7 +6,7 @@ file, line and column, the result of an action) uses the room there is: when
 the whole line does not fit, the status after the frame number gives way to
 the message first, then the message is cut with an ellipsis. Nothing wraps.
 Text from files is shown as it is written (never read as markup) with control
-characters replaced (:func:`~soundsync_tui.images.labels.printable`)."""
+characters shown as visible escapes (:func:`~soundsync_tui.model.text.shown`)."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from rich.cells import cell_len
 from rich.text import Text
 from textual.widget import Widget
 
-from ..images.labels import printable
+from ..model.text import shown
 
 # The bar's own glyphs and their ASCII spellings (--ascii).
 _ASCII = str.maketrans({"\u2026": "...", "\u2502": "|", "\u25b6": ">", "\u25c0": "<"})
@@ -70,9 +70,7 @@ class InfoBar(Widget):
         timecode, frame), and the items that give way to a long message
         (selection, zoom, audio, playing)."""
         s = self.session
-        name = printable(
-            Path(s.track.path).name if not s.track.path.startswith("<") else "new track"
-        )
+        name = shown(Path(s.track.path).name if not s.track.path.startswith("<") else "new track")
         core = Text(no_wrap=True)
         core.append(self._text(f" {name}"), style="bold")
         core.append(" [+]" if s.dirty else "    ", style="bold #ffcc66")
@@ -92,7 +90,7 @@ class InfoBar(Widget):
         rest.append(Text(f"  zoom {self.view.describe()}"))
         rest.append(
             Text(
-                self._text(f"  {printable(self.audio)}"),
+                self._text(f"  {shown(self.audio)}"),
                 style="#5fe0b8" if "off" not in self.audio else "#ff9f6b",
             )
         )
@@ -130,7 +128,7 @@ class InfoBar(Widget):
         message = self.session.message
         if not message:
             return self._status_in(core, rest, width, ellipsis)
-        msg = Text(self._text(printable(message)), style="italic", no_wrap=True)
+        msg = Text(self._text(shown(message)), style="italic", no_wrap=True)
         sep = Text(self._text("  │ "), style="italic")
         # the message first: the status keeps its core, unless that leaves the
         # message fewer than MESSAGE_ROOM cells

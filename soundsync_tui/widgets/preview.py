@@ -28,11 +28,11 @@ from textual.strip import Strip
 from textual.widget import Widget
 from textual.widgets import Static
 
-from soundsync_tui.images.labels import printable
 from soundsync_tui.images.load import DEFAULT_CACHE, Thumbnail, ThumbnailCache, resize_to_fit
 from soundsync_tui.images.render import render_cells, to_segments
 from soundsync_tui.images.sequence import ReferenceSequence, find_sequence
 from soundsync_tui.model.curves import dominant_key, weights_at
+from soundsync_tui.model.text import shown
 from soundsync_tui.model.timing import format_frame
 from soundsync_tui.widgets.palette import graphic_widget, image_strips
 
@@ -95,7 +95,7 @@ class ImageView(Widget):
         self, thumb: Thumbnail | None, caption: str, strips: list[Strip] | None = None
     ) -> None:
         """Show a thumbnail (or nothing) and a caption (shown literally)."""
-        self.caption = Text(printable(caption))
+        self.caption = Text(shown(caption))
         if thumb is not self.thumbnail or strips is not None:
             self.thumbnail = thumb
             if self._graphic is not None:

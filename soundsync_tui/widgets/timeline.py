@@ -14,6 +14,7 @@ from textual.message import Message
 from textual.strip import Strip
 from textual.widget import Widget
 
+from ..model.text import cells
 from ..session import MARK_LANE
 from . import timeline_draw as D
 from .timeline_draw import GUTTER, PLAYHEAD, SELECTION, STYLES  # noqa: F401 - used by others
@@ -260,7 +261,7 @@ class Timeline(Widget, can_focus=True):
         elif kind.kind == "marks":
             text = "marks"
         elif kind.kind == "events":
-            text = D.safe_text(s.lane_names[kind.lane], self.ascii_only)
+            text = cells(s.lane_names[kind.lane], self.ascii_only)
         current = (
             kind.lane is not None
             and kind.lane == s.lane

@@ -3,13 +3,12 @@
 Pure functions of the session, the viewport and the waveform columns; the
 cells become Strips here too (:func:`row_strip`, :func:`overlay_segments`),
 which the widget caches.  Text from files is
-sanitised (:func:`safe_char`).
+sanitised (:func:`~soundsync_tui.model.text.one_cell`).
 """
 
 from __future__ import annotations
 
 import math
-import unicodedata
 from bisect import bisect_left, bisect_right
 
 from rich.segment import Segment
@@ -17,6 +16,7 @@ from rich.style import Style
 from textual.strip import Strip
 
 from ..model.curves import weights_at
+from ..model.text import cells, one_cell, shown
 from ..model.timing import format_frame
 
 UNICODE = {
@@ -53,24 +53,6 @@ ASCII = {
 }
 
 KEY_COLOURS = 8  # style names key0 .. key7
-
-
-def safe_char(ch: str, ascii_only: bool = False) -> str:
-    """One cell's character: control/format/combining/wide characters become '?'."""
-    if not ch:
-        return " "
-    cat = unicodedata.category(ch)
-    if cat[0] in "CZ" and ch != " " or cat in ("Mn", "Me", "Mc"):
-        return "?"
-    if ascii_only and not ch.isascii():
-        return "?"
-    if unicodedata.east_asian_width(ch) in ("W", "F"):
-        return "?"
-    return ch
-
-
-def safe_text(text: str, ascii_only: bool = False) -> str:
-    return "".join(safe_char(c, ascii_only) for c in text)
 
 
 class Row:
@@ -161,7 +143,8 @@ def wave_rows(
     view, columns, height: int, g: dict, status: str | None, sound_frames: int
 ) -> list[Row]:
     """Waveform rows from per-column (mins, maxs, rms) in [-1, 1]; ``status``
-    replaces the drawing (computing, no sound)."""
+    replaces the drawing (computing, no sound): it may quote a file name, so it
+    is shown with visible escapes, one cell per character."""
     w = view.width
     rows = [Row(w) for _ in range(height)]
     if columns is not None and len(columns[0]) != w:
@@ -173,6 +156,7 @@ def wave_rows(
             if a < max(sound_frames, 1):
                 mid.chars[col], mid.styles[col] = g["center"], "grid"
         if status:
+            status = cells(shown(status))
             mid.put(max(0, (w - len(status)) // 2), status[:w], "status")
         return rows
     mins, maxs, rms = columns
@@ -219,7 +203,7 @@ def mark_row(view, track, length: int, g: dict, ascii_only: bool) -> Row:
         if col is None:
             continue
         used[col] = used.get(col, 0) + 1
-        ch = safe_char(m.char, ascii_only) if used[col] == 1 else "+"
+        ch = one_cell(m.char, ascii_only) if used[col] == 1 else "+"
         row.chars[col], row.styles[col] = ch, "mark"
     return row
 
@@ -257,7 +241,7 @@ def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tupl
         nxt = occupied[k + 1][0] if k + 1 < len(occupied) else w
         room = nxt - col - 1
         if room > 0:
-            label = safe_text(e.key[: room + 1], ascii_only)
+            label = cells(e.key[: room + 1], ascii_only)
             if count > 1:
                 label = f"{count}"
             elif e.value != 1.0:
@@ -325,7 +309,7 @@ def overlay_segments(
 ) -> list[Segment]:
     """The row's segments with columns ``a:b`` in the playhead's style: the
     runs before and after are reused, the two runs it cuts are split (every
-    cell is one character wide, see :func:`safe_char`)."""
+    cell is one character wide, see :func:`~soundsync_tui.model.text.one_cell`)."""
     chars, styles = row.chars, row.styles
     i = bisect_right(starts, a) - 1
     j = bisect_right(starts, b - 1) - 1

@@ -134,7 +134,11 @@ async def test_a_hostile_message_is_shown_literally(demo):
         app.screen.changed(follow=False)
         await pilot.pause()
         text, strip = _bar(app)
-        assert "│ frog.track:3:7: key '[/]' [@click=quit] [b]x?[31mred? ?evil?tail" in text
+        # every control and format character as a visible escape, the markup as text
+        assert (
+            "│ frog.track:3:7: key '[/]' [@click=quit] [b]x\\x1b[31mred\\x07 \\u202eevil\\x0atail"
+            in text
+        )
         for seg in strip:
             assert not any(ch in seg.text for ch in "\x1b\x07\n\u202e")
             if seg.style is not None:  # no action or link made of the text
