@@ -125,7 +125,7 @@ class SettingsPane(VerticalScroll):
                 widget = Select(options, value=value, allow_blank=False)
                 hint = ""
             else:
-                widget = NumberInput(setting, text)
+                widget = NumberInput(setting, shown(text))  # the text may come from a file
                 hint = f"{setting.min:g}..{setting.max:g} " + ("+-" if self.ascii else "↑↓")
             problem = Label("", classes="problem")
             widget.tooltip = Text(shown(setting.help)) if setting.help else None

@@ -74,7 +74,11 @@ def hostile(tmp_path, monkeypatch):
     shutil.copytree(DEMO / "pix", root / "pix")
     keys = "".join(f"    key {h} {10 * i} {PIX[i % len(PIX)]}\n" for i, h in enumerate(HOSTILE))
     keyset = root / "h.keyset"
-    keyset.write_text(f"wire w 0\n\nbegin keyset {TITLE}\n{keys}end keyset {TITLE}\n")
+    recognizer = (  # the stored settings and links of the recognizer screen's plug-in
+        f"begin recognizer rec{TITLE}\n    set s{CLEAR} {TITLE}\n    set u{C1} 1\n"
+        f"    link t{OSC52} {TITLE} {BOLD}\nend\n"
+    )
+    keyset.write_text(f"wire w 0\n\nbegin keyset {TITLE}\n{keys}end keyset {TITLE}\n\n{recognizer}")
     # no NUL in the track: a NUL near its start makes the editor take it for a sound
     events = "".join(
         f"    event {4 * i} {h} flat 1.0\n" for i, h in enumerate(HOSTILE) if "\x00" not in h
