@@ -106,7 +106,7 @@ async def test_hostile_file_names_are_listed_literally(demo):
         picker = await _open_picker(pilot)
         text = screen_text(app)
         assert "[@click=app.quit]x.track" in text
-        assert "[b]x[red]y?[31m.track" in text
+        assert "[b]x[red]y\\x1b[31m.track" in text  # the escape shown, not sent
         assert "[b]x[/" in text  # the folder
         assert not any("\x1b" in seg for seg in screen_segments(app))
         # click the @click entry twice (highlight, then open): nothing quits
@@ -123,7 +123,7 @@ async def test_hostile_file_names_are_listed_literally(demo):
         await pilot.press("enter")
         await _ready(pilot)
         text = screen_text(app)
-        assert "[b]x[" in text and "b]?[31m.track" in text
+        assert "[b]x[" in text and "b]\\x1b[31m.track" in text
         assert not any("\x1b" in seg for seg in screen_segments(app))
         # Tab does not put the control character into the path field: it highlights
         await pilot.press("b", "tab")
