@@ -17,6 +17,7 @@ import re
 
 import numpy as np
 
+from soundsync_tui.model.text import mark_problem
 from soundsync_tui.model.timing import seconds_to_frame
 
 from . import sphinx
@@ -217,7 +218,7 @@ class DialogRecognizer(PhonemeRecognizer):
             piece = None
             for (written, _), seg, lo, hi in pairs:
                 leading, piece = piece != lo, lo
-                char = next((c for c in written if c.isprintable() and not c.isspace()), None)
+                char = next((c for c in written if mark_problem(c) is None), None)
                 if char and id(seg) not in doubtful:
                     at = _onset(_within(seg, lo, hi), db, quiet, fps, leading)
                     marks.append(MarkMatch(at, char))
