@@ -14,6 +14,7 @@ import importlib
 import sys
 
 from soundsync_tui.commands import UsageError  # also soundsync_tui.cli.UsageError
+from soundsync_tui.model.text import shown
 
 # name -> (module, one-line help)
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
@@ -32,8 +33,9 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str):  # argparse API
+        # the message quotes the arguments, which may hold escape sequences
         self.print_usage(sys.stderr)
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(2, f"{self.prog}: error: {shown(message)}\n")
 
 
 def _subcommand(name: str, argv: list[str]) -> int:
@@ -45,7 +47,7 @@ def _subcommand(name: str, argv: list[str]) -> int:
     try:
         return int(module.run(args) or 0)
     except UsageError as exc:
-        print(f"soundsync-tui {name}: error: {exc}", file=sys.stderr)
+        print(shown(f"soundsync-tui {name}: error: {exc}"), file=sys.stderr)
         return 2
 
 

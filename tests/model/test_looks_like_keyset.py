@@ -132,4 +132,3 @@ def test_only_the_head_is_read_and_a_cut_line_is_left_out():
 )
 def test_odd_heads_never_raise(data):
     assert looks_like_keyset(data) is (data == b"wire")
-
