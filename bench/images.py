@@ -29,7 +29,7 @@ from PIL import Image
 from soundsync_tui.images import demo_art
 from soundsync_tui.images.load import ThumbnailCache
 from soundsync_tui.images.pix import encode_pix
-from soundsync_tui.widgets import palette
+from soundsync_tui.widgets import cells as palette  # image_strips and its strip cache
 
 CELLS = (16, 8)
 SIZE = (384, 288)

@@ -15,20 +15,17 @@ half cell is a square pixel):
     for ``--ascii`` and monochrome terminals.
 
 The image is centred; cells outside it are blank with the terminal's own
-colours.  A :class:`Cells` grid is plain data (testable cell by cell);
-:func:`to_segments` turns it into Rich segments (for Textual strips) and
-:func:`to_ansi` into text with escape sequences (for the ``image`` command).
+colours.  A :class:`Cells` grid is plain data (testable cell by cell, no
+Rich): :func:`to_ansi` turns it into text with escape sequences (for the
+``image`` command); the widgets turn it into Rich segments and Textual strips
+(:mod:`soundsync_tui.widgets.cells`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
-from rich.color import Color
-from rich.segment import Segment
-from rich.style import Style
 
 from soundsync_tui.images.load import resize_to_fit
 
@@ -178,39 +175,6 @@ def palette_rgb(index: int) -> tuple[int, int, int]:
         i = index - 16
         return (int(_CUBE[i // 36]), int(_CUBE[(i // 6) % 6]), int(_CUBE[i % 6]))
     raise ValueError("only indexes 16..255 are defined here")
-
-
-@lru_cache(maxsize=65536)
-def _style(mode: str, fg: int, bg: int) -> Style:
-    def color(v: int) -> Color | None:
-        if v == DEFAULT:
-            return None
-        if mode == "256":
-            return Color.from_ansi(v)
-        return Color.from_rgb(v >> 16, (v >> 8) & 255, v & 255)
-
-    return Style(color=color(fg), bgcolor=color(bg))
-
-
-def to_segments(cells: Cells) -> list[list[Segment]]:
-    """Rich segments, one list per row (adjacent cells of one style merged)."""
-    rows: list[list[Segment]] = []
-    plain = Style()
-    for y in range(cells.height):
-        text = cells.chars[y]
-        fg, bg = cells.fg[y].tolist(), cells.bg[y].tolist()
-        row: list[Segment] = []
-        start = 0
-        for x in range(1, cells.width + 1):
-            if x == cells.width or fg[x] != fg[start] or bg[x] != bg[start]:
-                if cells.mode == "ascii":
-                    style = plain
-                else:
-                    style = _style(cells.mode, fg[start], bg[start])
-                row.append(Segment(text[start:x], style))
-                start = x
-        rows.append(row)
-    return rows
 
 
 def _sgr(mode: str, fg: int, bg: int) -> str:

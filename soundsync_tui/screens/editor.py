@@ -389,6 +389,7 @@ class EditorScreen(Screen):
     def action_reference(self) -> None:
         """Reference footage: NAME [FIRST [START]] — pix/NAME.FIRST, NAME.FIRST+1 ...
         until the sequence breaks, its first image shown at frame START."""
+        from ..images.sequence import parse_reference
         from .dialogs import TextPrompt
 
         preview = self._preview()
@@ -398,21 +399,14 @@ class EditorScreen(Screen):
         def done(text):
             if text is None:
                 return
-            parts = text.split()
             try:
-                if not parts:
+                request = parse_reference(text, self.session.playhead)
+                if request is None:
                     preview.set_reference(None)
                     self.session.message = "no reference sequence"
                 else:
-                    first = int(parts[1]) if len(parts) > 1 else 1
-                    start = float(parts[2]) if len(parts) > 2 else float(self.session.playhead)
-                    seq = preview.set_reference(parts[0], first, start)
-                    n = len(seq) if seq is not None else 0
-                    self.session.message = (
-                        f"reference {parts[0]}: {n} images from frame {start:g}"
-                        if n
-                        else f"no pix/{parts[0]}.{first}"
-                    )
+                    seq = preview.set_reference(request.name, request.first, request.start)
+                    self.session.message = request.message(len(seq) if seq is not None else 0)
             except ValueError as exc:
                 self.session.message = str(exc)
             self.changed(follow=False)

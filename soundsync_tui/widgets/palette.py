@@ -8,9 +8,9 @@ placeholder and the error in its tooltip.
 
 Thumbnails are decoded in a thread worker through a shared
 :class:`~soundsync_tui.images.load.ThumbnailCache`; their cell strips are
-cached per image and size (:func:`image_strips`), so redraws never touch
-pixels.  Key names come from files and are shown literally (Rich ``Text``,
-control characters replaced).
+cached per image and size (:func:`~soundsync_tui.widgets.cells.image_strips`),
+so redraws never touch pixels.  Key names come from files and are shown
+literally (Rich ``Text``, control characters as visible escapes).
 """
 
 from __future__ import annotations
@@ -30,33 +30,10 @@ from textual.strip import Strip
 from textual.widget import Widget
 from textual.widgets import Static
 
-from soundsync_tui.images.labels import printable
 from soundsync_tui.images.load import DEFAULT_CACHE, Thumbnail, ThumbnailCache
-from soundsync_tui.images.render import render_cells, to_segments
+from soundsync_tui.model.text import shown
 from soundsync_tui.model.timing import format_frame
-
-_STRIP_CACHE: OrderedDict[tuple, tuple[Thumbnail, list[Strip]]] = OrderedDict()
-_STRIP_CACHE_SIZE = 2048
-
-
-def image_strips(thumb: Thumbnail, width: int, height: int, mode: str = "truecolor") -> list[Strip]:
-    """Cell strips of a thumbnail drawn in ``width x height`` cells (cached).
-
-    The cache holds the thumbnail object itself, so a key made of its ``id``
-    cannot be reused by another object while the entry lives.
-    """
-    key = (id(thumb), width, height, mode)
-    hit = _STRIP_CACHE.get(key)
-    if hit is not None and hit[0] is thumb:
-        _STRIP_CACHE.move_to_end(key)
-        return hit[1]
-    cells = render_cells(thumb.rgb, width, height, mode)
-    strips = [Strip(row, width) for row in to_segments(cells)]
-    _STRIP_CACHE[key] = (thumb, strips)
-    while len(_STRIP_CACHE) > _STRIP_CACHE_SIZE:
-        _STRIP_CACHE.popitem(last=False)
-    return strips
-
+from soundsync_tui.widgets.cells import image_strips
 
 _IMAGE_CODES = ("key-without-image", "name-escapes-project")
 
@@ -153,7 +130,7 @@ class KeyTile(Widget):
         self.styles.width = self.thumb_w + 2
         self.styles.height = self.thumb_h + 4
         if entry.problem:
-            self.tooltip = Text(printable(entry.problem))
+            self.tooltip = Text(shown(entry.problem))
 
     def compose(self) -> ComposeResult:
         if self.protocol in ("sixel", "kitty") and self.entry.path is not None:
@@ -173,13 +150,13 @@ class KeyTile(Widget):
 
             self.graphic.image = Image.fromarray(thumb.rgb)
         if thumb.error:
-            self.tooltip = Text(printable(thumb.error))
+            self.tooltip = Text(shown(thumb.error))
             self.add_class("-error")
         self.refresh()
 
     def _text_lines(self, text: str, style: Style) -> list[Strip]:
         t = Text()
-        t.append(printable(text), style=style)
+        t.append(shown(text), style=style)
         lines = t.wrap(self.app.console, self.thumb_w, overflow="ellipsis")
         return [Strip(line.render(self.app.console), self.thumb_w) for line in lines]
 
@@ -207,7 +184,7 @@ class KeyTile(Widget):
             if self.entry.number is not None:
                 label.append(f"{self.entry.number} ", style=Style(bold=True, color="yellow"))
             mark = "!" if (self.entry.problem or (self.thumbnail and self.thumbnail.error)) else ""
-            label.append(printable(self.entry.key), style=Style(bold=True, reverse=active))
+            label.append(shown(self.entry.key), style=Style(bold=True, reverse=active))
             if mark:
                 label.append(" " + mark, style=Style(color="red", bold=True))
             label.truncate(width, overflow="ellipsis")
@@ -313,7 +290,7 @@ class KeyPalette(VerticalScroll):
         for set_name, set_entries in by_set.items():
             kind = set_entries[0].kind
             current = set_name == self.current_keyset
-            header = Text(printable(set_name), style="bold")
+            header = Text(shown(set_name), style="bold")
             header.append(f"  {kind}, {len(set_entries)} keys" + ("  (current)" if current else ""))
             yield Static(header, classes="keyset-header" + (" -current" if current else ""))
             tiles = []

@@ -13,28 +13,36 @@ scrubbing): updates are coalesced to at most one every
 :data:`MIN_INTERVAL` seconds and the last frame asked for is always shown.
 Each window can be switched off (``show_keyset``, ``show_mixed``,
 ``show_reference``).
+
+Drawing never decodes or blends on the UI thread: a draw shows what the
+caches hold (thumbnails, blends of :class:`~soundsync_tui.images.blend.BlendCache`
+and their cell strips) and hands what is missing to one thread worker at a
+time.  Until a thumbnail arrives its view is blank under the key's caption;
+the Mixed window keeps its last blend until the new one is made.  When the
+worker is done the preview draws the frame it is at *then* (a result for a
+frame left meanwhile is cached, not shown).
 """
 
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
-from rich.text import Text
 from textual.app import ComposeResult
-from textual.containers import Horizontal, Vertical
+from textual.containers import Horizontal
 from textual.reactive import reactive
-from textual.strip import Strip
-from textual.widget import Widget
-from textual.widgets import Static
+from textual.worker import get_current_worker
 
-from soundsync_tui.images.labels import printable
-from soundsync_tui.images.load import DEFAULT_CACHE, Thumbnail, ThumbnailCache, resize_to_fit
-from soundsync_tui.images.render import render_cells, to_segments
+from soundsync_tui.images.blend import BlendCache, mix_layers
+from soundsync_tui.images.load import DEFAULT_CACHE, Thumbnail, ThumbnailCache
 from soundsync_tui.images.sequence import ReferenceSequence, find_sequence
-from soundsync_tui.model.curves import dominant_key, weights_at
+from soundsync_tui.model.curves import dominant_key
 from soundsync_tui.model.timing import format_frame
-from soundsync_tui.widgets.palette import graphic_widget, image_strips
+from soundsync_tui.widgets.cells import image_strips
+from soundsync_tui.widgets.image_view import ImageView, PreviewWindow
+
+__all__ = ["MIN_INTERVAL", "ImageView", "PosePreview", "PreviewWindow", "dominant_keys"]
 
 MIN_INTERVAL = 1 / 30
 """Shortest time between two redraws of the preview, in seconds."""
@@ -48,110 +56,6 @@ def _events(track, name: str) -> list:
 def dominant_keys(keyset_file, track, frame: float) -> dict[str, str | None]:
     """The dominant key of every keyset at ``frame`` (for ``KeyPalette.set_active``)."""
     return {name: dominant_key(_events(track, name), frame) for name in keyset_file.sets}
-
-
-def fit_in_box(rgb: np.ndarray, box_w: int, box_h: int) -> np.ndarray:
-    """Centre an image (already fitted) on a black ``box_w x box_h`` canvas."""
-    out = np.zeros((box_h, box_w, 3), dtype=np.float64)
-    h, w = min(rgb.shape[0], box_h), min(rgb.shape[1], box_w)
-    y0, x0 = (box_h - h) // 2, (box_w - w) // 2
-    out[y0 : y0 + h, x0 : x0 + w] = rgb[:h, :w]
-    return out
-
-
-class ImageView(Widget):
-    """An image in a fixed box of cells, with a caption line under it.
-
-    With ``protocol`` ``"sixel"`` or ``"kitty"`` the image is drawn by a
-    textual-image widget instead of half-block cells.
-    """
-
-    DEFAULT_CSS = """
-    ImageView {
-        border: round $panel-lighten-2;
-    }
-    """
-
-    def __init__(
-        self, size: tuple[int, int], mode: str = "truecolor", protocol: str = "cells", *, id=None
-    ):
-        super().__init__(id=id)
-        self.box = size
-        self.mode = mode
-        self.protocol = protocol
-        self.thumbnail: Thumbnail | None = None
-        self.caption = Text("")
-        self._strips: list[Strip] = []
-        self._graphic = None
-        self.styles.width = size[0] + 2
-        self.styles.height = size[1] + 3
-
-    def compose(self) -> ComposeResult:
-        if self.protocol in ("sixel", "kitty"):
-            self._graphic = graphic_widget(self.protocol, *self.box)
-            yield self._graphic
-
-    def show(
-        self, thumb: Thumbnail | None, caption: str, strips: list[Strip] | None = None
-    ) -> None:
-        """Show a thumbnail (or nothing) and a caption (shown literally)."""
-        self.caption = Text(printable(caption))
-        if thumb is not self.thumbnail or strips is not None:
-            self.thumbnail = thumb
-            if self._graphic is not None:
-                from PIL import Image
-
-                self._graphic.image = None if thumb is None else Image.fromarray(thumb.rgb)
-            elif thumb is None:
-                self._strips = []
-            else:
-                self._strips = strips or image_strips(thumb, self.box[0], self.box[1], self.mode)
-        self.refresh()
-
-    def render_line(self, y: int) -> Strip:
-        width = self.size.width
-        base = self.rich_style
-        if y < self.box[1]:
-            if self._graphic is not None or y >= len(self._strips):
-                return Strip.blank(width, base)
-            return self._strips[y].apply_style(base).adjust_cell_length(width, base)
-        if y == self.box[1]:
-            caption = self.caption.copy()
-            caption.stylize(base)
-            caption.truncate(width, overflow="ellipsis")
-            return Strip(caption.render(self.app.console)).adjust_cell_length(width, base)
-        return Strip.blank(width, base)
-
-
-class PreviewWindow(Vertical):
-    """A titled window holding image views."""
-
-    DEFAULT_CSS = """
-    PreviewWindow {
-        width: auto;
-        height: auto;
-        margin-right: 1;
-    }
-    PreviewWindow > .window-title {
-        width: auto;
-        text-style: bold;
-        color: $text-muted;
-    }
-    PreviewWindow > Horizontal {
-        width: auto;
-        height: auto;
-    }
-    """
-
-    def __init__(self, title: str, views: list[ImageView], *, id: str):
-        super().__init__(id=id)
-        self.title_text = title
-        self.views = views
-
-    def compose(self) -> ComposeResult:
-        yield Static(Text(self.title_text), classes="window-title")
-        with Horizontal():
-            yield from self.views
 
 
 class PosePreview(Horizontal):
@@ -221,6 +125,8 @@ class PosePreview(Horizontal):
         self._pending: float | None = None
         self._timer = None
         self._last_draw = 0.0
+        self.blends = BlendCache()
+        self._working = False  # a draw worker is running
 
     def compose(self) -> ComposeResult:
         yield PreviewWindow("Keyset", list(self.keyset_views.values()), id="keyset-window")
@@ -245,10 +151,11 @@ class PosePreview(Horizontal):
         self._preload_paths(paths)
 
     def _preload_paths(self, paths) -> None:
-        """Decode thumbnails ahead (in a thread worker) so drawing finds them cached."""
+        """Decode thumbnails (and draw their cells) ahead, in a thread worker,
+        so drawing finds them cached."""
         w, h = self.image_size
         for path in paths:
-            self.cache.thumbnail(path, w, 2 * h)
+            image_strips(self.cache.thumbnail(path, w, 2 * h), w, h, self.mode)
 
     # -- windows on and off ------------------------------------------------
     def watch_show_keyset(self) -> None:
@@ -317,15 +224,46 @@ class PosePreview(Horizontal):
         self._draw(frame)
 
     def _draw(self, frame: float) -> None:
+        self.redraws += 1
+        self._show_at(frame)
+
+    def _show_at(self, frame: float) -> None:
+        """Show ``frame`` from the caches; what is missing goes to the worker."""
         self.frame = frame
         self._last_draw = time.monotonic()
-        self.redraws += 1
+        need: list[Path] = []
+        layers = None
         if self.show_keyset:
-            self._draw_keysets(frame)
+            self._draw_keysets(frame, need)
         if self.show_mixed:
-            self._draw_mixed(frame)
+            layers = self._draw_mixed(frame, need)
         if self.show_reference:
-            self._draw_reference(frame)
+            self._draw_reference(frame, need)
+        if need or layers is not None:
+            self._start_work(need, layers)
+
+    def _start_work(self, need: list[Path], layers) -> None:
+        if self._working:  # its end draws the frame shown then, which asks again
+            return
+        self._working = True
+        self.run_worker(lambda: self._work(need, layers), thread=True, group="preview-draw")
+
+    def _work(self, need: list[Path], layers) -> None:
+        """In a thread: decode the thumbnails, blend the Mixed picture, draw their cells."""
+        w, h = self.image_size
+        for path in dict.fromkeys(need):
+            image_strips(self.cache.thumbnail(path, w, 2 * h), w, h, self.mode)
+        if layers is not None:
+            mixed = self._blend(layers)
+            if mixed is not None:
+                image_strips(mixed, w, h, self.mode)
+        if not get_current_worker().is_cancelled:
+            self.app.call_from_thread(self._work_done)
+
+    def _work_done(self) -> None:
+        self._working = False
+        if self.is_mounted and self.frame is not None:
+            self._show_at(self.frame)
 
     def _image_path(self, image: str | None):
         if not image:
@@ -335,66 +273,74 @@ class PosePreview(Horizontal):
         except ValueError:
             return None
 
-    def _thumb(self, keyset, key_name: str | None) -> tuple[Thumbnail | None, str]:
-        key = keyset.key(key_name) if key_name is not None else None
-        if key is None:
-            return None, ""
-        path = self._image_path(key.image)
-        if path is None:
-            return None, "no image"
+    def _peek(self, path: Path, need: list[Path]) -> Thumbnail | None:
+        """The cached thumbnail, or None (and ``path`` added to ``need``)."""
         w, h = self.image_size
-        thumb = self.cache.thumbnail(path, w, 2 * h)
-        return thumb, ("image error" if thumb.error else "")
+        thumb = self.cache.peek(path, w, 2 * h)
+        if thumb is None:
+            need.append(path)
+        return thumb
 
-    def _draw_keysets(self, frame: float) -> None:
+    def _draw_keysets(self, frame: float, need: list[Path]) -> None:
         for name in self.keyset_names:
             keyset = self.keyset_file.sets[name]
             key_name = dominant_key(_events(self.track, name), frame)
-            thumb, problem = self._thumb(keyset, key_name)
+            key = keyset.key(key_name) if key_name is not None else None
             caption = f"{name}: {key_name if key_name is not None else 'neutral'}"
-            if problem:
-                caption += f" ({problem})"
+            thumb = None
+            if key is not None:
+                path = self._image_path(key.image)
+                if path is None:
+                    caption += " (no image)"
+                else:
+                    thumb = self._peek(path, need)  # None until the worker decodes it
+                    if thumb is not None and thumb.error:
+                        caption += " (image error)"
             self.keyset_views[name].show(thumb, caption)
+
+    def _blend(self, layers) -> Thumbnail | None:
+        """The Mixed picture of :func:`mix_layers` (decoding on a miss)."""
+        w, h = self.image_size
+        pictures = [
+            [(wt, self.cache.thumbnail(p, w, 2 * h)) for wt, p in layer] for layer in layers
+        ]
+        return self.blends.blended(pictures)
+
+    def _layers(self, frame: float):
+        return mix_layers(self.keyset_file, self.track, self.keyset_names, frame, self._image_path)
 
     def mixed_image(self, frame: float) -> np.ndarray | None:
         """The Mixed window's picture at ``frame``: per keyset, its key images
         weighted by :func:`weights_at` (negative weights count as 0); then the
-        mean over the keysets that have a pose.  None when all are neutral."""
-        w, h = self.image_size
-        per_set: list[list[tuple[float, np.ndarray]]] = []
-        for name in self.keyset_names:
-            keyset = self.keyset_file.sets[name]
-            layer = []
-            weights = weights_at(_events(self.track, name), frame)
-            for key_name, weight in sorted(weights.items()):  # fixed order: same sums every run
-                thumb, problem = self._thumb(keyset, key_name)
-                if weight > 0 and thumb is not None and not problem:
-                    layer.append((weight, thumb.rgb))
-            if layer:
-                per_set.append(layer)
-        if not per_set:
+        mean over the keysets that have a pose.  None when all are neutral.
+        Decodes and blends on the caller's thread (the window uses a worker)."""
+        mixed = self._blend(self._layers(frame))
+        return None if mixed is None else mixed.rgb
+
+    def _draw_mixed(self, frame: float, need: list[Path]):
+        """Show the cached blend at ``frame``; else the layers the worker must blend."""
+        layers = self._layers(frame)
+        if not any(layers):
+            self._show_mixed(frame, None)
             return None
-        box_h, box_w = per_set[0][0][1].shape[:2]  # every image fitted into the first's size
-        mean = np.zeros((box_h, box_w, 3))
-        for layer in per_set:
-            total = sum(weight for weight, _ in layer)
-            for weight, rgb in layer:
-                mean += (weight / total) * fit_in_box(
-                    resize_to_fit(rgb, box_w, box_h), box_w, box_h
-                )
-        return np.clip(np.rint(mean / len(per_set)), 0, 255).astype(np.uint8)
+        missing: list[Path] = []
+        pictures = [[(wt, self._peek(p, missing)) for wt, p in layer] for layer in layers]
+        need += missing
+        if not missing:
+            found, mixed = self.blends.peek(pictures)
+            if found:
+                self._show_mixed(frame, mixed)
+                return None
+        self.mixed_view.show_caption(f"frame {format_frame(frame)}")
+        return layers
 
-    def _draw_mixed(self, frame: float) -> None:
-        rgb = self.mixed_image(frame)
-        if rgb is None:
+    def _show_mixed(self, frame: float, mixed: Thumbnail | None) -> None:
+        if mixed is None:
             self.mixed_view.show(None, f"neutral, frame {format_frame(frame)}")
-            return
-        w, h = self.image_size
-        mixed = Thumbnail(rgb, None, "mixed")  # a new blend each frame: not cached
-        strips = [Strip(row, w) for row in to_segments(render_cells(rgb, w, h, self.mode))]
-        self.mixed_view.show(mixed, f"frame {format_frame(frame)}", strips)
+        else:
+            self.mixed_view.show(mixed, f"frame {format_frame(frame)}")
 
-    def _draw_reference(self, frame: float) -> None:
+    def _draw_reference(self, frame: float, need: list[Path]) -> None:
         ref = self.reference
         if ref is None:
             self.reference_view.show(None, "no reference")
@@ -403,9 +349,8 @@ class PosePreview(Horizontal):
         if path is None:
             self.reference_view.show(None, f"{ref.name}: none at {format_frame(frame)}")
             return
-        w, h = self.image_size
-        thumb = self.cache.thumbnail(path, w, 2 * h)
-        caption = path.name + (" (image error)" if thumb.error else "")
+        thumb = self._peek(path, need)
+        caption = path.name + (" (image error)" if thumb is not None and thumb.error else "")
         self.reference_view.show(thumb, caption)
 
     def pose(self) -> dict[str, str | None]:

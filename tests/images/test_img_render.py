@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from soundsync_tui.images import render
-from soundsync_tui.images.render import DEFAULT, UPPER, render_cells, to_ansi, to_segments
+from soundsync_tui.images.render import DEFAULT, UPPER, render_cells, to_ansi
+from soundsync_tui.widgets.cells import to_segments
 
 R, G, B, W = (255, 0, 0), (0, 255, 0), (0, 0, 255), (255, 255, 255)
 
@@ -111,6 +112,19 @@ def test_to_ansi_truecolor_sequences():
 def test_to_ansi_256_sequences():
     out = to_ansi(render_cells(_img([[R], [B]]), 1, 1, "256"))
     assert out == "\x1b[0;38;5;196;48;5;21m" + UPPER + "\x1b[0m\n"
+
+
+def test_the_renderer_is_plain_data():
+    """Rich styles and segments are the widgets' business (widgets/cells.py)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, soundsync_tui.images.render, soundsync_tui.images.blend\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in ('rich', 'textual')))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
 
 
 def test_segments_merge_same_style_and_keep_width():

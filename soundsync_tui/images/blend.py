@@ -1,0 +1,207 @@
+"""The Mixed window's picture: key images cross-faded by their weights at a frame.
+
+Without geometry, SoundSync's Mixed window shows every keyset combined: per
+keyset, the images of its keys weighted by
+:func:`~soundsync_tui.model.curves.weights_at` (so transitions cross-fade),
+then the mean over the keysets that have a pose.
+
+- :func:`mix_layers` says *what* to blend at a frame: per keyset, the image
+  paths of its keys and their weights (model work, no pixels).
+- :func:`blend` blends pictures on integers: each keyset's weights are made
+  to sum to one and quantised to :data:`QUANTUM` steps, the pixels summed in
+  ``uint64`` and rounded half to even, so the result is exact and the same on
+  every machine (a pixel exactly halfway rounds to even, where the float64
+  sums this replaced went either way by their rounding error).
+- :class:`BlendCache` keeps recent blends, keyed by the pictures (their
+  identity), the quantised weights and the size: asking again for the same
+  pose returns the same object without touching a pixel.  It is safe to share
+  between threads (the preview blends in a worker).
+"""
+
+from __future__ import annotations
+
+import threading
+from collections import OrderedDict
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from soundsync_tui.images.load import Thumbnail, resize_to_fit
+from soundsync_tui.model.curves import weights_at
+
+QUANTUM = 65536
+"""Steps a keyset's weights are quantised to (they then sum to exactly this)."""
+
+Layer = Sequence[tuple[float, np.ndarray]]
+"""One keyset's pictures and their weights."""
+
+
+def _events(track, name: str) -> list:
+    kt = track.keytrack(name) if track is not None else None
+    return kt.events if kt is not None else []
+
+
+def mix_layers(
+    keyset_file, track, names: Sequence[str], frame: float, image_path: Callable[[str], Path | None]
+) -> list[list[tuple[float, Path]]]:
+    """What the Mixed window blends at ``frame``: per keyset (in ``names``
+    order), ``(weight, path)`` of each key that weighs more than 0 and has an
+    image (``image_path`` gives its path, or None when there is none).  Keys
+    are in name order, so the sums come out the same every run; a keyset with
+    no such key gives an empty list."""
+    layers = []
+    for name in names:
+        keyset = keyset_file.sets[name]
+        layer = []
+        for key_name, weight in sorted(weights_at(_events(track, name), frame).items()):
+            key = keyset.key(key_name)
+            if weight <= 0 or key is None or not key.image:
+                continue
+            path = image_path(key.image)
+            if path is not None:
+                layer.append((weight, path))
+        layers.append(layer)
+    return layers
+
+
+def quantise(weights: Sequence[float]) -> tuple[int, ...]:
+    """Positive weights made to sum to one, in steps of ``1 / QUANTUM``.
+
+    The remainders are given to the largest fractions (ties to the first), so
+    the steps sum to :data:`QUANTUM` exactly: a picture blended with itself
+    comes out unchanged.
+    """
+    if not weights:
+        return ()
+    total = float(sum(weights))
+    exact = [w / total * QUANTUM for w in weights]
+    steps = [int(e) for e in exact]
+    left = QUANTUM - sum(steps)
+    order = sorted(range(len(exact)), key=lambda i: (-(exact[i] - steps[i]), i))
+    for i in order[:left]:
+        steps[i] += 1
+    return tuple(steps)
+
+
+def fit_in_box(rgb: np.ndarray, box_w: int, box_h: int) -> np.ndarray:
+    """A picture resized to fit ``box_w x box_h`` and centred on black (``uint8``)."""
+    rgb = resize_to_fit(rgb, box_w, box_h)
+    out = np.zeros((box_h, box_w, 3), dtype=np.uint8)
+    h, w = min(rgb.shape[0], box_h), min(rgb.shape[1], box_w)
+    y0, x0 = (box_h - h) // 2, (box_w - w) // 2
+    out[y0 : y0 + h, x0 : x0 + w] = rgb[:h, :w]
+    return out
+
+
+def blend(layers: Sequence[Layer]) -> np.ndarray | None:
+    """The weighted mean of each layer, then the mean over the layers.
+
+    Parameters
+    ----------
+    layers : sequence of sequences of (weight, rgb)
+        Per keyset, its pictures (``uint8`` ``(h, w, 3)``) and weights; weights
+        of 0 or less count as absent, and a layer with none is left out.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        ``uint8``, the size of the first picture (every other one is fitted
+        into it and centred); None when no layer has a picture.
+    """
+    layers = [[(w, rgb) for w, rgb in layer if w > 0] for layer in layers]
+    layers = [layer for layer in layers if layer]
+    if not layers:
+        return None
+    box_h, box_w = layers[0][0][1].shape[:2]
+    acc = np.zeros((box_h, box_w, 3), dtype=np.uint64)
+    for layer in layers:
+        for step, (_, rgb) in zip(quantise([w for w, _ in layer]), layer, strict=True):
+            if step:
+                acc += np.uint64(step) * fit_in_box(np.asarray(rgb, np.uint8), box_w, box_h)
+    return _divide_round_even(acc, QUANTUM * len(layers)).astype(np.uint8)
+
+
+def _divide_round_even(acc: np.ndarray, d: int) -> np.ndarray:
+    """``acc / d`` rounded to the nearest integer, halves to even (as ``numpy.rint``)."""
+    q, r = np.divmod(acc, np.uint64(d))
+    up = (2 * r > d) | ((2 * r == d) & (q % 2 == 1))
+    return q + up
+
+
+class BlendCache:
+    """Recent blends of thumbnails, least recently used dropped.
+
+    Parameters
+    ----------
+    max_entries : int
+        Blends kept.
+    """
+
+    def __init__(self, max_entries: int = 256):
+        self.max_entries = max_entries
+        self._items: OrderedDict[tuple, tuple[tuple[Thumbnail, ...], Thumbnail | None]] = (
+            OrderedDict()
+        )
+        self._lock = threading.Lock()
+        self.hits = 0
+        self.misses = 0
+
+    @staticmethod
+    def _usable(layers: Sequence[Sequence[tuple[float, Thumbnail]]]) -> list:
+        """Positive weights of pictures that loaded (a load error shows no pose)."""
+        out = [
+            [(w, t) for w, t in layer if w > 0 and t is not None and not t.error]
+            for layer in layers
+        ]
+        return [layer for layer in out if layer]
+
+    def key(self, layers: Sequence[Sequence[tuple[float, Thumbnail]]]) -> tuple:
+        """``(pictures, quantised weights, size)`` of a blend, as the cache keys it."""
+        usable = self._usable(layers)
+        size = usable[0][0][1].rgb.shape[:2] if usable else None
+        return (
+            tuple(
+                tuple(zip((id(t) for _, t in layer), quantise([w for w, _ in layer]), strict=True))
+                for layer in usable
+            ),
+            size,
+        )
+
+    def _thumbs(self, layers) -> tuple[Thumbnail, ...]:
+        return tuple(t for layer in self._usable(layers) for _, t in layer)
+
+    def peek(
+        self, layers: Sequence[Sequence[tuple[float, Thumbnail]]]
+    ) -> tuple[bool, Thumbnail | None]:
+        """``(found, blend)``: the cached blend, without blending on a miss."""
+        key, thumbs = self.key(layers), self._thumbs(layers)
+        with self._lock:
+            hit = self._items.get(key)
+            if hit is not None and all(a is b for a, b in zip(hit[0], thumbs, strict=True)):
+                self._items.move_to_end(key)
+                return True, hit[1]
+        return False, None
+
+    def blended(self, layers: Sequence[Sequence[tuple[float, Thumbnail]]]) -> Thumbnail | None:
+        """The blend of thumbnails (see :func:`blend`) as a thumbnail, or None
+        when no picture weighs anything; the same object while it is cached.
+
+        The cache holds the pictures themselves, so a key made of their ``id``
+        cannot be reused by other objects while the entry lives.
+        """
+        found, result = self.peek(layers)
+        if found:
+            with self._lock:
+                self.hits += 1
+            return result
+        usable = self._usable(layers)
+        rgb = blend([[(w, t.rgb) for w, t in layer] for layer in usable])
+        result = None if rgb is None else Thumbnail(rgb, None, "mixed")
+        key, thumbs = self.key(layers), self._thumbs(layers)
+        with self._lock:
+            self.misses += 1
+            self._items[key] = (thumbs, result)
+            while len(self._items) > self.max_entries:
+                self._items.popitem(last=False)
+        return result
