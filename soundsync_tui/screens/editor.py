@@ -117,6 +117,20 @@ class EditorScreen(Screen):
     def timeline(self) -> Timeline:
         return self.query_one(Timeline)
 
+    def show_playback(self) -> None:
+        """Hand the playback's status (audio, playing, waveform) to the widgets
+        (the information bar shows it at its next refresh, by ``changed``)."""
+        st = self.playback.status
+        info = self.query_one(InfoBar)
+        info.audio, info.playing = st.audio, st.playing
+        tl = self.timeline
+        tl.wave_status, tl.wave_columns, tl.wave_version = (
+            st.wave_status,
+            st.wave_columns,
+            st.wave_version,
+        )
+        tl.refresh()
+
     # -- redraw ------------------------------------------------------------------
     def changed(self, *, doc: bool = False, follow: bool = True) -> None:
         """Redraw after an action (``doc``: the document changed)."""

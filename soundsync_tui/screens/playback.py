@@ -1,12 +1,36 @@
 """The sound under the editor: the waveform pyramid (built in a worker, with
 progress, while the lanes are already usable) and the player (play, loop,
-fast, reverse, scrub), moving the playhead while it plays."""
+fast, reverse, scrub), moving the playhead while it plays.
+
+Playback reads the playhead, selection, visible span and fps from the session
+and the viewport, and keeps what it has to show in a :class:`PlaybackStatus`;
+it never looks up a widget: the screen's ``show_playback()`` hands the status
+to the information bar and the timeline."""
 
 from __future__ import annotations
 
 import threading
+from dataclasses import dataclass
 
 from ..model import timing
+
+
+@dataclass
+class PlaybackStatus:
+    """What the playback shows: the audio state (information bar) and the
+    waveform (timeline), under the names those widgets use."""
+
+    audio: str = "audio off"
+    playing: str = ""
+    wave_status: str | None = "no sound"
+    wave_columns: object = None
+    wave_version: int = 0
+    show: object = None  # the screen's show_playback
+
+    def refresh(self) -> None:
+        """Have the status shown."""
+        if self.show is not None:
+            self.show()
 
 
 class Playback:
@@ -14,6 +38,8 @@ class Playback:
         self.services = services
         self.screen = screen
         self.session = services.session
+        self.view = services.viewport
+        self.status = PlaybackStatus(show=getattr(screen, "show_playback", None))
         self.pyramid = None
         self.source = None
         self.loop = False
@@ -31,13 +57,13 @@ class Playback:
 
     # -- start-up -------------------------------------------------------------
     def start(self) -> None:
-        info = self.screen.query_one("#info")
+        info = tl = self.status
         info.audio = "audio: starting…" if self.player is None else self._audio_text()
-        tl = self.screen.timeline
         if self.services.sound_path is None:
             tl.wave_status = self.services.sound_problem or "no sound"
         else:
             tl.wave_status = "reading the sound…"
+        self.status.refresh()
         # one worker, in order: the sound and its waveform first, then PortAudio
         # (two threads importing the audio modules at once can deadlock)
         self.screen.run_worker(self._startup, thread=True, exclusive=True, group="sound")
@@ -61,7 +87,8 @@ class Playback:
         self.services.player = player
         if self._samples is not None:
             player.load(*self._samples)
-        self.screen.query_one("#info").audio = self._audio_text()
+        self.status.audio = self._audio_text()
+        self.status.refresh()
         self.screen.changed(follow=False)
 
     def _audio_text(self) -> str:
@@ -111,13 +138,13 @@ class Playback:
         app.call_from_thread(self._loaded, source, pyramid, samples)
 
     def _progress(self, fraction: float) -> None:
-        tl = self.screen.timeline
+        tl = self.status
         tl.wave_status = f"computing the waveform… {fraction:.0%}"
         tl.wave_version += 1
         tl.refresh()
 
     def _failed(self, reason: str) -> None:
-        tl = self.screen.timeline
+        tl = self.status
         tl.wave_status = reason
         tl.wave_version += 1
         tl.refresh()
@@ -130,20 +157,21 @@ class Playback:
             self._samples = (samples, source.rate)
             if self.player is not None:
                 self.player.load(samples, source.rate)
-        self.screen.view.set_length(s.length)
+        self.view.set_length(s.length)
         self.view_changed()
         problem = getattr(pyramid, "problem", None)
         if problem:
             s.message = f"sound: {problem}"
-        self.screen.query_one("#info").audio = self._audio_text()
+        self.status.audio = self._audio_text()
+        self.status.refresh()
         self.screen.changed(follow=False)
 
     # -- waveform ----------------------------------------------------------------
     def view_changed(self) -> None:
-        tl = self.screen.timeline
+        tl = self.status
         if self.pyramid is None:
             return
-        v, s = self.screen.view, self.session
+        v, s = self.view, self.session
         rate = self.source.rate
         start = max(0, timing.frame_to_sample(v.first, s.fps, rate))
         end = timing.frame_to_sample(v.last, s.fps, rate)
@@ -152,13 +180,14 @@ class Playback:
         tl.wave_columns = self.pyramid.columns(start, end, v.width)
         tl.wave_status = None
         tl.wave_version += 1
+        tl.refresh()
 
     # -- playing -------------------------------------------------------------------
     def _rate(self) -> int | None:
         return self.source.rate if self.source is not None else None
 
     def play_view(self) -> None:
-        s, v = self.session, self.screen.view
+        s, v = self.session, self.view
         if self.player is not None and self.player.playing:
             self.stop()
             return
@@ -176,7 +205,7 @@ class Playback:
 
     def _play(self, a: int, b: int) -> None:
         rate = self._rate()
-        info = self.screen.query_one("#info")
+        info = self.status
         if self.player is None or rate is None:
             self.session.message = "no sound to play"
             self.screen.changed(follow=False)
@@ -187,6 +216,7 @@ class Playback:
             start, end, loop=self.loop, speed=1.25 if self.fast else 1.0, reverse=self.reverse
         )
         info.playing = "▶ playing" if not self.reverse else "◀ playing"
+        info.refresh()
         self._play_end = (a, b)
         if self._timer is None:
             self._timer = self.screen.set_interval(1 / 30, self._tick)
@@ -210,13 +240,15 @@ class Playback:
         if self._timer is not None:
             self._timer.stop()
             self._timer = None
-        self.screen.query_one("#info").playing = ""
+        self.status.playing = ""
+        self.status.refresh()
         self.screen.changed(follow=False)
 
     def toggle(self, what: str) -> None:
         setattr(self, what, not getattr(self, what))
         self.session.message = f"{what} {'on' if getattr(self, what) else 'off'}"
-        self.screen.query_one("#info").audio = self._audio_text()
+        self.status.audio = self._audio_text()
+        self.status.refresh()
         self.screen.changed(follow=False)
 
     def stepped(self) -> None:
