@@ -76,3 +76,75 @@ async def test_no_audio_says_why_and_editing_works(demo):
         assert "audio off: --no-audio" in app.screen.query_one(InfoBar).audio
         await pilot.press("1")
         assert services.session.track.keytrack("head").event_at(0).key == "open"
+
+
+def test_playback_reads_session_and_viewport_and_never_looks_up_a_widget(demo):
+    """Playback driven by a screen that has no widgets at all: what it shows
+    is in its status, handed over through ``show_playback``."""
+    from soundsync_tui.screens.playback import Playback
+
+    app_, services, players = _app(demo)
+    shown = []
+
+    class Timer:
+        def stop(self):
+            pass
+
+    class App:
+        def call_from_thread(self, fn, *args):
+            return fn(*args)
+
+    class BareScreen:  # no query_one, no timeline, no view: only what Playback may use
+        app = App()
+
+        def run_worker(self, fn, **kw):
+            fn()
+
+        def set_interval(self, interval, callback):
+            return Timer()
+
+        def changed(self, follow=True):
+            pass
+
+        def show_playback(self):
+            st = playback.status
+            shown.append((st.audio, st.playing, st.wave_status, st.wave_version))
+
+    playback = Playback(services, BareScreen())
+    playback.start()
+    st = playback.status
+    assert st.wave_status is None and st.wave_columns is not None and st.wave_version >= 1
+    assert len(st.wave_columns[0]) == services.viewport.width
+    assert st.audio == "audio on" and shown[-1][0] == "audio on"
+    services.session.select(0, 10)
+    playback.toggle("loop")
+    assert st.audio == "audio on (loop)"
+    playback.play_view()
+    rate = players[0].rate
+    play = [c for c in players[0].calls if c[0] == "play"][-1]
+    assert play[1:4] == (0, timing.frame_to_sample(11, 24, rate), True)
+    assert st.playing == "▶ playing" and shown[-1][1] == "▶ playing"
+    playback.stop()
+    assert st.playing == "" and shown[-1][1] == ""
+    services.session.clear_selection()
+    services.viewport.zoom_in(0)
+    before = st.wave_version
+    playback.view_changed()
+    assert st.wave_version == before + 1 and shown[-1][3] == before + 1
+    playback.close()
+
+
+async def test_the_widgets_show_the_playback_status(demo):
+    from soundsync_tui.widgets.infobar import InfoBar
+
+    app, services, players = _app(demo)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        status = app.screen.playback.status
+        info, tl = app.screen.query_one(InfoBar), app.screen.timeline
+        assert info.audio == status.audio == "audio on"
+        assert tl.wave_columns is status.wave_columns and tl.wave_version == status.wave_version
+        await pilot.press("space")
+        assert info.playing == status.playing == "▶ playing"
+        await pilot.press("plus")
+        assert tl.wave_columns is status.wave_columns and tl.wave_version == status.wave_version

@@ -54,6 +54,9 @@ def _at(frame):
         preview.show_frame(frame)
         app.query_one(KeyPalette).set_active(dominant_keys(app.kf, app.track, frame))
         await pilot.pause(0.1)
+        # the thumbnails and the Mixed blend are made in a worker: wait for it
+        await app.workers.wait_for_complete()
+        await pilot.pause()
 
     return run_before
 

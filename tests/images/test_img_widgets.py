@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import asyncio
 import functools
+import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
 from textual.app import App
 
+from soundsync_tui.images import blend as blend_mod
 from soundsync_tui.images.demo_art import DEMO_PIX
 from soundsync_tui.images.load import ThumbnailCache, placeholder
 from soundsync_tui.model import (
@@ -348,3 +351,159 @@ async def test_palette_with_a_graphics_protocol_hands_thumbnails_to_textual_imag
         tile = next(iter(app.query(KeyTile)))
         assert tile.render_line(0).text.strip() == ""  # the cells under the graphic stay blank
         assert "open" in tile.render_line(tile.thumb_h).text
+
+
+class RecordingCache(ThumbnailCache):
+    """A thumbnail cache that records the thread of every decode (a miss)."""
+
+    def __init__(self):
+        super().__init__()
+        self.decoded: list[tuple[str, threading.Thread]] = []
+
+    def thumbnail(self, path, box_w, box_h):
+        if self.peek(path, box_w, box_h) is None:
+            self.decoded.append((Path(path).name, threading.current_thread()))
+        return super().thumbnail(path, box_w, box_h)
+
+
+class Recorded(App):
+    """A palette or a preview on a recording cache; remembers the app's thread."""
+
+    def __init__(self, widget):
+        super().__init__()
+        self.widget = widget
+        self.ui_thread = None
+
+    def compose(self):
+        yield self.widget
+
+    def on_mount(self):
+        self.ui_thread = threading.current_thread()
+
+
+@run
+async def test_preview_decodes_thumbnails_off_the_ui_thread():
+    kf, track, project = demo_files()
+    cache = RecordingCache()
+    prev = PosePreview(kf, project, track, cache=cache, image_size=(8, 4))
+    app = Recorded(prev)
+    async with app.run_test(size=(120, 16)) as pilot:
+        await settle(pilot)
+        prev.set_reference("ref", 1, start=10)
+        for frame in (2, 12, 30, 16.5):
+            prev.show_frame(frame)
+            await pilot.pause(preview_mod.MIN_INTERVAL * 2)
+            await settle(pilot)
+        names = {name for name, _ in cache.decoded}
+        assert {"frog.0", "frog.10", "stomp.60", "ref.3"} <= names
+        assert app.ui_thread is not None
+        assert all(thread is not app.ui_thread for _, thread in cache.decoded)
+        assert prev.reference_view.thumbnail is not None  # ref.7 at 16.5 arrived
+        assert str(prev.reference_view.caption) == "ref.7"
+        assert str(prev.keyset_views["head"].caption) == "head: wide"
+
+
+@run
+async def test_preview_shows_a_blank_view_until_the_thumbnail_arrives():
+    kf, track, project = demo_files()
+    gate = threading.Event()
+
+    class Slow(ThumbnailCache):
+        def thumbnail(self, path, box_w, box_h):
+            gate.wait(10)
+            return super().thumbnail(path, box_w, box_h)
+
+    prev = PosePreview(kf, project, track, cache=Slow(), image_size=(8, 4))
+    app = Recorded(prev)
+    async with app.run_test(size=(120, 16)) as pilot:
+        await pilot.pause()
+        view = prev.keyset_views["head"]
+        assert str(view.caption) == "head: closed"  # the key's name at once
+        assert view.thumbnail is None and view.render_line(0).text.strip() == ""
+        gate.set()
+        await settle(pilot)
+        assert view.thumbnail is not None and view.render_line(0).text.strip() != ""
+
+
+@run
+async def test_palette_decodes_thumbnails_off_the_ui_thread():
+    kf, _, project = demo_files()
+    cache = RecordingCache()
+    app = Recorded(KeyPalette(kf, project, "head", cache=cache))
+    async with app.run_test(size=(100, 40)) as pilot:
+        await settle(pilot)
+        assert len(cache.decoded) == 7
+        assert all(thread is not app.ui_thread for _, thread in cache.decoded)
+        assert all(t.thumbnail is not None for t in app.query(KeyTile))
+
+
+@run
+async def test_redraws_at_one_frame_blend_once(monkeypatch):
+    kf, track, project = demo_files()
+    calls = []
+    real = blend_mod.blend
+
+    def counting(layers):
+        calls.append(threading.current_thread())
+        return real(layers)
+
+    monkeypatch.setattr(blend_mod, "blend", counting)
+    app = PreviewApp(kf, track, project, image_size=(8, 4))
+    async with app.run_test(size=(120, 16)) as pilot:
+        await settle(pilot)
+        prev = app.query_one(PosePreview)
+        prev.show_frame(2)  # head closed -> open, foot lift -> stomp: a cross-fade
+        await pilot.pause(preview_mod.MIN_INTERVAL * 2)
+        await settle(pilot)
+        shown_blend = prev.mixed_view.thumbnail
+        assert shown_blend is not None and shown_blend.format == "mixed"
+        before = len(calls)
+        assert before >= 1
+        for _ in range(5):
+            prev.refresh()
+            prev.show_frame(2)
+            await pilot.pause(preview_mod.MIN_INTERVAL * 2)
+            await settle(pilot)
+        assert len(calls) == before  # redrawing the same frame blends nothing
+        assert prev.mixed_view.thumbnail is shown_blend
+        assert threading.main_thread() not in calls  # blended in the worker
+
+
+@run
+async def test_a_blend_finished_after_the_playhead_moved_is_not_shown():
+    kf, track, project = demo_files()
+    app = PreviewApp(kf, track, project, image_size=(8, 4))
+    async with app.run_test(size=(120, 16)) as pilot:
+        await settle(pilot)
+        prev = app.query_one(PosePreview)
+        gate, started = threading.Event(), threading.Event()
+        real = prev.blends.blended
+
+        def slow(layers):
+            started.set()
+            gate.wait(10)
+            return real(layers)
+
+        prev.blends.blended = slow
+        seen = []
+        show = prev.mixed_view.show
+        prev.mixed_view.show = lambda thumb, caption, strips=None: (
+            seen.append(thumb),
+            show(thumb, caption, strips),
+        )
+        prev.show_frame(2)
+        await pilot.pause(preview_mod.MIN_INTERVAL * 2)
+        assert await asyncio.to_thread(started.wait, 10)
+        prev.show_frame(2.5)  # the worker still blends frame 2
+        await pilot.pause(preview_mod.MIN_INTERVAL * 2)
+        assert str(prev.mixed_view.caption) == "frame 2.5"
+        gate.set()
+        await settle(pilot)
+        await settle(pilot)
+        prev.blends.blended = real
+        stale = prev._blend(prev._layers(2))
+        current = prev._blend(prev._layers(2.5))
+        assert stale is not current
+        assert all(t is not stale for t in seen)  # cached, never shown
+        assert prev.mixed_view.thumbnail is current
+        assert str(prev.mixed_view.caption) == "frame 2.5"
