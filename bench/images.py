@@ -9,8 +9,10 @@ content sniffing, decoding, resizing, half-block rendering and Textual strips.
 - ``baseline_pillow_ms``: a plain Pillow ``open`` + ``resize`` of the same 20
   images saved as PNG (Pillow cannot read PIX), measured in the same run
 - ``preview_draw_ms``: one redraw of the preview (what each playback or scrub
-  frame costs), against ``baseline_one_thumbnail_cold_ms``, one thumbnail
-  made from scratch
+  frame costs the UI thread), against ``baseline_one_thumbnail_cold_ms``, one
+  thumbnail made from scratch
+- ``preview_worker_ms``: the draw worker's part of a new frame (the Mixed
+  blend and its cells), off the UI thread
 
 Run: ``python bench/images.py`` (median of ``--repeat`` runs, default 15).
 """
@@ -72,10 +74,11 @@ def baseline_pass(pngs: list[Path]) -> None:
             im.convert("RGB").resize((w, 2 * h * 3 // 4), Image.Resampling.BOX)
 
 
-def preview_draws(frames: int = 240) -> tuple[float, float]:
+def preview_draws(frames: int = 240) -> tuple[float, float, float]:
     """Median ms of one PosePreview redraw (Keyset, Mixed, Reference windows of
-    12x6 cells) on the demo project, and of drawing one thumbnail from scratch
-    (decode + resize + cells) as a baseline, measured headless."""
+    12x6 cells) on the demo project, of drawing one thumbnail from scratch
+    (decode + resize + cells) as a baseline, and of the draw worker's part of a
+    frame (the Mixed blend and its cells, off the UI thread), measured headless."""
     import asyncio
 
     from textual.app import App
@@ -86,6 +89,7 @@ def preview_draws(frames: int = 240) -> tuple[float, float]:
     demo = demo_art.DEMO_PIX.parent
     kf, track = load_keyset(demo / "frog.keyset"), load_track(demo / "frog.track")
     results: list[float] = []
+    work: list[float] = []
 
     class Bench(App):
         def compose(self):
@@ -102,6 +106,10 @@ def preview_draws(frames: int = 240) -> tuple[float, float]:
                 t0 = time.perf_counter()
                 prev._draw((i * 0.37) % 45)  # the work show_frame does per redraw
                 results.append((time.perf_counter() - t0) * 1000.0)
+                t0 = time.perf_counter()  # what that redraw left to the draw worker
+                if prev.job is not None:
+                    prev.prepare(*prev.job)
+                work.append((time.perf_counter() - t0) * 1000.0)
 
     asyncio.run(run())
     singles = []
@@ -111,7 +119,7 @@ def preview_draws(frames: int = 240) -> tuple[float, float]:
             ThumbnailCache().thumbnail(demo_art.DEMO_PIX / "frog.10", 12, 12), 12, 6
         )
         singles.append((time.perf_counter() - t0) * 1000.0)
-    return statistics.median(results), statistics.median(singles)
+    return statistics.median(results), statistics.median(singles), statistics.median(work)
 
 
 def timed(fn) -> float:
@@ -144,9 +152,12 @@ def main() -> int:
     print(f"palette_warm_ms {med(warm):.3f}")
     print(f"baseline_pillow_ms {med(base):.2f}  (Pillow open+resize of the same images as PNG)")
     print(f"cold/baseline {med(cold) / med(base):.2f}x  warm/baseline {med(warm) / med(base):.3f}x")
-    draw, single = preview_draws()
+    draw, single, work = preview_draws()
     print(
         f"preview_draw_ms {draw:.2f}  (one redraw of the three windows; a frame at 24 fps is 41.7)"
+    )
+    print(
+        f"preview_worker_ms {work:.2f}  (what a redraw leaves to the draw worker: the Mixed blend)"
     )
     print(f"baseline_one_thumbnail_cold_ms {single:.2f}  (decode+resize+cells of one image)")
     return 0

@@ -72,20 +72,23 @@ def quantise(weights: Sequence[float]) -> tuple[int, ...]:
     the steps sum to :data:`QUANTUM` exactly: a picture blended with itself
     comes out unchanged.
     """
-    if not weights:
-        return ()
+    if len(weights) <= 1:
+        return (QUANTUM,) * len(weights)
     total = float(sum(weights))
     exact = [w / total * QUANTUM for w in weights]
     steps = [int(e) for e in exact]
     left = QUANTUM - sum(steps)
-    order = sorted(range(len(exact)), key=lambda i: (-(exact[i] - steps[i]), i))
-    for i in order[:left]:
-        steps[i] += 1
+    if left:
+        order = sorted(range(len(exact)), key=lambda i: (steps[i] - exact[i], i))
+        for i in order[:left]:
+            steps[i] += 1
     return tuple(steps)
 
 
 def fit_in_box(rgb: np.ndarray, box_w: int, box_h: int) -> np.ndarray:
     """A picture resized to fit ``box_w x box_h`` and centred on black (``uint8``)."""
+    if rgb.shape[:2] == (box_h, box_w):
+        return rgb
     rgb = resize_to_fit(rgb, box_w, box_h)
     out = np.zeros((box_h, box_w, 3), dtype=np.uint8)
     h, w = min(rgb.shape[0], box_h), min(rgb.shape[1], box_w)
@@ -114,19 +117,15 @@ def blend(layers: Sequence[Layer]) -> np.ndarray | None:
     if not layers:
         return None
     box_h, box_w = layers[0][0][1].shape[:2]
-    acc = np.zeros((box_h, box_w, 3), dtype=np.uint64)
+    # sums of QUANTUM * 255 per layer: 32 bits hold 256 layers
+    acc = np.zeros((box_h, box_w, 3), dtype=np.uint32 if len(layers) <= 256 else np.uint64)
     for layer in layers:
         for step, (_, rgb) in zip(quantise([w for w, _ in layer]), layer, strict=True):
             if step:
-                acc += np.uint64(step) * fit_in_box(np.asarray(rgb, np.uint8), box_w, box_h)
-    return _divide_round_even(acc, QUANTUM * len(layers)).astype(np.uint8)
-
-
-def _divide_round_even(acc: np.ndarray, d: int) -> np.ndarray:
-    """``acc / d`` rounded to the nearest integer, halves to even (as ``numpy.rint``)."""
-    q, r = np.divmod(acc, np.uint64(d))
-    up = (2 * r > d) | ((2 * r == d) & (q % 2 == 1))
-    return q + up
+                acc += acc.dtype.type(step) * fit_in_box(np.asarray(rgb, np.uint8), box_w, box_h)
+    # the exact quotient k + 1/2 is a float; any other is 1/(QUANTUM * layers) or more
+    # away from it, far more than float64's error, so this rounds exactly, halves to even
+    return np.rint(acc / (QUANTUM * len(layers))).astype(np.uint8)
 
 
 class BlendCache:
@@ -148,40 +147,39 @@ class BlendCache:
         self.misses = 0
 
     @staticmethod
-    def _usable(layers: Sequence[Sequence[tuple[float, Thumbnail]]]) -> list:
-        """Positive weights of pictures that loaded (a load error shows no pose)."""
-        out = [
+    def _prepare(layers: Sequence[Sequence[tuple[float, Thumbnail]]]):
+        """The pictures that count (positive weight, loaded: a load error shows
+        no pose) and the cache key ``(pictures, quantised weights, size)``."""
+        usable = [
             [(w, t) for w, t in layer if w > 0 and t is not None and not t.error]
             for layer in layers
         ]
-        return [layer for layer in out if layer]
-
-    def key(self, layers: Sequence[Sequence[tuple[float, Thumbnail]]]) -> tuple:
-        """``(pictures, quantised weights, size)`` of a blend, as the cache keys it."""
-        usable = self._usable(layers)
+        usable = [layer for layer in usable if layer]
         size = usable[0][0][1].rgb.shape[:2] if usable else None
-        return (
+        key = (
             tuple(
                 tuple(zip((id(t) for _, t in layer), quantise([w for w, _ in layer]), strict=True))
                 for layer in usable
             ),
             size,
         )
+        return usable, key, tuple(t for layer in usable for _, t in layer)
 
-    def _thumbs(self, layers) -> tuple[Thumbnail, ...]:
-        return tuple(t for layer in self._usable(layers) for _, t in layer)
+    def _get(self, key, thumbs) -> tuple[bool, Thumbnail | None]:
+        with self._lock:
+            hit = self._items.get(key)
+            if hit is not None and all(a is b for a, b in zip(hit[0], thumbs, strict=True)):
+                self._items.move_to_end(key)
+                self.hits += 1
+                return True, hit[1]
+        return False, None
 
     def peek(
         self, layers: Sequence[Sequence[tuple[float, Thumbnail]]]
     ) -> tuple[bool, Thumbnail | None]:
         """``(found, blend)``: the cached blend, without blending on a miss."""
-        key, thumbs = self.key(layers), self._thumbs(layers)
-        with self._lock:
-            hit = self._items.get(key)
-            if hit is not None and all(a is b for a, b in zip(hit[0], thumbs, strict=True)):
-                self._items.move_to_end(key)
-                return True, hit[1]
-        return False, None
+        _, key, thumbs = self._prepare(layers)
+        return self._get(key, thumbs)
 
     def blended(self, layers: Sequence[Sequence[tuple[float, Thumbnail]]]) -> Thumbnail | None:
         """The blend of thumbnails (see :func:`blend`) as a thumbnail, or None
@@ -190,15 +188,12 @@ class BlendCache:
         The cache holds the pictures themselves, so a key made of their ``id``
         cannot be reused by other objects while the entry lives.
         """
-        found, result = self.peek(layers)
+        usable, key, thumbs = self._prepare(layers)
+        found, result = self._get(key, thumbs)
         if found:
-            with self._lock:
-                self.hits += 1
             return result
-        usable = self._usable(layers)
         rgb = blend([[(w, t.rgb) for w, t in layer] for layer in usable])
         result = None if rgb is None else Thumbnail(rgb, None, "mixed")
-        key, thumbs = self.key(layers), self._thumbs(layers)
         with self._lock:
             self.misses += 1
             self._items[key] = (thumbs, result)

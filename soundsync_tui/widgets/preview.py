@@ -127,6 +127,8 @@ class PosePreview(Horizontal):
         self._last_draw = 0.0
         self.blends = BlendCache()
         self._working = False  # a draw worker is running
+        self.job: tuple[list[Path], list | None] | None = None
+        """What the last draw left to the worker (see :meth:`prepare`)."""
 
     def compose(self) -> ComposeResult:
         yield PreviewWindow("Keyset", list(self.keyset_views.values()), id="keyset-window")
@@ -239,17 +241,21 @@ class PosePreview(Horizontal):
             layers = self._draw_mixed(frame, need)
         if self.show_reference:
             self._draw_reference(frame, need)
-        if need or layers is not None:
-            self._start_work(need, layers)
+        self.job = (need, layers) if need or layers is not None else None
+        if self.job is not None and not self._working:
+            # else the running job's end draws the frame shown then, which asks again
+            self._working = True
+            self.run_worker(self._work, thread=True, group="preview-draw")
 
-    def _start_work(self, need: list[Path], layers) -> None:
-        if self._working:  # its end draws the frame shown then, which asks again
-            return
-        self._working = True
-        self.run_worker(lambda: self._work(need, layers), thread=True, group="preview-draw")
+    def _work(self) -> None:
+        if self.job is not None:
+            self.prepare(*self.job)
+        if not get_current_worker().is_cancelled:
+            self.app.call_from_thread(self._work_done)
 
-    def _work(self, need: list[Path], layers) -> None:
-        """In a thread: decode the thumbnails, blend the Mixed picture, draw their cells."""
+    def prepare(self, need: list[Path], layers) -> None:
+        """The draw worker's job: decode the thumbnails of ``need``, blend the
+        Mixed ``layers`` (thumbnails, or paths to decode) and draw their cells."""
         w, h = self.image_size
         for path in dict.fromkeys(need):
             image_strips(self.cache.thumbnail(path, w, 2 * h), w, h, self.mode)
@@ -257,8 +263,6 @@ class PosePreview(Horizontal):
             mixed = self._blend(layers)
             if mixed is not None:
                 image_strips(mixed, w, h, self.mode)
-        if not get_current_worker().is_cancelled:
-            self.app.call_from_thread(self._work_done)
 
     def _work_done(self) -> None:
         self._working = False
@@ -299,10 +303,14 @@ class PosePreview(Horizontal):
             self.keyset_views[name].show(thumb, caption)
 
     def _blend(self, layers) -> Thumbnail | None:
-        """The Mixed picture of :func:`mix_layers` (decoding on a miss)."""
+        """The Mixed picture of :func:`mix_layers` layers (paths decoded on a miss)."""
         w, h = self.image_size
         pictures = [
-            [(wt, self.cache.thumbnail(p, w, 2 * h)) for wt, p in layer] for layer in layers
+            [
+                (wt, p if isinstance(p, Thumbnail) else self.cache.thumbnail(p, w, 2 * h))
+                for wt, p in layer
+            ]
+            for layer in layers
         ]
         return self.blends.blended(pictures)
 
@@ -318,7 +326,8 @@ class PosePreview(Horizontal):
         return None if mixed is None else mixed.rgb
 
     def _draw_mixed(self, frame: float, need: list[Path]):
-        """Show the cached blend at ``frame``; else the layers the worker must blend."""
+        """Show the cached blend at ``frame``; else return the layers the worker
+        must blend (their thumbnails when all are at hand, else their paths)."""
         layers = self._layers(frame)
         if not any(layers):
             self._show_mixed(frame, None)
@@ -332,7 +341,7 @@ class PosePreview(Horizontal):
                 self._show_mixed(frame, mixed)
                 return None
         self.mixed_view.show_caption(f"frame {format_frame(frame)}")
-        return layers
+        return layers if missing else pictures
 
     def _show_mixed(self, frame: float, mixed: Thumbnail | None) -> None:
         if mixed is None:
