@@ -1,4 +1,4 @@
-"""images/ stays free of Textual; the demo images match their generator;
+"""images/ stays free of Textual and Rich; the demo images match their generator;
 random bytes never crash the decoders."""
 
 from __future__ import annotations
@@ -14,13 +14,13 @@ from soundsync_tui.images import demo_art, pix
 from soundsync_tui.images.load import ImageLoadError, decode, load_image
 
 
-def test_images_package_does_not_import_textual():
+def test_images_package_does_not_import_textual_or_rich():
     code = (
         "import sys, pkgutil, importlib, soundsync_tui.images as p\n"
         "names = [m.name for m in pkgutil.iter_modules(p.__path__)]\n"
         "for n in names: importlib.import_module('soundsync_tui.images.' + n)\n"
         "from soundsync_tui.commands import image\n"
-        "bad = [m for m in sys.modules if m == 'textual' or m.startswith('textual.')]\n"
+        "bad = [m for m in sys.modules if m.split('.')[0] in ('textual', 'rich')]\n"
         "print(len(names), bad)\n"
         "sys.exit(1 if bad or len(names) < 6 else 0)\n"
     )

@@ -114,19 +114,6 @@ def test_to_ansi_256_sequences():
     assert out == "\x1b[0;38;5;196;48;5;21m" + UPPER + "\x1b[0m\n"
 
 
-def test_the_renderer_is_plain_data():
-    """Rich styles and segments are the widgets' business (widgets/cells.py)."""
-    import subprocess
-    import sys
-
-    code = (
-        "import sys, soundsync_tui.images.render, soundsync_tui.images.blend\n"
-        "print(sorted(m for m in sys.modules if m.split('.')[0] in ('rich', 'textual')))"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
-
-
 def test_segments_merge_same_style_and_keep_width():
     img = np.zeros((2, 4, 3), dtype=np.uint8)
     img[:, 2:] = 255
