@@ -37,7 +37,8 @@ Layer = Sequence[tuple[float, np.ndarray]]
 """One keyset's pictures and their weights."""
 
 
-def _events(track, name: str) -> list:
+def events_of(track, name: str) -> list:
+    """The events of keyset ``name``'s keytrack in ``track`` (none without one)."""
     kt = track.keytrack(name) if track is not None else None
     return kt.events if kt is not None else []
 
@@ -54,7 +55,7 @@ def mix_layers(
     for name in names:
         keyset = keyset_file.sets[name]
         layer = []
-        for key_name, weight in sorted(weights_at(_events(track, name), frame).items()):
+        for key_name, weight in sorted(weights_at(events_of(track, name), frame).items()):
             key = keyset.key(key_name)
             if weight <= 0 or key is None or not key.image:
                 continue

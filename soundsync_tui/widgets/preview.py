@@ -34,7 +34,7 @@ from textual.containers import Horizontal
 from textual.reactive import reactive
 from textual.worker import get_current_worker
 
-from soundsync_tui.images.blend import BlendCache, mix_layers
+from soundsync_tui.images.blend import BlendCache, events_of, mix_layers
 from soundsync_tui.images.load import DEFAULT_CACHE, Thumbnail, ThumbnailCache
 from soundsync_tui.images.sequence import ReferenceSequence, find_sequence
 from soundsync_tui.model.curves import dominant_key
@@ -48,14 +48,9 @@ MIN_INTERVAL = 1 / 30
 """Shortest time between two redraws of the preview, in seconds."""
 
 
-def _events(track, name: str) -> list:
-    kt = track.keytrack(name) if track is not None else None
-    return kt.events if kt is not None else []
-
-
 def dominant_keys(keyset_file, track, frame: float) -> dict[str, str | None]:
     """The dominant key of every keyset at ``frame`` (for ``KeyPalette.set_active``)."""
-    return {name: dominant_key(_events(track, name), frame) for name in keyset_file.sets}
+    return {name: dominant_key(events_of(track, name), frame) for name in keyset_file.sets}
 
 
 class PosePreview(Horizontal):
@@ -288,7 +283,7 @@ class PosePreview(Horizontal):
     def _draw_keysets(self, frame: float, need: list[Path]) -> None:
         for name in self.keyset_names:
             keyset = self.keyset_file.sets[name]
-            key_name = dominant_key(_events(self.track, name), frame)
+            key_name = dominant_key(events_of(self.track, name), frame)
             key = keyset.key(key_name) if key_name is not None else None
             caption = f"{name}: {key_name if key_name is not None else 'neutral'}"
             thumb = None
