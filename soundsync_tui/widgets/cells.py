@@ -82,10 +82,3 @@ def image_strips(thumb: Thumbnail, width: int, height: int, mode: str = "truecol
         while len(_STRIP_CACHE) > _STRIP_CACHE_SIZE:
             _STRIP_CACHE.popitem(last=False)
     return strips
-
-
-def cached_strips(thumb: Thumbnail, width: int, height: int, mode: str = "truecolor"):
-    """The cached strips of a thumbnail, or None when they would have to be drawn."""
-    with _STRIP_LOCK:
-        hit = _STRIP_CACHE.get((id(thumb), width, height, mode))
-    return hit[1] if hit is not None and hit[0] is thumb else None
