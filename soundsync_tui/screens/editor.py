@@ -117,6 +117,20 @@ class EditorScreen(Screen):
     def timeline(self) -> Timeline:
         return self.query_one(Timeline)
 
+    def show_playback(self) -> None:
+        """Hand the playback's status (audio, playing, waveform) to the widgets
+        (the information bar shows it at its next refresh, by ``changed``)."""
+        st = self.playback.status
+        info = self.query_one(InfoBar)
+        info.audio, info.playing = st.audio, st.playing
+        tl = self.timeline
+        tl.wave_status, tl.wave_columns, tl.wave_version = (
+            st.wave_status,
+            st.wave_columns,
+            st.wave_version,
+        )
+        tl.refresh()
+
     # -- redraw ------------------------------------------------------------------
     def changed(self, *, doc: bool = False, follow: bool = True) -> None:
         """Redraw after an action (``doc``: the document changed)."""
@@ -390,6 +404,7 @@ class EditorScreen(Screen):
     def action_reference(self) -> None:
         """Reference footage: NAME [FIRST [START]] — pix/NAME.FIRST, NAME.FIRST+1 ...
         until the sequence breaks, its first image shown at frame START."""
+        from ..images.sequence import parse_reference
         from .dialogs import TextPrompt
 
         preview = self._preview()
@@ -399,21 +414,14 @@ class EditorScreen(Screen):
         def done(text):
             if text is None:
                 return
-            parts = text.split()
             try:
-                if not parts:
+                request = parse_reference(text, self.session.playhead)
+                if request is None:
                     preview.set_reference(None)
                     self.session.message = "no reference sequence"
                 else:
-                    first = int(parts[1]) if len(parts) > 1 else 1
-                    start = float(parts[2]) if len(parts) > 2 else float(self.session.playhead)
-                    seq = preview.set_reference(parts[0], first, start)
-                    n = len(seq) if seq is not None else 0
-                    self.session.message = (
-                        f"reference {parts[0]}: {n} images from frame {start:g}"
-                        if n
-                        else f"no pix/{parts[0]}.{first}"
-                    )
+                    seq = preview.set_reference(request.name, request.first, request.start)
+                    self.session.message = request.message(len(seq) if seq is not None else 0)
             except ValueError as exc:
                 self.session.message = str(exc)
             self.changed(follow=False)

@@ -23,7 +23,7 @@ from textual.widgets import Button, Label, Select
 from ..images.load import DEFAULT_CACHE, ThumbnailCache
 from ..model.recognizer_links import Link
 from ..model.text import shown
-from ..widgets.palette import image_strips
+from ..widgets.cells import image_strips
 
 IMAGE_SIZE = (8, 4)  # cells
 

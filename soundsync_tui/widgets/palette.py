@@ -8,9 +8,9 @@ placeholder and the error in its tooltip.
 
 Thumbnails are decoded in a thread worker through a shared
 :class:`~soundsync_tui.images.load.ThumbnailCache`; their cell strips are
-cached per image and size (:func:`image_strips`), so redraws never touch
-pixels.  Key names come from files and are shown literally (Rich ``Text``,
-control characters replaced).
+cached per image and size (:func:`~soundsync_tui.widgets.cells.image_strips`),
+so redraws never touch pixels.  Key names come from files and are shown
+literally (Rich ``Text``, control characters as visible escapes).
 """
 
 from __future__ import annotations
@@ -31,32 +31,9 @@ from textual.widget import Widget
 from textual.widgets import Static
 
 from soundsync_tui.images.load import DEFAULT_CACHE, Thumbnail, ThumbnailCache
-from soundsync_tui.images.render import render_cells, to_segments
 from soundsync_tui.model.text import shown
 from soundsync_tui.model.timing import format_frame
-
-_STRIP_CACHE: OrderedDict[tuple, tuple[Thumbnail, list[Strip]]] = OrderedDict()
-_STRIP_CACHE_SIZE = 2048
-
-
-def image_strips(thumb: Thumbnail, width: int, height: int, mode: str = "truecolor") -> list[Strip]:
-    """Cell strips of a thumbnail drawn in ``width x height`` cells (cached).
-
-    The cache holds the thumbnail object itself, so a key made of its ``id``
-    cannot be reused by another object while the entry lives.
-    """
-    key = (id(thumb), width, height, mode)
-    hit = _STRIP_CACHE.get(key)
-    if hit is not None and hit[0] is thumb:
-        _STRIP_CACHE.move_to_end(key)
-        return hit[1]
-    cells = render_cells(thumb.rgb, width, height, mode)
-    strips = [Strip(row, width) for row in to_segments(cells)]
-    _STRIP_CACHE[key] = (thumb, strips)
-    while len(_STRIP_CACHE) > _STRIP_CACHE_SIZE:
-        _STRIP_CACHE.popitem(last=False)
-    return strips
-
+from soundsync_tui.widgets.cells import image_strips
 
 _IMAGE_CODES = ("key-without-image", "name-escapes-project")
 
@@ -242,7 +219,7 @@ class KeyPalette(VerticalScroll):
     mode : {"truecolor", "256", "ascii"}
         Cell colours (Textual downgrades further for poorer terminals).
     protocol : {"cells", "sixel", "kitty"}
-        From :func:`soundsync_tui.images.graphics.choose_protocol` (called
+        From :func:`soundsync_tui.widgets.graphics.choose_protocol` (called
         before the app starts); anything but ``"cells"`` draws thumbnails with
         textual-image.
     """
