@@ -47,15 +47,37 @@ class TrackFile:
         self.marktrack: Block | None = None
         self.marks: list[Mark] = []
         self.mark_frames: list[float] = []
-        self.keytracks: list[Keytrack] = []
+        self._keytracks: list[Keytrack] = []
+        self._by_name: dict[str, Keytrack] = {}
+        self._indexed = 0  # how many of ``_keytracks`` are in ``_by_name``
         self.recognizers: list[RecognizerConfig] = []
         self.diagnostics: list[Diagnostic] = []
 
+    @property
+    def keytracks(self) -> list[Keytrack]:
+        """The keytracks in file order (assigning a new list re-indexes them)."""
+        return self._keytracks
+
+    @keytracks.setter
+    def keytracks(self, keytracks: list[Keytrack]) -> None:
+        self._keytracks = keytracks
+        self._by_name = {}
+        self._indexed = 0
+
     def keytrack(self, name: str) -> Keytrack | None:
-        for kt in self.keytracks:
-            if kt.name == name:
-                return kt
-        return None
+        """The (first) keytrack of keyset ``name``, by a dict kept in step with
+        the list: appended keytracks are indexed on the next lookup, a new list
+        (what edits assign) is indexed afresh.  Change the list by appending or
+        by assigning a new one, not by replacing items in place."""
+        kts = self._keytracks
+        if self._indexed != len(kts):
+            if self._indexed > len(kts):
+                self._by_name, self._indexed = {}, 0
+            by_name = self._by_name
+            for kt in kts[self._indexed :]:
+                by_name.setdefault(kt.name, kt)
+            self._indexed = len(kts)
+        return self._by_name.get(name)
 
     def last_frame(self) -> int:
         last = 0.0
