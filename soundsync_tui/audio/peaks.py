@@ -17,6 +17,7 @@ for how it stays exact at every zoom.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -207,8 +208,18 @@ class Pyramid:
         return out_min, out_max, out_rms.astype(np.float32)
 
 
+# Sample positions are clamped to this (about 290 days at 44.1 kHz), so the
+# int64 arithmetic of the edges cannot overflow whatever view asks.
+_FAR = 2**40
+
+
 def _check_query(start, end, n):
-    start, end, n = int(start), int(end), int(n)
+    for x in (start, end):
+        if x != x or x in (math.inf, -math.inf):
+            raise ValueError(f"sample range [{start}, {end}) is not finite")
+    start = min(max(int(start), -_FAR), _FAR)
+    end = min(max(int(end), -_FAR), _FAR + 1)
+    n = int(n)
     if n < 1:
         raise ValueError(f"columns needs at least one column, not {n}")
     if end <= start:

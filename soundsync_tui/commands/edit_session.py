@@ -36,4 +36,13 @@ def main(argv: list[str]) -> int:
     app = make_app(services)
     with services.recovery.guard(services.session):
         app.run()
-    return 0
+    return _exit_code(app)
+
+
+def _exit_code(app) -> int:
+    """0 after a normal quit; 1 when the app died of an exception (Textual
+    prints it and records a return code of 1), or the code it exited with."""
+    code = app.return_code
+    if code is None:
+        return 1 if getattr(app, "_exception", None) is not None else 0
+    return int(code)

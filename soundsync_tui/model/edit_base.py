@@ -9,6 +9,7 @@ import math
 from . import timing
 from .blockfile import BLANK, Block, Line
 from .lanes import EditError, MarkLane
+from .numbers import value_problem
 from .track import SMOOTH_TYPES, Keytrack, TrackFile
 
 __all__ = ["Edit", "EditError", "Compound", "History", "ensure_keytrack", "ensure_marktrack"]
@@ -163,12 +164,18 @@ class History:
 
 
 # -- helpers --------------------------------------------------------------------
-def _check_frame(frame: float) -> float:
+def _check_frame(frame: float, fps: float | None = None) -> float:
+    """``frame`` as a float, refused when not finite, before 0, or (with the
+    track's ``fps``) past the accepted range (:func:`~.timing.frame_problem`)."""
     frame = float(frame)
     if not math.isfinite(frame):
         raise EditError("a frame must be a finite number")
     if frame < 0:
         raise EditError("frames before 0 are outside the sound")
+    if fps is not None:
+        problem = timing.frame_problem(frame, fps)
+        if problem:
+            raise EditError(problem)
     return frame
 
 
@@ -176,6 +183,9 @@ def _check_value(value: float) -> float:
     value = float(value)
     if not math.isfinite(value):
         raise EditError("a value must be a finite number")
+    problem = value_problem(value)
+    if problem:
+        raise EditError(problem)
     return value
 
 

@@ -74,7 +74,7 @@ class InsertEvent(Edit):
     ):
         super().__init__()
         self.track, self.keytrack = track, keytrack
-        self.frame = _check_frame(frame)
+        self.frame = _check_frame(frame, track.fps)
         self.key = _check_key(key)
         self.smooth = _check_smooth(smooth)
         self.value = _check_value(value)
@@ -131,7 +131,8 @@ class MoveEvents(_KeytrackEdit):
         self.label = f"move {len(self.events)} event(s) by {_fmt(delta)}"
 
     def build(self):
-        changes = [(e, {"frame": _check_frame(e.frame + self.delta)}) for e in self.events]
+        fps = self.track.fps
+        changes = [(e, {"frame": _check_frame(e.frame + self.delta, fps)}) for e in self.events]
         self.step(LaneChange(self.track.doc, self.lane(), changes=changes))
 
 
@@ -140,7 +141,7 @@ class RetimeEvents(_KeytrackEdit):
 
     def __init__(self, track, keytrack, events, frames):
         super().__init__(track, keytrack, events)
-        self.frames = [_check_frame(f) for f in frames]
+        self.frames = [_check_frame(f, track.fps) for f in frames]
         if len(self.frames) != len(self.events):
             raise EditError("one new frame is needed per event")
         self.label = f"retime {len(self.events)} event(s)"
@@ -185,7 +186,7 @@ class InsertMark(Edit):
         problem = mark_problem(char)
         if problem:
             raise EditError(problem)
-        self.track, self.frame, self.char = track, _check_frame(frame), char
+        self.track, self.frame, self.char = track, _check_frame(frame, track.fps), char
         self.label = f"mark {char} at {_fmt(self.frame)}"
 
     def build(self):
@@ -214,7 +215,8 @@ class MoveMarks(Edit):
         self.label = f"move {len(self.marks)} mark(s) by {_fmt(delta)}"
 
     def build(self):
-        changes = [(m, {"frame": _check_frame(m.frame + self.delta)}) for m in self.marks]
+        fps = self.track.fps
+        changes = [(m, {"frame": _check_frame(m.frame + self.delta, fps)}) for m in self.marks]
         self.step(LaneChange(self.track.doc, MarkLane(self.track), changes=changes))
 
 
@@ -224,7 +226,7 @@ class RetimeMarks(Edit):
     def __init__(self, track: TrackFile, marks, frames):
         super().__init__()
         self.track, self.marks = track, list(marks)
-        self.frames = [_check_frame(f) for f in frames]
+        self.frames = [_check_frame(f, track.fps) for f in frames]
         if not self.marks:
             raise EditError("no mark there")
         if len(self.frames) != len(self.marks):

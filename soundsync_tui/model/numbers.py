@@ -12,6 +12,17 @@ import re
 _NUMBER_RE = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
 _cache: dict[str, float] = {}
 
+MAX_VALUE = 1e6
+"""Event values are accepted from ``-MAX_VALUE`` to ``MAX_VALUE`` (weights are
+usually 0..1; anything past a million is a mistake that would overflow)."""
+
+
+def value_problem(value: float) -> str | None:
+    """Why ``value`` is outside the accepted range of event values, or ``None``."""
+    if -MAX_VALUE <= value <= MAX_VALUE:
+        return None
+    return f"value {value:g} is outside the accepted range {-MAX_VALUE:g} to {MAX_VALUE:g}"
+
 
 def parse_number(token: str) -> float | None:
     """The value of ``token``, or ``None`` when it is not a finite ASCII number."""

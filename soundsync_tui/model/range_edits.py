@@ -52,17 +52,18 @@ class ShiftRange(Edit):
         self.label = f"shift by {_fmt(delta)}"
 
     def build(self):
+        fps = self.track.fps
         for kt in self.track.keytracks:
             if self.keytracks is not None and kt.name not in self.keytracks:
                 continue
             evs = kt.events_between(self.start, self.end)
             if evs:
-                changes = [(e, {"frame": _check_frame(e.frame + self.delta)}) for e in evs]
+                changes = [(e, {"frame": _check_frame(e.frame + self.delta, fps)}) for e in evs]
                 self.step(LaneChange(self.track.doc, EventLane(kt), changes=changes))
         if self.marks and self.track.marktrack is not None:
             ms = self.track.marks_between(self.start, self.end)
             if ms:
-                changes = [(m, {"frame": _check_frame(m.frame + self.delta)}) for m in ms]
+                changes = [(m, {"frame": _check_frame(m.frame + self.delta, fps)}) for m in ms]
                 self.step(LaneChange(self.track.doc, MarkLane(self.track), changes=changes))
 
 
@@ -106,6 +107,8 @@ class ChangeFps(Edit):
             self.step(_Insert(doc.children, index, [line]))
             self.step(_SetAttr(track, "fps_line", line))
         self.step(_SetAttr(track, "fps", self.fps))
+        if self.keep == "frames":
+            _check_frames_fit(track, self.fps)
         if self.keep == "frames" or self.fps == old:
             return
         ratio = self.fps / old
@@ -127,6 +130,18 @@ class ChangeFps(Edit):
                 self.step(LaneChange(track.doc, MarkLane(track), changes=changes))
 
 
+def _check_frames_fit(track: TrackFile, fps: float) -> None:
+    """Refuse a frame rate at which the track's frames would pass the accepted
+    range (they would not read back)."""
+    ends = [kt.frames[-1] for kt in track.keytracks if kt.frames]
+    if track.mark_frames:
+        ends.append(track.mark_frames[-1])
+    if ends:
+        problem = timing.frame_problem(max(ends), fps)
+        if problem:
+            raise EditError(f"at {fps:g} fps the last frame would be out of range: {problem}")
+
+
 class ReplaceRange(Edit):
     """Replace every event of ``keytrack`` with ``start <= frame <= end`` by
     ``events`` ((frame, key, smooth, value) tuples), and, when ``marks`` is given,
@@ -145,10 +160,12 @@ class ReplaceRange(Edit):
         super().__init__()
         self.track, self.keytrack, self.start, self.end = track, keytrack, start, end
         self.new_events = [
-            Event(_check_frame(f), _check_key(k), _check_smooth(s), _check_value(v))
+            Event(_check_frame(f, track.fps), _check_key(k), _check_smooth(s), _check_value(v))
             for f, k, s, v in events
         ]
-        self.new_marks = None if marks is None else [(_check_frame(f), c) for f, c in marks]
+        self.new_marks = (
+            None if marks is None else [(_check_frame(f, track.fps), c) for f, c in marks]
+        )
         for _, c in self.new_marks or ():
             if mark_problem(c):
                 raise EditError(mark_problem(c))

@@ -3,6 +3,14 @@
 Frames are the unit of the files; ``fps`` relates them to the sound.  Frame
 ``f`` covers the sound from ``f / fps`` seconds to ``(f + 1) / fps`` seconds.
 Everything in the project converts time through this module.
+
+The accepted ranges (what ``check`` reports outside them, and what the
+readers do not load, so no later arithmetic can overflow or spin):
+
+- ``fps``: from :data:`MIN_FPS` (1) to :data:`MAX_FPS` (1000) frames per second;
+- frames of events and marks: within :data:`MAX_SECONDS` (24 hours) of frame 0
+  either way, at the file's fps (:func:`frame_limit`; 2,073,600 at 24 fps);
+- values: see :data:`~.numbers.MAX_VALUE`.
 """
 
 from __future__ import annotations
@@ -11,14 +19,37 @@ import math
 import re
 
 DEFAULT_FPS = 30.0
+MIN_FPS = 1.0
+MAX_FPS = 1000.0
+MAX_SECONDS = 24 * 3600
 
 
 def check_fps(fps: float) -> float:
-    """Return ``fps`` as a float, or raise ``ValueError`` when it is unusable."""
+    """Return ``fps`` as a float, or raise ``ValueError`` when it is unusable
+    (outside :data:`MIN_FPS` .. :data:`MAX_FPS`)."""
     fps = float(fps)
-    if not math.isfinite(fps) or fps <= 0 or fps > 1000:
-        raise ValueError(f"frame rate must be a number between 0 and 1000, not {fps!r}")
+    if not math.isfinite(fps) or not MIN_FPS <= fps <= MAX_FPS:
+        raise ValueError(
+            f"frame rate must be a number from {MIN_FPS:g} to {MAX_FPS:g}, not {fps:g}"
+        )
     return fps
+
+
+def frame_limit(fps: float) -> float:
+    """The largest frame accepted at ``fps`` (24 hours); frames down to its
+    negative are accepted too."""
+    return MAX_SECONDS * fps
+
+
+def frame_problem(frame: float, fps: float) -> str | None:
+    """Why ``frame`` is outside the accepted range at ``fps``, or ``None``."""
+    limit = frame_limit(fps)
+    if -limit <= frame <= limit:
+        return None
+    return (
+        f"frame {frame:g} is more than 24 hours from frame 0 "
+        f"(frames from {-limit:.0f} to {limit:.0f} at {fps:g} fps are accepted)"
+    )
 
 
 def frame_to_seconds(frame: float, fps: float) -> float:

@@ -17,7 +17,7 @@ from .columns import read_columns
 from .diagnostics import Diagnostic, Reporter
 from .keytrack import _SMOOTH, SMOOTH_TYPES, Event, Keytrack, Mark
 from .names import name_problem
-from .numbers import number_problem, parse_number
+from .numbers import MAX_VALUE, number_problem, parse_number, value_problem
 from .recognizer_links import RecognizerConfig, read_recognizer
 
 __all__ = [
@@ -44,6 +44,7 @@ class TrackFile:
         self.sound_line: Line | None = None
         self.fps: float = timing.DEFAULT_FPS
         self.fps_line: Line | None = None
+        self._fps_seen = False  # an 'fps' line, even an unusable one
         self.marktrack: Block | None = None
         self.marks: list[Mark] = []
         self.mark_frames: list[float] = []
@@ -174,7 +175,8 @@ def read_track(doc: Document) -> TrackFile:
         if node.kind != STATEMENT:
             continue
         _read_statement(tf, node, rep)
-    if tf.fps_line is None:
+    _drop_out_of_range(tf, rep)
+    if not tf._fps_seen:
         rep.warning(
             1,
             1,
@@ -221,6 +223,7 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
                 f"a second 'fps' line; the first (line {tf.fps_line.lineno}) is used",
             )
             return
+        tf._fps_seen = True
         if len(t) != 2:
             rep.error(line.lineno, 1, "bad-arguments", "'fps' needs exactly one number")
             if len(t) < 2:
@@ -232,7 +235,12 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
         try:
             tf.fps = timing.check_fps(value)
         except ValueError as exc:
-            rep.error(line.lineno, line.column(1), "bad-fps", str(exc))
+            rep.error(
+                line.lineno,
+                line.column(1),
+                "bad-fps",
+                f"{exc}; {timing.format_frame(timing.DEFAULT_FPS)} frames per second assumed",
+            )
             return
         tf.fps_line = line
     else:
@@ -282,7 +290,9 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
     kt = Keytrack(name, block)
     if block._children is None:
         columns = read_columns(block._lazy[0], block._lazy[2])
-        if columns is not None:
+        if columns is not None and all(
+            -MAX_VALUE <= v <= MAX_VALUE for v in columns[3][1].values()
+        ):
             kt.frames, kt._columns, kt._key_set = columns[0], columns[1:4], columns[4]
             tf.keytracks.append(kt)
             return
@@ -303,7 +313,12 @@ def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
             frame = parse_number(t[1])
             value = parse_number(t[4])
             smooth = t[3]
-            if frame is not None and value is not None and smooth in smooth_ok:
+            if (
+                frame is not None
+                and value is not None
+                and smooth in smooth_ok
+                and -MAX_VALUE <= value <= MAX_VALUE
+            ):
                 events.append(Event(frame, t[2], smooth, value, line))
                 continue
         event = _read_event_slow(line, name, rep)
@@ -380,12 +395,50 @@ def _read_event_slow(line: Line, track: str, rep: Reporter) -> Event | None:
                 line.lineno, line.column(4), "bad-number", f"event value: {number_problem(t[4])}"
             )
             return None
+        problem = value_problem(v)
+        if problem:
+            rep.error(line.lineno, line.column(4), "value-out-of-range", f"{problem}; not loaded")
+            return None
         value = v
     if n > 5:
         rep.warning(
             line.lineno, line.column(5), "bad-arguments", "extra words after the value are ignored"
         )
     return Event(frame, t[2], smooth, value, line)
+
+
+def _drop_out_of_range(tf: TrackFile, rep: Reporter) -> None:
+    """Report and leave out the events and marks more than 24 hours from frame
+    0 at the file's fps (:func:`~.timing.frame_problem`), once the fps is known.
+    The lists are sorted, so the usual file costs two comparisons per list."""
+    limit = timing.frame_limit(tf.fps)
+
+    def outside(frames: list) -> bool:
+        return bool(frames) and (frames[0] < -limit or frames[-1] > limit)
+
+    def report(items, what: str) -> list:
+        kept = []
+        for item in items:
+            problem = timing.frame_problem(item.frame, tf.fps)
+            if problem is None:
+                kept.append(item)
+            else:
+                line = item.line
+                rep.error(
+                    line.lineno,
+                    line.column(1),
+                    "frame-out-of-range",
+                    f"{what}: {problem}; not loaded",
+                )
+        return kept
+
+    for kt in tf.keytracks:
+        if outside(kt.frames):
+            kt.events = report(kt.events, f"event of keytrack '{kt.name}'")
+            kt.frames = [e.frame for e in kt.events]
+    if outside(tf.mark_frames):
+        tf.marks = report(tf.marks, "mark")
+        tf.mark_frames = [m.frame for m in tf.marks]
 
 
 def mark_problem(char: str) -> str | None:

@@ -126,10 +126,15 @@ def _column_has_multiple(view, col: int, n: float) -> float | None:
 def ruler_rows(view, fps: float, length: int, g: dict) -> tuple[Row, Row]:
     w = view.width
     labels, ticks = Row(w), Row(w, g["base"], "grid")
-    step = label_step(view.fpc, len(str(int(view.last))) + 1)
+    label_chars = len(str(int(view.last))) + 1
+    step = label_step(view.fpc, label_chars)
     first, last = view.visible_frames()
+    if (last - first) / step > w + 1:  # zoomed out past label_step's steps: a power of ten
+        step = 10 ** math.ceil(math.log10(view.fpc * (label_chars + 1)))
     f = math.ceil(first / step) * step
-    while f <= last:
+    for _ in range(w + 2):  # bounded: at most one label per column
+        if f > last:
+            break
         col = view.column_of(f)
         if col is not None:
             labels.put(col, str(f), "ruler")
@@ -149,7 +154,9 @@ def ruler_rows(view, fps: float, length: int, g: dict) -> tuple[Row, Row]:
     # seconds labels after each second tick, when there is room
     s_step = max(1, math.ceil((6 * view.fpc) / sec))
     s = math.ceil(first / (sec * s_step)) * s_step
-    while s * sec <= last:
+    for _ in range(w + 2):  # bounded, as above
+        if s * sec > last:
+            break
         col = view.column_of(s * fps)
         if col is not None and col + 1 < w:
             ticks.put(col + 1, f"{s}s", "seconds")
