@@ -38,6 +38,7 @@ CODES = {
     "shapeset-values": "a shapeset with fewer than two values",
     "key-without-image": "a key without an image in -nogeom mode",
     "name-escapes-project": "a file name that would leave its project folder",
+    "name-too-long": "a file name longer than a file system allows (not opened)",
     "image-not-found": "an image file that cannot be found",
     "sound-not-found": "a sound file that cannot be found",
     "missing-fps": "a track without an fps line",

@@ -212,6 +212,12 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
         problem = name_problem(t[1])
         if problem:
             rep.error(line.lineno, line.column(1), "name-escapes-project", problem)
+        elif _too_long(t[1]):
+            problem = (
+                f"the sound file name is longer than {NAME_MAX} bytes, "
+                "which no file system allows; the sound is not opened"
+            )
+            rep.error(line.lineno, line.column(1), "name-too-long", problem)
         tf.sound_line = line
         tf.sound = None if problem else t[1]
     elif cmd == "fps":
@@ -247,6 +253,17 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
         rep.warning(
             line.lineno, 1, "unknown-statement", f"unknown statement '{cmd}' is kept but not read"
         )
+
+
+NAME_MAX = 255  # bytes in one file name (Linux, macOS, Windows)
+
+
+def _too_long(name: str) -> bool:
+    """Whether a part of ``name`` is longer than any file system allows."""
+    return any(
+        len(part.encode("utf-8", "surrogateescape")) > NAME_MAX
+        for part in name.replace("\\", "/").split("/")
+    )
 
 
 def _block_lines(block: Block, rep: Reporter, where: str):

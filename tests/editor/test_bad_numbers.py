@@ -81,3 +81,18 @@ def test_peaks_cope_with_any_sample_range():
         assert len(mins) == 80 and np.isfinite(rms).all()
     with pytest.raises(ValueError):
         pyramid.columns(0, float("inf"), 80)
+
+
+async def test_a_sound_name_too_long_for_any_file_system(tones):
+    track = tones / "frog.track"
+    text = track.read_text().replace("sound frog.wav", "sound " + "a" * 300 + ".wav", 1)
+    track.write_text(text)
+    app, services = make(track)
+    async with app.run_test(size=(100, 34)) as pilot:
+        await pilot.pause(0.3)
+        panel = app.screen.query_one(DiagnosticsPanel)
+        found = [d for d in panel.items if d.code == "name-too-long"]
+        assert found and (found[0].line, found[0].column) == (1, 7)
+        await pilot.press("right")
+        await pilot.pause()
+        assert services.session.playhead == 1
