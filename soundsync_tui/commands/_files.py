@@ -127,11 +127,21 @@ def open_track(command: str, path):
         return None
 
 
-def apply_and_save(command: str, track: TrackFile, make_edit) -> int:
+def add_force(parser) -> None:
+    """``--force``: replace a read-only track, or one you may not write."""
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="save even over a read-only file or one you may not write",
+    )
+
+
+def apply_and_save(command: str, track: TrackFile, make_edit, *, force: bool = False) -> int:
     """Build the edit (``make_edit()``), apply it, save the track atomically and
-    say what was done; 1 (nothing written) when the edit cannot be made."""
+    say what was done; 1 (nothing written) when the edit cannot be made or the
+    file is read-only or not yours to write (unless ``force``)."""
     from soundsync_tui.model.edits import EditError
-    from soundsync_tui.model.save import save
+    from soundsync_tui.model.save import SaveRefused, save
 
     try:
         edit = make_edit()
@@ -139,7 +149,9 @@ def apply_and_save(command: str, track: TrackFile, make_edit) -> int:
     except EditError as exc:
         return fail(command, f"{track.path}: {exc}")
     try:
-        save(track)
+        save(track, force=force)
+    except SaveRefused as exc:
+        return fail(command, str(exc))
     except OSError as exc:
         return fail(command, f"{track.path}: cannot be written ({exc.strerror or exc})")
     say(f"{track.path}: {edit.label}")

@@ -19,6 +19,7 @@ from soundsync_tui.model.track import SMOOTH_TYPES
 
 from ._files import (
     FileProblem,
+    add_force,
     apply_and_save,
     fail,
     frame_arg,
@@ -53,11 +54,13 @@ def add_arguments(parser) -> None:
     )
     add.add_argument("--keyset", metavar="F", help="check the key against this keyset file")
     add.add_argument("--project", metavar="DIR", help="the project folder")
+    add_force(add)
     rm = sub.add_parser("rm", help="remove the event on a frame")
     move = sub.add_parser("move", help="move the event on a frame to another frame")
     for p in (rm, move):
         p.add_argument("track", metavar="TRACK")
         p.add_argument("keytrack", metavar="KEYTRACK")
+        add_force(p)
         p.add_argument("frame", metavar="FRAME")
     move.add_argument("newframe", metavar="NEWFRAME")
 
@@ -107,6 +110,7 @@ def run(args) -> int:
             command,
             track,
             lambda: InsertEvent(track, args.keytrack, frame, args.key, args.smooth, value),
+            force=args.force,
         )
     kt = track.keytrack(args.keytrack)
     if kt is None:
@@ -118,8 +122,13 @@ def run(args) -> int:
             command, f"{args.track}: keytrack '{args.keytrack}' has no event on frame {args.frame}"
         )
     if args.action == "rm":
-        return apply_and_save(command, track, lambda: DeleteEvents(track, kt.name, [event]))
+        return apply_and_save(
+            command, track, lambda: DeleteEvents(track, kt.name, [event]), force=args.force
+        )
     new = usage_value(frame_arg, args.newframe, track.fps)
     return apply_and_save(
-        command, track, lambda: MoveEvents(track, kt.name, [event], new - event.frame)
+        command,
+        track,
+        lambda: MoveEvents(track, kt.name, [event], new - event.frame),
+        force=args.force,
     )

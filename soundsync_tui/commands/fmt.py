@@ -13,15 +13,16 @@ import sys
 
 from soundsync_tui.model.diagnostics import ERROR
 from soundsync_tui.model.fmt import STRUCTURE_CODES, format_text
-from soundsync_tui.model.save import atomic_write
+from soundsync_tui.model.save import SaveRefused, atomic_write
 
-from ._files import FileProblem, fail, format_diagnostic, read_doc, say
+from ._files import FileProblem, add_force, fail, format_diagnostic, read_doc, say
 
 
 def add_arguments(parser) -> None:
     """Declare the command's options."""
     parser.add_argument("file", metavar="FILE", help="a keyset or track file")
     parser.add_argument("--write", action="store_true", help="rewrite the file in place")
+    add_force(parser)
 
 
 def run(args) -> int:
@@ -44,7 +45,10 @@ def run(args) -> int:
         with open(args.file, "rb") as fh:
             old = fh.read()
         if old != data:
-            atomic_write(args.file, data)
+            try:
+                atomic_write(args.file, data, force=args.force)
+            except SaveRefused as exc:
+                return fail("fmt", str(exc))
             say(f"reformatted {args.file}")
         else:
             say(f"{args.file} is already formatted")

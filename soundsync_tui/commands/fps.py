@@ -10,13 +10,14 @@ from __future__ import annotations
 
 from soundsync_tui.model.edits import ChangeFps
 
-from ._files import apply_and_save, number_arg, open_track, usage_value
+from ._files import add_force, apply_and_save, number_arg, open_track, usage_value
 
 
 def add_arguments(parser) -> None:
     """Declare the command's arguments."""
     parser.add_argument("track", metavar="TRACK")
     parser.add_argument("rate", metavar="RATE", help="frames per second, e.g. 24 or 30")
+    add_force(parser)
     keep = parser.add_mutually_exclusive_group(required=True)
     keep.add_argument(
         "--keep-time",
@@ -47,4 +48,4 @@ def run(args) -> int:
         check_fps(rate)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    return apply_and_save("fps", track, lambda: ChangeFps(track, rate, args.keep))
+    return apply_and_save("fps", track, lambda: ChangeFps(track, rate, args.keep), force=args.force)

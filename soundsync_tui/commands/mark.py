@@ -10,7 +10,7 @@ from __future__ import annotations
 from soundsync_tui.model.edits import DeleteMarks, InsertMark
 from soundsync_tui.model.track import mark_problem
 
-from ._files import apply_and_save, fail, frame_arg, open_track, usage_value
+from ._files import add_force, apply_and_save, fail, frame_arg, open_track, usage_value
 
 
 def add_arguments(parser) -> None:
@@ -20,9 +20,11 @@ def add_arguments(parser) -> None:
     add.add_argument("track", metavar="TRACK")
     add.add_argument("frame", metavar="FRAME")
     add.add_argument("char", metavar="CHAR", help="one printable character")
+    add_force(add)
     rm = sub.add_parser("rm", help="remove the marks on a frame")
     rm.add_argument("track", metavar="TRACK")
     rm.add_argument("frame", metavar="FRAME")
+    add_force(rm)
 
 
 def run(args) -> int:
@@ -38,8 +40,10 @@ def run(args) -> int:
         problem = mark_problem(args.char)
         if problem:
             raise UsageError(problem)
-        return apply_and_save(command, track, lambda: InsertMark(track, frame, args.char))
+        return apply_and_save(
+            command, track, lambda: InsertMark(track, frame, args.char), force=args.force
+        )
     marks = track.marks_at(frame)
     if not marks:
         return fail(command, f"{args.track}: no mark on frame {args.frame}")
-    return apply_and_save(command, track, lambda: DeleteMarks(track, marks))
+    return apply_and_save(command, track, lambda: DeleteMarks(track, marks), force=args.force)

@@ -309,7 +309,7 @@ def _recognize_file(job: _Job) -> tuple[bool, str]:
     )
     edit.apply()
     SetRecognizerConfig(track, job.name, dict(job.settings), list(job.links)).apply()
-    save(track, out)
+    save(track, out, force=job.force)
     seconds = len(samples) / rate
     took = time.perf_counter() - t0
     events = sum(len(kt.events) for kt in track.keytracks)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from soundsync_tui.model.edits import ShiftRange
 
-from ._files import apply_and_save, frame_arg, number_arg, open_track, usage_value
+from ._files import add_force, apply_and_save, frame_arg, number_arg, open_track, usage_value
 
 
 def add_arguments(parser) -> None:
@@ -18,6 +18,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("frames", metavar="FRAMES", help="how many frames (negative: earlier)")
     parser.add_argument("--from", dest="start", metavar="F", help="first frame shifted")
     parser.add_argument("--to", dest="end", metavar="F", help="last frame shifted")
+    add_force(parser)
 
 
 def run(args) -> int:
@@ -32,4 +33,6 @@ def run(args) -> int:
     end = None if args.end is None else usage_value(frame_arg, args.end, track.fps)
     if start is not None and end is not None and start > end:
         raise UsageError("--from must not be after --to")
-    return apply_and_save("shift", track, lambda: ShiftRange(track, delta, start, end))
+    return apply_and_save(
+        "shift", track, lambda: ShiftRange(track, delta, start, end), force=args.force
+    )

@@ -1,56 +1,214 @@
-"""Atomic saves: a temporary file in the same folder, fsync, then replace.
+"""Atomic saves that keep what the file was: the one atomic writer.
 
-The file's permissions are kept; a symlink is followed, so the link stays a
-link and its target gets the new content.
+A temporary file in the same folder is written, fsynced, given the old file's
+owner, group, mode and extended attributes (so ACLs), then renamed over it;
+a symlink is followed, so the link stays a link and its target gets the new
+content.  A file the user may not write, or a read-only one (no write bit for
+its owner, even for root), is not replaced unless ``force`` is given
+(:class:`SaveRefused`).  A file with several hard links is written in place
+after a verified backup, so every name sees the new text.
+
+Temporaries are named ``.NAME.<pid>.<random>.tmp`` (backups ``….bak``): one
+left by a save that was killed is removed by the next save of that file, or
+by :func:`clean_stale_temporaries`, once its process is gone.
 """
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import os
+import re
 import stat
 import tempfile
+import time
 from pathlib import Path
 
 from .blockfile import dump_bytes
 
+__all__ = ["SaveRefused", "atomic_write", "save", "clean_stale_temporaries"]
 
-def atomic_write(path, data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically.
+# temporaries of the format before the pid was in the name (tempfile's 8
+# random characters) are removed when they are this old
+_OLD_TEMPORARY_AGE = 3600.0
+
+
+class SaveRefused(PermissionError):
+    """A save refused to protect a file: it is not writable by the user, or it
+    is read-only.  ``force=True`` (``--force``, the editor's "save anyway")
+    replaces it.  ``path`` is the file, ``reason`` the words without the path."""
+
+    def __init__(self, path, reason: str):
+        self.path = str(path)
+        self.reason = reason
+        message = f"{self.path}: {reason}; use --force/save anyway to replace it"
+        super().__init__(errno.EACCES, message)
+
+    def __str__(self) -> str:
+        return self.strerror
+
+
+def _refusal(target: Path, st: os.stat_result) -> str | None:
+    """Why ``target`` may not be replaced without ``force``, or ``None``."""
+    if stat.S_ISREG(st.st_mode) and not st.st_mode & stat.S_IWUSR:
+        return "read-only (its owner has no write permission)"
+    kwargs = {"effective_ids": True} if os.access in os.supports_effective_ids else {}
+    if not os.access(target, os.W_OK, **kwargs):
+        return "not writable by you"
+    return None
+
+
+def atomic_write(path, data: bytes, *, force: bool = False) -> None:
+    """Write ``data`` to ``path`` so that readers see the old or the new file.
 
     Parameters
     ----------
     path : str or Path
         The file; a symlink is followed (the link stays a link).
     data : bytes
+    force : bool
+        Replace the file even when it is read-only or not writable by you.
+
+    Raises
+    ------
+    SaveRefused
+        Without ``force``, for a read-only file or one you may not write.
+    OSError
+        When writing fails; the old file is then untouched.
 
     Notes
     -----
-    A temporary file in the same folder is written, flushed and fsynced,
-    given the old file's permissions, then renamed over it: readers see the
-    old or the new file, never a part.  On failure the old file is untouched.
+    A temporary file ``.NAME.<pid>.<random>.tmp`` in the same folder is written,
+    flushed and fsynced, given the old file's owner and group (when permitted:
+    as root; a user keeps the group when a member of it), mode and extended
+    attributes (best effort where the file system refuses), then renamed over
+    it, and the folder is fsynced.  A file with several hard links is instead
+    written in place after a backup (see :func:`_write_in_place`).  Stale
+    temporaries of the file (their process gone) are removed first.
     """
     target = Path(os.path.realpath(path))
     folder = target.parent
+    clean_stale_temporaries(target)
     try:
-        mode = stat.S_IMODE(target.stat().st_mode)
+        st = os.stat(target)
     except FileNotFoundError:
+        st = None
+    if st is not None and not force:
+        reason = _refusal(target, st)
+        if reason:
+            raise SaveRefused(target, reason)
+    if st is not None and st.st_nlink > 1 and stat.S_ISREG(st.st_mode):
+        try:
+            _write_in_place(target, data)
+        except PermissionError:
+            if not force:
+                raise
+            # forced over a file we may not write: replace it (the link splits)
+        else:
+            _fsync_folder(folder)
+            return
+    if st is None:
         umask = os.umask(0)
         os.umask(umask)
         mode = 0o666 & ~umask
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    else:
+        mode = stat.S_IMODE(st.st_mode)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
-        os.chmod(tmp, mode)
+        if st is not None:
+            _keep_owner(tmp, st)
+        os.chmod(tmp, mode)  # after chown, which may clear set-id bits
+        if st is not None:
+            _copy_xattrs(str(target), tmp)
         os.replace(tmp, target)
     except BaseException:
-        try:
+        with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
-        except FileNotFoundError:
-            pass
         raise
+    _fsync_folder(folder)
+
+
+def _keep_owner(tmp: str, st: os.stat_result) -> None:
+    """Give ``tmp`` the owner and group of ``st``: both as root, the group alone
+    when the user belongs to it; otherwise the user's own (as before)."""
+    mine = os.stat(tmp)
+    if (mine.st_uid, mine.st_gid) == (st.st_uid, st.st_gid):
+        return
+    try:
+        os.chown(tmp, st.st_uid, st.st_gid)
+    except OSError:
+        with contextlib.suppress(OSError):
+            os.chown(tmp, -1, st.st_gid)
+
+
+def _copy_xattrs(source: str, dest: str) -> None:
+    """Copy the extended attributes (ACLs are ``system.posix_acl_access``) of
+    ``source`` onto ``dest``, each one best effort (a file system or a user that
+    refuses one leaves it out)."""
+    try:
+        names = os.listxattr(source)
+    except (OSError, AttributeError):  # no xattrs here (file system, platform)
+        return
+    for name in names:
+        try:
+            os.setxattr(dest, name, os.getxattr(source, name))
+        except OSError:
+            pass
+
+
+def _write_in_place(target: Path, data: bytes) -> None:
+    """Overwrite ``target`` itself (so all its hard links see ``data``): its
+    bytes are first copied to a backup ``.NAME.<pid>.<random>.bak`` beside it,
+    fsynced and read back; then the file is overwritten, truncated and fsynced;
+    then the backup is removed.  When the overwrite fails, the old bytes are
+    written back from the backup; when even that fails, the backup is kept and
+    the error names it."""
+    with open(target, "r+b") as fh:  # fails early when we may not write it
+        old = fh.read()
+        fd, backup = tempfile.mkstemp(
+            prefix=f".{target.name}.{os.getpid()}.", suffix=".bak", dir=target.parent
+        )
+        try:
+            with os.fdopen(fd, "wb") as bh:
+                bh.write(old)
+                bh.flush()
+                os.fsync(bh.fileno())
+            with open(backup, "rb") as bh:
+                if bh.read() != old:
+                    raise OSError(errno.EIO, f"the backup {backup} does not read back")
+            _fsync_folder(target.parent)
+        except BaseException:
+            with contextlib.suppress(OSError):
+                os.unlink(backup)
+            raise
+        try:
+            _overwrite(fh, data)
+        except BaseException as exc:
+            try:
+                _overwrite(fh, old)
+            except BaseException:
+                raise OSError(
+                    getattr(exc, "errno", None) or errno.EIO,
+                    f"{target}: the save failed half-way ({exc}); the old content is in {backup}",
+                ) from exc
+            os.unlink(backup)
+            raise
+    os.unlink(backup)
+
+
+def _overwrite(fh, data: bytes) -> None:
+    fh.seek(0)
+    fh.write(data)
+    fh.truncate(len(data))
+    fh.flush()
+    os.fsync(fh.fileno())
+
+
+def _fsync_folder(folder: Path) -> None:
     try:
         dir_fd = os.open(folder, os.O_RDONLY)
     except OSError:
@@ -63,7 +221,75 @@ def atomic_write(path, data: bytes) -> None:
         os.close(dir_fd)
 
 
-def save(file, path=None) -> Path:
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # it exists, owned by someone else
+        return True
+    return True
+
+
+def clean_stale_temporaries(path) -> list[Path]:
+    """Remove the temporaries that saves of ``path`` left behind when they were
+    killed (``.NAME.<pid>.<random>.tmp`` whose process is gone; those of the
+    older ``.NAME.<random>.tmp`` form when over an hour old).
+
+    A backup of an in-place save (``….bak``) whose process is gone is removed
+    when the file holds the same bytes; otherwise (the save died while
+    overwriting) it is kept: it holds the file's old content.
+
+    Returns
+    -------
+    list of Path
+        The backups kept (for the caller to report), usually none.  Call it when
+        opening a file; every save calls it.  Never raises.
+    """
+    target = Path(os.path.realpath(path))
+    name = re.escape(target.name)
+    ours = re.compile(rf"\.{name}\.(\d+)\.[A-Za-z0-9_]+\.(tmp|bak)")
+    older = re.compile(rf"\.{name}\.[a-z0-9_]{{8}}\.tmp")
+    kept = []
+    try:
+        entries = list(os.scandir(target.parent))
+    except OSError:
+        return kept
+    now = time.time()
+    for entry in entries:
+        if not entry.name.startswith("." + target.name + "."):
+            continue
+        try:
+            m = ours.fullmatch(entry.name)
+            if m:
+                if _alive(int(m.group(1))):
+                    continue
+                if m.group(2) == "bak" and not _same_bytes(entry.path, target):
+                    kept.append(Path(entry.path))
+                    continue
+            elif not (
+                older.fullmatch(entry.name)
+                and now - entry.stat(follow_symlinks=False).st_mtime > _OLD_TEMPORARY_AGE
+            ):
+                continue
+            if entry.is_file(follow_symlinks=False):
+                os.unlink(entry.path)
+        except (OSError, ValueError, OverflowError):
+            continue
+    return kept
+
+
+def _same_bytes(a, b) -> bool:
+    try:
+        with open(a, "rb") as fa, open(b, "rb") as fb:
+            return fa.read() == fb.read()
+    except OSError:
+        return False
+
+
+def save(file, path=None, *, force: bool = False) -> Path:
     """Save a :class:`~.keyset.KeysetFile` or :class:`~.track.TrackFile`.
 
     Parameters
@@ -71,12 +297,19 @@ def save(file, path=None) -> Path:
     file : KeysetFile or TrackFile
     path : str or Path, optional
         Where to write (default: the file's own path).
+    force : bool
+        Replace a read-only file or one you may not write (see :func:`atomic_write`).
 
     Returns
     -------
     Path
         The path written, atomically (:func:`atomic_write`).
+
+    Raises
+    ------
+    SaveRefused
+        Without ``force``, for a read-only file or one you may not write.
     """
     path = Path(path or file.path)
-    atomic_write(path, dump_bytes(file.doc))
+    atomic_write(path, dump_bytes(file.doc), force=force)
     return path
