@@ -8,7 +8,7 @@ import math
 
 from . import timing
 from .blockfile import BLANK, Block, Line
-from .lanes import EditError, MarkLane
+from .lanes import EditError, LaneChange, MarkLane
 from .numbers import value_problem
 from .track import SMOOTH_TYPES, Keytrack, TrackFile
 
@@ -77,6 +77,46 @@ class _SetAttr:
         setattr(self.obj, self.name, self.old)
 
 
+# -- reading back ----------------------------------------------------------------
+def _swallowing(children: list, index: int) -> Block | None:
+    """The block without an ``end`` that a line at ``index`` of ``children``
+    would be read into (it takes every line after it), or ``None``."""
+    if index > 0:
+        prev = children[index - 1]
+        if prev.__class__ is Block and prev.end is None:
+            return prev
+    return None
+
+
+def _refuse_swallowed(block: Block) -> None:
+    raise EditError(
+        f"'begin {' '.join(block.words)}' (line {block.begin.lineno}) has no end, so a line "
+        "written after it would be read back as part of it; add its 'end' line first"
+    )
+
+
+def _check_reads_back(primitive) -> None:
+    """Refuse a step whose new or moved lines would not read back where the
+    edit put them: after a block that is never closed (a file with errors)."""
+    if primitive.__class__ is _Insert:
+        block = _swallowing(primitive.children, primitive.index)
+        if block is not None:
+            _refuse_swallowed(block)
+    elif primitive.__class__ is LaneChange:
+        if not any(d.code == "unclosed-block" for d in primitive.doc.diagnostics):
+            return  # the usual file: every block is closed
+        placed = {id(item.line) for item in primitive.adds}
+        placed.update(id(item.line) for item, fields in primitive.changes if "frame" in fields)
+        if not placed:
+            return
+        children = primitive.lane.block.children
+        for i, child in enumerate(children):
+            if id(child) in placed:
+                block = _swallowing(children, i)
+                if block is not None:
+                    _refuse_swallowed(block)
+
+
 # -- edits --------------------------------------------------------------------
 class Edit:
     """An action that applies and reverts itself.  Subclasses implement
@@ -94,6 +134,7 @@ class Edit:
     def step(self, primitive):
         primitive.apply()
         self._steps.append(primitive)
+        _check_reads_back(primitive)
         return primitive
 
     def apply(self) -> None:

@@ -5,7 +5,9 @@ The canon: one tab of indent per block depth, single spaces between tokens,
 the file's own line ending everywhere, runs of blank lines collapsed to one
 (none at the start or the end of the file), no trailing whitespace, a final
 newline, the events of each keytrack sorted by frame (stable), comments kept
-as written (re-indented), ``end`` keeping its words when it had them.  Only
+as written (re-indented), ``end`` keeping its words when it had them.  A
+stray carriage return at the end of a line's text is followed by one space,
+so that formatting the result again gives the same text.  Only
 layout changes: the tokens, and their order outside keytracks, stay the same.
 """
 
@@ -43,8 +45,14 @@ def _sorted_events(children: list) -> list:
 
 def _text(line: Line) -> str:
     if line.kind == COMMENT:
-        return line.raw.strip(" \t")
-    return " ".join(line.tokens)
+        text = line.raw.strip(" \t")
+    else:
+        text = " ".join(line.tokens)
+    if text.endswith("\r"):
+        # a stray carriage return ending the text would join the line ending and
+        # read back as CRLF (the token changing): one space keeps it apart
+        text += " "
+    return text
 
 
 def format_text(doc: Document) -> str:
