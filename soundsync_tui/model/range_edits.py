@@ -97,6 +97,11 @@ class ChangeFps(Edit):
         text = timing.format_frame(self.fps)
         if track.fps_line is not None:
             self.step(_Rewrite(track.fps_line, track.fps_line.with_token(1, text)))
+        elif track.bad_fps_line is not None:  # an unusable fps line: it gets the new rate
+            line = track.bad_fps_line
+            self.step(_Rewrite(line, line.with_tokens_from(1, [text])))
+            self.step(_SetAttr(track, "fps_line", line))
+            self.step(_SetAttr(track, "bad_fps_line", None))
         else:
             doc = track.doc
             index = 0

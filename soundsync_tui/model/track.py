@@ -44,7 +44,7 @@ class TrackFile:
         self.sound_line: Line | None = None
         self.fps: float = timing.DEFAULT_FPS
         self.fps_line: Line | None = None
-        self._fps_seen = False  # an 'fps' line, even an unusable one
+        self.bad_fps_line: Line | None = None  # an unusable first 'fps' line
         self.marktrack: Block | None = None
         self.marks: list[Mark] = []
         self.mark_frames: list[float] = []
@@ -176,7 +176,7 @@ def read_track(doc: Document) -> TrackFile:
             continue
         _read_statement(tf, node, rep)
     _drop_out_of_range(tf, rep)
-    if not tf._fps_seen:
+    if tf.fps_line is None and tf.bad_fps_line is None:
         rep.warning(
             1,
             1,
@@ -229,7 +229,8 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
                 f"a second 'fps' line; the first (line {tf.fps_line.lineno}) is used",
             )
             return
-        tf._fps_seen = True
+        if tf.bad_fps_line is None:
+            tf.bad_fps_line = line  # until it proves usable
         if len(t) != 2:
             rep.error(line.lineno, 1, "bad-arguments", "'fps' needs exactly one number")
             if len(t) < 2:
@@ -249,6 +250,8 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
             )
             return
         tf.fps_line = line
+        if tf.bad_fps_line is line:
+            tf.bad_fps_line = None
     else:
         rep.warning(
             line.lineno, 1, "unknown-statement", f"unknown statement '{cmd}' is kept but not read"

@@ -55,3 +55,16 @@ def test_out_of_range_items_are_not_loaded():
     assert tf.fps == 24
     bad = parse_track("fps 1e-300\n")
     assert bad.fps == 30 and bad.fps_line is None
+
+
+@pytest.mark.parametrize("line", ["fps 0", "fps -24", "fps 1e300", "fps", "fps 1e400", "fps x"])
+def test_changing_fps_rewrites_an_unusable_fps_line(line):
+    from soundsync_tui.model.edits import ChangeFps
+    from soundsync_tui.model.track import parse_track
+
+    tf = parse_track(f"sound a.wav\n{line}\n")
+    ChangeFps(tf, 25).apply()
+    text = tf.doc.dump()
+    assert text == "sound a.wav\nfps 25\n"
+    again = parse_track(text)
+    assert again.fps == 25 and not [d for d in again.diagnostics if d.code != "sound-not-found"]
