@@ -10,7 +10,11 @@ then for each file, in a fresh subprocess (so peak memory is that file's):
   after the check, ``peak_rss_mb`` after info too, and ``base_rss_mb`` its
   resident memory after the imports, before the file.
 
-    python bench/big_inputs.py [--only events|marks|keytracks] [--keep DIR]
+With ``--editor``, also the editor on the 1 M-event track in a pseudo-terminal
+(as bench/ui.py does): ``editor_ready_s`` from the process start to the first
+frame showing "frame 0", and ``editor_peak_rss_mb`` (its ``VmHWM`` then).
+
+    python bench/big_inputs.py [--only events|marks|keytracks] [--keep DIR] [--editor]
 """
 
 from __future__ import annotations
@@ -102,10 +106,34 @@ def measure_one(path: Path) -> dict:
     }
 
 
+def editor_ready(path: Path) -> dict:
+    """The editor on ``path`` in a pty: seconds to its first frame, peak RSS."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from ui import Pty  # bench/ui.py
+
+    env = dict(
+        os.environ,
+        XDG_CACHE_HOME=str(path.parent / "cache"),
+        XDG_STATE_HOME=str(path.parent / "state"),
+        XDG_CONFIG_HOME=str(path.parent / "config"),
+        SOUNDSYNC_TUI_GRAPHICS="cells",
+    )
+    argv = [sys.executable, "-m", "soundsync_tui", str(path), "--no-audio"]
+    p = Pty(argv, cwd=path.parent, env=env)
+    try:
+        ready = p.read_until(b"frame 0", timeout=600) - p.t0
+        with open(f"/proc/{p.proc.pid}/status") as fh:
+            hwm = next(int(ln.split()[1]) for ln in fh if ln.startswith("VmHWM:"))
+    finally:
+        p.close()
+    return {"file": path.name, "editor_ready_s": round(ready, 2), "editor_peak_rss_mb": hwm // 1024}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--only", choices=sorted(MAKERS))
     ap.add_argument("--keep", metavar="DIR", help="generate into DIR and keep the files")
+    ap.add_argument("--editor", action="store_true", help="also time the editor on 1 M events")
     ap.add_argument("--one", metavar="PATH", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.one:
@@ -128,6 +156,8 @@ def main() -> None:
             figures = json.loads(out.stdout.strip().splitlines()[-1])
             figures["generate_s"] = round(made, 1)
             print(json.dumps(figures), flush=True)
+            if args.editor and name == "events":
+                print(json.dumps(editor_ready(path)), flush=True)
 
 
 if __name__ == "__main__":
