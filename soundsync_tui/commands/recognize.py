@@ -298,7 +298,7 @@ def _recognize_file(job: _Job) -> tuple[bool, str]:
     track = new_track(job.fps, sound=name, path=str(out))
     request.edit(result, track).apply()
     SetRecognizerConfig(track, job.name, dict(job.settings), list(job.links)).apply()
-    save(track, out)
+    save(track, out, force=job.force)
     took = time.perf_counter() - t0
     events = sum(len(kt.events) for kt in track.keytracks)
     notes = "".join(f"; note: {shown(n)}" for n in result.notes)

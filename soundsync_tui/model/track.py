@@ -14,11 +14,12 @@ from . import timing
 from .blockfile import STATEMENT, Block, Document, Line
 from .blockparse import parse
 from .diagnostics import Diagnostic, Reporter
-from .keytrack import SMOOTH_TYPES, Event, Keytrack, Mark, block_lines, read_keytrack
+from .keytrack import SMOOTH_TYPES, Event, Keytrack, Mark
 from .names import name_problem
 from .numbers import number_problem, parse_number
 from .recognizer_links import RecognizerConfig, read_recognizer
 from .text import mark_problem
+from .track_keytracks import _block_lines, _drop_out_of_range, _read_keytrack
 
 __all__ = [
     "SMOOTH_TYPES",
@@ -43,18 +44,41 @@ class TrackFile:
         self.sound_line: Line | None = None
         self.fps: float = timing.DEFAULT_FPS
         self.fps_line: Line | None = None
+        self.bad_fps_line: Line | None = None  # an unusable first 'fps' line
         self.marktrack: Block | None = None
         self.marks: list[Mark] = []
         self.mark_frames: list[float] = []
-        self.keytracks: list[Keytrack] = []
+        self._keytracks: list[Keytrack] = []
+        self._by_name: dict[str, Keytrack] = {}
+        self._indexed = 0  # how many of ``_keytracks`` are in ``_by_name``
         self.recognizers: list[RecognizerConfig] = []
         self.diagnostics: list[Diagnostic] = []
 
+    @property
+    def keytracks(self) -> list[Keytrack]:
+        """The keytracks in file order (assigning a new list re-indexes them)."""
+        return self._keytracks
+
+    @keytracks.setter
+    def keytracks(self, keytracks: list[Keytrack]) -> None:
+        self._keytracks = keytracks
+        self._by_name = {}
+        self._indexed = 0
+
     def keytrack(self, name: str) -> Keytrack | None:
-        for kt in self.keytracks:
-            if kt.name == name:
-                return kt
-        return None
+        """The (first) keytrack of keyset ``name``, by a dict kept in step with
+        the list: appended keytracks are indexed on the next lookup, a new list
+        (what edits assign) is indexed afresh.  Change the list by appending or
+        by assigning a new one, not by replacing items in place."""
+        kts = self._keytracks
+        if self._indexed != len(kts):
+            if self._indexed > len(kts):
+                self._by_name, self._indexed = {}, 0
+            by_name = self._by_name
+            for kt in kts[self._indexed :]:
+                by_name.setdefault(kt.name, kt)
+            self._indexed = len(kts)
+        return self._by_name.get(name)
 
     def last_frame(self) -> int:
         last = 0.0
@@ -121,7 +145,7 @@ def read_track(doc: Document) -> TrackFile:
         if isinstance(node, Block):
             kind = node.kind_name
             if kind == "keytrack":
-                read_keytrack(tf.keytracks, node, rep)
+                _read_keytrack(tf, node, rep)
             elif kind == "marktrack":
                 _read_marktrack(tf, node, rep)
             elif kind == "recognizer":
@@ -137,7 +161,8 @@ def read_track(doc: Document) -> TrackFile:
         if node.kind != STATEMENT:
             continue
         _read_statement(tf, node, rep)
-    if tf.fps_line is None:
+    _drop_out_of_range(tf, rep)
+    if tf.fps_line is None and tf.bad_fps_line is None:
         rep.warning(
             1,
             1,
@@ -173,6 +198,12 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
         problem = name_problem(t[1])
         if problem:
             rep.error(line.lineno, line.column(1), "name-escapes-project", problem)
+        elif _too_long(t[1]):
+            problem = (
+                f"the sound file name is longer than {NAME_MAX} bytes, "
+                "which no file system allows; the sound is not opened"
+            )
+            rep.error(line.lineno, line.column(1), "name-too-long", problem)
         tf.sound_line = line
         tf.sound = None if problem else t[1]
     elif cmd == "fps":
@@ -184,6 +215,8 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
                 f"a second 'fps' line; the first (line {tf.fps_line.lineno}) is used",
             )
             return
+        if tf.bad_fps_line is None:
+            tf.bad_fps_line = line  # until it proves usable
         if len(t) != 2:
             rep.error(line.lineno, 1, "bad-arguments", "'fps' needs exactly one number")
             if len(t) < 2:
@@ -195,13 +228,31 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
         try:
             tf.fps = timing.check_fps(value)
         except ValueError as exc:
-            rep.error(line.lineno, line.column(1), "bad-fps", str(exc))
+            rep.error(
+                line.lineno,
+                line.column(1),
+                "bad-fps",
+                f"{exc}; {timing.format_frame(timing.DEFAULT_FPS)} frames per second assumed",
+            )
             return
         tf.fps_line = line
+        if tf.bad_fps_line is line:
+            tf.bad_fps_line = None
     else:
         rep.warning(
             line.lineno, 1, "unknown-statement", f"unknown statement '{cmd}' is kept but not read"
         )
+
+
+NAME_MAX = 255  # bytes in one file name (Linux, macOS, Windows)
+
+
+def _too_long(name: str) -> bool:
+    """Whether a part of ``name`` is longer than any file system allows."""
+    return any(
+        len(part.encode("utf-8", "surrogateescape")) > NAME_MAX
+        for part in name.replace("\\", "/").split("/")
+    )
 
 
 def _read_marktrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
@@ -223,7 +274,7 @@ def _read_marktrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
             "a marktrack has no name; extra words are ignored",
         )
     marks = []
-    for line in block_lines(block, rep, "the marktrack"):
+    for line in _block_lines(block, rep, "the marktrack"):
         t = line.tokens
         if t[0] != "mark":
             rep.warning(
