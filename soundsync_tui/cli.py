@@ -25,6 +25,8 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "demo": ("demo", "open the built-in demo project"),
     "image": ("image", "print a keyshape image as terminal cells"),
     "recognize": ("recognize", "run a recognizer over sound files and write tracks"),
+    "import": ("importing", "import Rhubarb, Papagayo, Moho, Audacity or TextGrid cues"),
+    "export": ("exporting", "export a track for Moho, OpenToonz, Rhubarb, Papagayo, ..."),
 }
 
 

@@ -27,7 +27,7 @@ from .lanes import EventLane, LaneChange, MarkLane
 from .recognizer_links import Link, RecognizerConfig
 from .track import Event, Mark, TrackFile, mark_problem
 
-__all__ = ["ShiftRange", "ChangeFps", "ReplaceRange", "SetRecognizerConfig"]
+__all__ = ["ShiftRange", "ChangeFps", "ReplaceRange", "ReplaceMarks", "SetRecognizerConfig"]
 
 
 # -- whole-track edits -----------------------------------------------------------------
@@ -230,3 +230,24 @@ def _place(children: list, word: str) -> int:
     if links:
         return links[-1] + 1
     return sets[-1] + 1 if sets else len(children)
+
+
+class ReplaceMarks(Edit):
+    """Replace every mark with ``start <= frame <= end`` by ``marks`` ((frame,
+    char)); the marktrack is created when absent.  What an import of words or
+    labels alone applies."""
+
+    def __init__(self, track: TrackFile, start: float, end: float, marks, label="replace marks"):
+        super().__init__()
+        self.track, self.start, self.end = track, start, end
+        self.new_marks = [(_check_frame(f), c) for f, c in marks]
+        for _, c in self.new_marks:
+            if mark_problem(c):
+                raise EditError(mark_problem(c))
+        self.label = label
+
+    def build(self):
+        lane = ensure_marktrack(self, self.track)
+        old = self.track.marks_between(self.start, self.end)
+        adds = [Mark(f, c) for f, c in self.new_marks]
+        self.step(LaneChange(self.track.doc, lane, removes=old, adds=adds))
