@@ -13,7 +13,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from soundsync_tui.interop import audacity, moho, papagayo, rhubarb, textgrid, weights
+from soundsync_tui.interop import audacity, blender, moho, papagayo, rhubarb, textgrid, weights
 from soundsync_tui.interop.cues import InteropError
 from soundsync_tui.interop.formats import EXPORT_FORMATS, ONE_KEYTRACK, format_of
 from soundsync_tui.interop.maps import NameMap
@@ -81,6 +81,8 @@ def _render(fmt, track, sheet, names, args, keys) -> list[tuple[str | None, str]
         return [(None, papagayo.write_pgo(sheet, names))]
     if fmt == "textgrid":
         return [(None, textgrid.write_textgrid(sheet, names))]
+    if fmt == "blender":
+        return [(None, blender.write_script(track, names, sheet.end, keys))]
     if fmt == "csv":
         return [(None, weights.write_csv(track, names, sheet.end, keys))]
     return [(None, weights.write_json(track, names, sheet.end, keys))]
@@ -98,7 +100,9 @@ def run(args) -> int:
         fmt = format_of(args.output or "", args.format, EXPORT_FORMATS)
         track = read_track_file(args.track)
         names = args.keytrack or [kt.name for kt in track.keytracks]
-        keyset = keyset_for(track, args.keyset) if fmt in ("csv", "curves-json") else None
+        keyset = (
+            keyset_for(track, args.keyset) if fmt in ("csv", "curves-json", "blender") else None
+        )
         end = args.end if args.end is not None else _sound_end(track)
         sheet = sheet_of(track, names, end=end, name_map=NameMap(args.map))
         files = _render(fmt, track, sheet, names, args, _keys(track, keyset, names))

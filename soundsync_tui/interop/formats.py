@@ -11,14 +11,14 @@ from .cues import Cues, InteropError
 
 IMPORT_FORMATS = ("tsv", "json", "xml", "dat", "pgo", "labels", "textgrid")
 EXPORT_FORMATS = (
-    "dat", "tsv", "json", "xml", "pgo", "labels", "textgrid", "csv", "curves-json",
+    "dat", "tsv", "json", "xml", "pgo", "labels", "textgrid", "csv", "curves-json", "blender",
 )  # fmt: skip
 # formats that hold one keytrack per file (an export of several writes one file each)
 ONE_KEYTRACK = ("dat", "tsv", "json", "xml", "labels")
 
 _EXTENSIONS = {
     ".tsv": "tsv", ".json": "json", ".xml": "xml", ".dat": "dat", ".pgo": "pgo",
-    ".txt": "labels", ".labels": "labels", ".textgrid": "textgrid", ".csv": "csv",
+    ".txt": "labels", ".labels": "labels", ".textgrid": "textgrid", ".csv": "csv", ".py": "blender",
 }  # fmt: skip
 
 
