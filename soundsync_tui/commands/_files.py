@@ -1,20 +1,24 @@
 """Shared by the quick-edit commands: reading a file as keyset or track (by
-content, with the editor's rule), finding its project and keyset, parsing frames, saving, and printing
-text from files safely."""
+content, with the editor's rule: :mod:`soundsync_tui.model.sniff`), finding its
+project and keyset, parsing frames, saving, and printing text from files safely."""
 
 from __future__ import annotations
 
 import sys
 from pathlib import Path
 
+from soundsync_tui.commands import UsageError
 from soundsync_tui.model import timing
-from soundsync_tui.model.blockfile import Document, parse
-from soundsync_tui.model.diagnostics import Diagnostic, printable
-from soundsync_tui.model.keyset import KeysetFile, load_keyset, read_keyset
+from soundsync_tui.model.blockfile import Document
+from soundsync_tui.model.blockparse import parse
+from soundsync_tui.model.diagnostics import Diagnostic
+from soundsync_tui.model.keyset import KeysetFile, read_keyset
 from soundsync_tui.model.numbers import parse_number
 from soundsync_tui.model.project import Project
+from soundsync_tui.model.sniff import KEYSET, SOUND, TRACK, Sniffed, sniff_bytes, sniff_path
+from soundsync_tui.model.text import shown, shown_lines
 from soundsync_tui.model.track import TrackFile, read_track
-from soundsync_tui.model.validate import find_keyset_for, looks_like_keyset
+from soundsync_tui.model.validate import find_keyset_for
 
 
 class FileProblem(Exception):
@@ -22,22 +26,36 @@ class FileProblem(Exception):
 
 
 def say(text: str, *, err: bool = False) -> None:
-    """Print ``text`` with anything unprintable escaped (text from files)."""
+    """Print ``text`` with anything unprintable escaped (text from files); its
+    own line breaks are kept, so a text that quotes a file name goes through
+    :func:`~soundsync_tui.model.text.shown` first (a newline in a name is then
+    shown as ``\\x0a``, not as a line of its own)."""
     stream = sys.stderr if err else sys.stdout
-    print("\n".join(printable(part) for part in text.split("\n")), file=stream)
+    print(shown_lines(text), file=stream)
 
 
 def fail(command: str, message: str) -> int:
-    """Print ``soundsync-tui COMMAND: error: MESSAGE`` on stderr; return 1."""
-    say(f"soundsync-tui {command}: error: {message}", err=True)
+    """Print ``soundsync-tui COMMAND: error: MESSAGE`` on stderr, as one line
+    (the message names files); return 1."""
+    say(shown(f"soundsync-tui {command}: error: {message}"), err=True)
     return 1
 
 
 def kind_of(data: bytes) -> str:
-    """``"track"`` or ``"keyset"`` for a file's bytes: the editor's rule
-    (:func:`~soundsync_tui.model.validate.looks_like_keyset`), so the commands and
-    the editor never disagree about a file."""
-    return "keyset" if looks_like_keyset(data) else "track"
+    """``"track"``, ``"keyset"``, ``"sound"`` or ``"other"`` for a file's bytes:
+    the editor's rule (:func:`~soundsync_tui.model.sniff.sniff_bytes`), so the
+    commands and the editor never disagree about a file."""
+    return sniff_bytes(data).kind
+
+
+def _sniffed(path) -> Sniffed:
+    """What the file at ``path`` is (:class:`FileProblem` when it cannot be read)."""
+    try:
+        return sniff_path(path)
+    except FileNotFoundError:
+        raise FileProblem(f"{path}: no such file") from None
+    except OSError as exc:
+        raise FileProblem(f"{path}: cannot be read ({exc.strerror or exc})") from None
 
 
 def _read_bytes(path) -> bytes:
@@ -52,26 +70,43 @@ def _read_bytes(path) -> bytes:
         raise FileProblem(f"{path}: cannot be read ({exc.strerror or exc})") from None
 
 
+def _block_file(path) -> Sniffed:
+    """What the file at ``path`` is, when it is a track or keyset file;
+    :class:`FileProblem` (one line) for a sound or anything else."""
+    found = _sniffed(path)
+    if found.kind == SOUND:
+        raise FileProblem(f"{path}: {found.reason}, not a track or keyset file")
+    if found.kind not in (TRACK, KEYSET):
+        raise FileProblem(f"{path}: {found.reason}")
+    return found
+
+
 def read_doc(path) -> Document:
-    """Parse the file at ``path``; :class:`FileProblem` when it cannot be read."""
+    """Parse the track or keyset file at ``path``; :class:`FileProblem` when it
+    cannot be read or is a sound or other file (so ``fmt --write`` never
+    rewrites one)."""
+    _block_file(path)
     return parse(_read_bytes(path), str(path))
 
 
 def read_any(path, *, nogeom: bool = True) -> KeysetFile | TrackFile:
-    """The file at ``path`` as a keyset or track file, recognised by content."""
-    data = _read_bytes(path)
-    doc = parse(data, str(path))
-    if kind_of(data) == "keyset":
+    """The file at ``path`` as a keyset or track file, recognised by content;
+    :class:`FileProblem` (one line) for a sound or anything else."""
+    found = _block_file(path)
+    doc = parse(_read_bytes(path), str(path))
+    if found.kind == KEYSET:
         return read_keyset(doc, nogeom=nogeom)
     return read_track(doc)
 
 
 def read_track_file(path) -> TrackFile:
     """The track file at ``path`` (:class:`FileProblem` when it is not one)."""
-    data = _read_bytes(path)
-    if kind_of(data) != "track":
-        raise FileProblem(f"{path}: is a keyset file, not a track file")
-    return read_track(parse(data, str(path)))
+    found = _sniffed(path)
+    if found.kind in (KEYSET, SOUND):
+        raise FileProblem(f"{path}: is {found.reason}, not a track file")
+    if found.kind != TRACK:
+        raise FileProblem(f"{path}: {found.reason}")
+    return read_track(parse(_read_bytes(path), str(path)))
 
 
 def project_for(path, explicit=None) -> Project:
@@ -91,13 +126,6 @@ def keyset_for(
     return find_keyset_for(track, project, nogeom=nogeom)
 
 
-def load_keyset_file(path, *, nogeom: bool = True) -> KeysetFile:
-    try:
-        return load_keyset(path, nogeom=nogeom)
-    except OSError as exc:
-        raise FileProblem(f"{path}: cannot be read ({exc.strerror or exc})") from None
-
-
 def frame_arg(text: str, fps: float) -> float:
     """A frame given on the command line: a number (``24``, ``12.5``), a timecode
     (``00:00:01:00``) or seconds (``1.5s``).  ``ValueError`` otherwise."""
@@ -115,7 +143,7 @@ def number_arg(text: str, what: str) -> float:
 
 
 def format_diagnostic(d: Diagnostic) -> str:
-    return printable(str(d))
+    return shown(str(d))
 
 
 def open_track(command: str, path):
@@ -142,15 +170,13 @@ def apply_and_save(command: str, track: TrackFile, make_edit) -> int:
         save(track)
     except OSError as exc:
         return fail(command, f"{track.path}: cannot be written ({exc.strerror or exc})")
-    say(f"{track.path}: {edit.label}")
+    say(shown(f"{track.path}: {edit.label}"))
     return 0
 
 
 def usage_value(parse, *args):
     """Call ``parse(*args)``; a ``ValueError`` becomes a usage error (exit 2)."""
-    from soundsync_tui.cli import UsageError
-
     try:
         return parse(*args)
     except ValueError as exc:
-        raise UsageError(printable(str(exc))) from None
+        raise UsageError(shown(str(exc))) from None

@@ -7,18 +7,18 @@ read from; edits (:mod:`.edits`) change the view and the tree together.
 
 from __future__ import annotations
 
-import unicodedata
 from bisect import bisect_left, bisect_right
 from pathlib import Path
 
 from . import timing
-from .blockfile import STATEMENT, Block, Document, Line, parse
-from .columns import read_columns
+from .blockfile import STATEMENT, Block, Document, Line
+from .blockparse import parse
 from .diagnostics import Diagnostic, Reporter
-from .keytrack import _SMOOTH, SMOOTH_TYPES, Event, Keytrack, Mark
+from .keytrack import SMOOTH_TYPES, Event, Keytrack, Mark, block_lines, read_keytrack
 from .names import name_problem
 from .numbers import number_problem, parse_number
 from .recognizer_links import RecognizerConfig, read_recognizer
+from .text import mark_problem
 
 __all__ = [
     "SMOOTH_TYPES",
@@ -30,7 +30,6 @@ __all__ = [
     "load_track",
     "new_track",
     "read_track",
-    "mark_problem",
 ]
 
 
@@ -77,20 +76,6 @@ class TrackFile:
     def recognizer(self, name: str) -> RecognizerConfig | None:
         return next((r for r in self.recognizers if r.name == name), None)
 
-    def _insert_mark(self, mark: Mark) -> int:
-        i = bisect_right(self.mark_frames, mark.frame)
-        self.marks.insert(i, mark)
-        self.mark_frames.insert(i, mark.frame)
-        return i
-
-    def _remove_mark(self, mark: Mark) -> int:
-        i = bisect_left(self.mark_frames, mark.frame)
-        while self.marks[i] is not mark:
-            i += 1
-        del self.marks[i]
-        del self.mark_frames[i]
-        return i
-
 
 def parse_track(data: bytes | str, path: str = "<text>") -> TrackFile:
     """The track file held in ``data`` (see :func:`read_track`)."""
@@ -120,7 +105,7 @@ def read_track(doc: Document) -> TrackFile:
     Parameters
     ----------
     doc : Document
-        A tree from :func:`~.blockfile.parse`.
+        A tree from :func:`~.blockparse.parse`.
 
     Returns
     -------
@@ -136,7 +121,7 @@ def read_track(doc: Document) -> TrackFile:
         if isinstance(node, Block):
             kind = node.kind_name
             if kind == "keytrack":
-                _read_keytrack(tf, node, rep)
+                read_keytrack(tf.keytracks, node, rep)
             elif kind == "marktrack":
                 _read_marktrack(tf, node, rep)
             elif kind == "recognizer":
@@ -219,163 +204,6 @@ def _read_statement(tf: TrackFile, line: Line, rep: Reporter) -> None:
         )
 
 
-def _block_lines(block: Block, rep: Reporter, where: str):
-    """The statement lines of ``block``; nested blocks are reported and skipped."""
-    for child in block.children:
-        if child.__class__ is Line:
-            if child.kind == STATEMENT:
-                yield child
-        elif child.__class__ is Block:
-            rep.warning(
-                child.begin.lineno,
-                1,
-                "unknown-block",
-                f"block '{child.kind_name}' inside {where} is kept but not read",
-            )
-
-
-def _read_keytrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
-    words = block.words
-    if len(words) < 2:
-        rep.error(block.begin.lineno, 1, "bad-arguments", "'begin keytrack' needs a keyset name")
-        return
-    name = words[1]
-    if len(words) > 2:
-        rep.warning(
-            block.begin.lineno,
-            block.begin.column(3),
-            "bad-arguments",
-            "extra words after the keyset name are ignored",
-        )
-    existing = tf.keytrack(name)
-    if existing is not None:
-        rep.error(
-            block.begin.lineno,
-            block.begin.column(2),
-            "duplicate-keytrack",
-            f"a second keytrack '{name}' (the first is at line "
-            f"{existing.block.begin.lineno}); this one is kept but not loaded",
-        )
-        return
-    kt = Keytrack(name, block)
-    if block._children is None:
-        columns = read_columns(block._lazy[0], block._lazy[2])
-        if columns is not None:
-            kt.frames, kt._columns, kt._key_set = columns[0], columns[1:4], columns[4]
-            tf.keytracks.append(kt)
-            return
-    events = kt.events
-    smooth_ok = _SMOOTH
-    for line in _block_lines(block, rep, f"keytrack '{name}'"):
-        t = line.tokens
-        n = len(t)
-        if t[0] != "event":
-            rep.warning(
-                line.lineno,
-                1,
-                "unknown-statement",
-                f"unknown statement '{t[0]}' in keytrack '{name}' is kept but not read",
-            )
-            continue
-        if n == 5:
-            frame = parse_number(t[1])
-            value = parse_number(t[4])
-            smooth = t[3]
-            if frame is not None and value is not None and smooth in smooth_ok:
-                events.append(Event(frame, t[2], smooth, value, line))
-                continue
-        event = _read_event_slow(line, name, rep)
-        if event is not None:
-            events.append(event)
-    frames = [e.frame for e in events]
-    if any(a > b for a, b in zip(frames, frames[1:], strict=False)):
-        rep.warning(
-            block.begin.lineno,
-            1,
-            "events-unsorted",
-            f"events of keytrack '{name}' are not in frame order ('soundsync-tui fmt' sorts them)",
-        )
-        events.sort(key=lambda e: e.frame)
-        frames = [e.frame for e in events]
-    kt.frames = frames
-    for a, b in zip(events, events[1:], strict=False):
-        if a.frame == b.frame:
-            rep.error(
-                b.line.lineno,
-                b.line.column(1),
-                "duplicate-frame",
-                f"two events on frame {timing.format_frame(b.frame)} of keytrack '{name}' "
-                f"(lines {a.line.lineno} and {b.line.lineno})",
-            )
-    if frames and frames[0] < 0:
-        first = events[0]
-        rep.warning(
-            first.line.lineno,
-            first.line.column(1),
-            "negative-frame",
-            f"keytrack '{name}' has events before frame 0",
-        )
-    tf.keytracks.append(kt)
-
-
-def _read_event_slow(line: Line, track: str, rep: Reporter) -> Event | None:
-    t = line.tokens
-    n = len(t)
-    if n < 3:
-        rep.error(
-            line.lineno,
-            1,
-            "bad-arguments",
-            "'event' needs a frame, a key name, a smooth type and a value",
-        )
-        return None
-    frame = parse_number(t[1])
-    if frame is None:
-        rep.error(line.lineno, line.column(1), "bad-number", f"event frame: {number_problem(t[1])}")
-        return None
-    smooth = "flat"
-    if n >= 4:
-        smooth = t[3]
-        if smooth not in _SMOOTH:
-            rep.error(
-                line.lineno,
-                line.column(3),
-                "bad-smooth",
-                f"smooth type '{smooth}' is not one of flat, linear, smooth",
-            )
-    else:
-        rep.warning(
-            line.lineno,
-            len(line.raw.rstrip()) + 1,
-            "missing-smooth",
-            "event without a smooth type; flat is assumed",
-        )
-    value = 1.0
-    if n >= 5:
-        v = parse_number(t[4])
-        if v is None:
-            rep.error(
-                line.lineno, line.column(4), "bad-number", f"event value: {number_problem(t[4])}"
-            )
-            return None
-        value = v
-    if n > 5:
-        rep.warning(
-            line.lineno, line.column(5), "bad-arguments", "extra words after the value are ignored"
-        )
-    return Event(frame, t[2], smooth, value, line)
-
-
-def mark_problem(char: str) -> str | None:
-    """Why ``char`` cannot be a mark (one printable, non-space character), or None."""
-    if len(char) != 1:
-        return f"a mark is one character, not '{char}' ({len(char)} characters)"
-    cat = unicodedata.category(char)
-    if cat[0] in "CZ" or cat in ("Mn", "Me", "Mc"):
-        return f"U+{ord(char):04X} is not a printable character"
-    return None
-
-
 def _read_marktrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
     if tf.marktrack is not None:
         rep.error(
@@ -395,7 +223,7 @@ def _read_marktrack(tf: TrackFile, block: Block, rep: Reporter) -> None:
             "a marktrack has no name; extra words are ignored",
         )
     marks = []
-    for line in _block_lines(block, rep, "the marktrack"):
+    for line in block_lines(block, rep, "the marktrack"):
         t = line.tokens
         if t[0] != "mark":
             rep.warning(

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
+from .blockfile import dump
 from .diagnostics import Diagnostic, Reporter
-from .keyset import KeysetFile, load_keyset
+from .keyset import KeysetFile, load_keyset, missing_images, parse_keyset
 from .project import NameEscapes, Project, is_file
-from .track import TrackFile
+from .track import TrackFile, parse_track
 
 
 def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Diagnostic]:
@@ -31,6 +31,7 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
     if keysets is None:
         if track.keytracks:
             kt = track.keytracks[0]
+            assert kt.block is not None  # keytracks read from the file
             rep.warning(
                 kt.block.begin.lineno,
                 1,
@@ -41,6 +42,7 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
         return rep.finish()
     for kt in track.keytracks:
         ks = keysets.sets.get(kt.name)
+        assert kt.block is not None  # keytracks read from the file
         begin = kt.block.begin
         if ks is None:
             if kt.name in keysets.rejected:
@@ -59,6 +61,7 @@ def check_track_against(track: TrackFile, keysets: KeysetFile | None) -> list[Di
             continue
         for ev in kt.events:
             if ev.key in unknown:
+                assert ev.line is not None  # events read from the file
                 rep.error(
                     ev.line.lineno,
                     ev.line.column(2),
@@ -110,24 +113,10 @@ def check_project_files(file, project: Project) -> list[Diagnostic]:
     list of Diagnostic
         ``image-not-found`` and ``sound-not-found`` warnings.
     """
-    rep = Reporter(file.path)
     if isinstance(file, KeysetFile):
-        for ks in file.sets.values():
-            for key in ks.keys:
-                if key.image is None:
-                    continue
-                try:
-                    path = project.image_path(key.image)
-                except NameEscapes:
-                    continue  # already an error of the file itself
-                if not is_file(path):
-                    rep.warning(
-                        key.line.lineno,
-                        key.line.column(3),
-                        "image-not-found",
-                        f"image '{key.image}' of key '{key.name}' is not in {project.pix}",
-                    )
-    elif isinstance(file, TrackFile) and file.sound and file.sound_line is not None:
+        return missing_images(file, project)
+    rep = Reporter(file.path)
+    if isinstance(file, TrackFile) and file.sound and file.sound_line is not None:
         try:
             path = project.sound_path(file.sound, file.path)
         except NameEscapes:
@@ -157,55 +146,14 @@ def find_keyset_for(
         if track_path is not None and path == track_path:
             continue
         try:
-            data = path.read_bytes()
+            ks = load_keyset(path, nogeom=nogeom)
         except OSError:
             continue
-        if not looks_like_keyset(data):
-            continue
-        ks = load_keyset(path, nogeom=nogeom)
         names = set(ks.sets) | set(ks.rejected)
         score = len(wanted & names) if wanted else len(names)
         if score > best_score:
             best, best_score = ks, score
     return best
-
-
-HEAD_BYTES = 4096
-_BLANKS = re.compile(rb"[ \t]+")
-_KEYSET_BLOCKS = (b"keyset", b"shapeset")
-
-
-def looks_like_keyset(data: bytes) -> bool:
-    """Whether the start of a file reads as a keyset file (else a track).
-
-    Only the first :data:`HEAD_BYTES` bytes are looked at (a line cut there is
-    left out, so the whole file and its first 4 KB read the same way). A keyset
-    file's first statement is ``wire``, or one of its lines begins a ``keyset``
-    or ``shapeset`` block. Lines are read as the model reads them
-    (FORMAT-NOTES §1, §3): tokens split by spaces or tabs, LF or CRLF, a UTF-8
-    byte order mark before the first line, and a line whose first token starts
-    with ``#`` a comment (the format has no comments after tokens), so
-    ``# begin keyset mouth`` in a track's comment does not make it a keyset.
-    """
-    head = data[:HEAD_BYTES]
-    if len(head) == HEAD_BYTES and not head.endswith(b"\n"):
-        head = head[: head.rfind(b"\n") + 1]
-    if b"begin" not in head and b"wire" not in head:
-        return False
-    if head.startswith(b"\xef\xbb\xbf"):
-        head = head[3:]
-    first = True
-    for line in head.split(b"\n"):
-        tokens = _BLANKS.split(line.removesuffix(b"\r").strip(b" \t"), 2)
-        word = tokens[0]
-        if not word or word.startswith(b"#"):
-            continue
-        if first and word == b"wire":
-            return True
-        first = False
-        if word == b"begin" and len(tokens) > 1 and tokens[1] in _KEYSET_BLOCKS:
-            return True
-    return False
 
 
 def fresh_diagnostics(file) -> list[Diagnostic]:
@@ -224,10 +172,6 @@ def fresh_diagnostics(file) -> list[Diagnostic]:
         Those of the file's current text, with its current line numbers (the
         text is read again; the file and its tree are left as they are).
     """
-    from .blockfile import dump
-    from .keyset import parse_keyset
-    from .track import parse_track
-
     text = dump(file.doc)
     if isinstance(file, KeysetFile):
         return parse_keyset(text, file.path).diagnostics

@@ -19,16 +19,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from soundsync_tui.model.timing import check_fps
+
+from ..model.text import mark_problem
+from .errors import Cancelled as Cancelled  # re-exported: the contract's errors
+from .errors import RecognizerError
+from .signal import as_mono
+
 Progress = Callable[[float], None]
 Cancel = Callable[[], bool]
-
-
-class RecognizerError(Exception):
-    """A recognizer could not run (bad settings, unusable sound...)."""
-
-
-class Cancelled(RecognizerError):
-    """The caller asked the recognizer to stop."""
 
 
 @dataclass(frozen=True)
@@ -245,10 +244,6 @@ class Recognizer:
         quiet selection is not measured against its own loudest frame.  None: the
         samples are the whole sound.
         """
-        from soundsync_tui.model.timing import check_fps
-
-        from .signal import as_mono
-
         try:
             fps = check_fps(fps)
         except ValueError as exc:
@@ -291,8 +286,11 @@ def _check_result(name: str, result, targets: set[str]) -> None:
             raise RecognizerError(f"recognizer {name!r} proposed an unusable match: {m!r}"[:300])
     for mk in result.marks:
         ok = isinstance(mk, MarkMatch) and isinstance(mk.frame, int | np.integer) and mk.frame >= 0
-        if not ok or not isinstance(mk.char, str) or len(mk.char) != 1 or not mk.char.isprintable():
-            raise RecognizerError(f"recognizer {name!r} proposed an unusable mark: {mk!r}"[:300])
+        problem = mark_problem(mk.char) if ok and isinstance(mk.char, str) else "not a mark"
+        if problem:
+            raise RecognizerError(
+                f"recognizer {name!r} proposed an unusable mark ({problem}): {mk!r}"[:300]
+            )
 
 
 class _Job:

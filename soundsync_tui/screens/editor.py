@@ -10,7 +10,7 @@ from textual.containers import Horizontal, Vertical
 from textual.screen import Screen
 from textual.widgets import Footer, Static
 
-from ..images.labels import printable
+from ..model.text import mark_problem, shown
 from ..model.timing import parse_time
 from ..session import MARK_LANE
 from ..widgets.diagnostics_panel import DiagnosticsPanel
@@ -79,7 +79,7 @@ class EditorScreen(Screen):
             return text
         for i, key in enumerate(ks.keys[:9]):
             text.append(f"{i + 1} ", style="bold")
-            text.append(printable(key.name) + "\n")
+            text.append(shown(key.name) + "\n")
         return text
 
     async def reload(self, services) -> None:
@@ -116,6 +116,20 @@ class EditorScreen(Screen):
     @property
     def timeline(self) -> Timeline:
         return self.query_one(Timeline)
+
+    def show_playback(self) -> None:
+        """Hand the playback's status (audio, playing, waveform) to the widgets
+        (the information bar shows it at its next refresh, by ``changed``)."""
+        st = self.playback.status
+        info = self.query_one(InfoBar)
+        info.audio, info.playing = st.audio, st.playing
+        tl = self.timeline
+        tl.wave_status, tl.wave_columns, tl.wave_version = (
+            st.wave_status,
+            st.wave_columns,
+            st.wave_version,
+        )
+        tl.refresh()
 
     # -- redraw ------------------------------------------------------------------
     def changed(self, *, doc: bool = False, follow: bool = True) -> None:
@@ -327,8 +341,9 @@ class EditorScreen(Screen):
         event.prevent_default()
         char = event.character
         self.pending_mark = False
-        if not char or not char.isprintable() or char.isspace():
-            self.session.message = "a mark is one printable character"
+        problem = mark_problem(char) if char else "a mark is one printable character"
+        if problem:
+            self.session.message = problem
             self.changed(follow=False)
             return
         self._edit(self.session.insert_mark, char)
@@ -389,6 +404,7 @@ class EditorScreen(Screen):
     def action_reference(self) -> None:
         """Reference footage: NAME [FIRST [START]] — pix/NAME.FIRST, NAME.FIRST+1 ...
         until the sequence breaks, its first image shown at frame START."""
+        from ..images.sequence import parse_reference
         from .dialogs import TextPrompt
 
         preview = self._preview()
@@ -398,21 +414,14 @@ class EditorScreen(Screen):
         def done(text):
             if text is None:
                 return
-            parts = text.split()
             try:
-                if not parts:
+                request = parse_reference(text, self.session.playhead)
+                if request is None:
                     preview.set_reference(None)
                     self.session.message = "no reference sequence"
                 else:
-                    first = int(parts[1]) if len(parts) > 1 else 1
-                    start = float(parts[2]) if len(parts) > 2 else float(self.session.playhead)
-                    seq = preview.set_reference(parts[0], first, start)
-                    n = len(seq) if seq is not None else 0
-                    self.session.message = (
-                        f"reference {parts[0]}: {n} images from frame {start:g}"
-                        if n
-                        else f"no pix/{parts[0]}.{first}"
-                    )
+                    seq = preview.set_reference(request.name, request.first, request.start)
+                    self.session.message = request.message(len(seq) if seq is not None else 0)
             except ValueError as exc:
                 self.session.message = str(exc)
             self.changed(follow=False)

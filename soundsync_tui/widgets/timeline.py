@@ -14,6 +14,7 @@ from textual.message import Message
 from textual.strip import Strip
 from textual.widget import Widget
 
+from ..model.text import cells
 from ..session import MARK_LANE
 from . import timeline_draw as D
 from .timeline_draw import GUTTER, PLAYHEAD, SELECTION, STYLES  # noqa: F401 - used by others
@@ -260,7 +261,7 @@ class Timeline(Widget, can_focus=True):
         elif kind.kind == "marks":
             text = "marks"
         elif kind.kind == "events":
-            text = D.safe_text(s.lane_names[kind.lane], self.ascii_only)
+            text = cells(s.lane_names[kind.lane], self.ascii_only)
         current = (
             kind.lane is not None
             and kind.lane == s.lane
@@ -271,19 +272,6 @@ class Timeline(Widget, can_focus=True):
         style = STYLES["gutter_current"] if current else STYLES["gutter"]
         text = (text[: GUTTER - 1]).ljust(GUTTER - 1) + " "
         return text, style
-
-    def _overlay_columns(self, kind: RowKind) -> tuple[range | None, range | None]:
-        s = self.session
-        play = self._frame_cols(s.playhead, s.playhead)
-        sel = None
-        if s.selection is not None:
-            a, b = s.selection.normalized()
-            in_lane = (
-                s.selection.all_lanes or kind.lane == s.lane or kind.kind in ("labels", "ticks")
-            )
-            if in_lane:
-                sel = self._frame_cols(a, b)
-        return play, sel
 
     def get_line_filters(self):
         """The app's filters without the ANSI-to-truecolor one: every style here is

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 import soundfile as sf
 
+from soundsync_dev.evaluation.espeak import PhonemeSegment, Utterance
 from soundsync_tui.demo import make_frog
 from soundsync_tui.model import load_keyset, load_track, save
-from soundsync_tui.recognizers.evaluation.espeak import PhonemeSegment, Utterance
 
 DEMO = Path(__file__).resolve().parents[2] / "soundsync_tui" / "demo" / "frog"
 README = DEMO / "sound" / "README.txt"
@@ -25,7 +25,7 @@ TOLERANCE = 2  # frames
 SYNTH = """
 import json, sys
 import numpy as np
-from soundsync_tui.recognizers.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.espeak import synthesize
 u = synthesize(sys.argv[2], voice="en", rate_wpm=150, pitch=30)
 np.save(sys.argv[1] + ".npy", u.samples)
 with open(sys.argv[1] + ".json", "w") as f:
@@ -140,6 +140,21 @@ def test_check_reports_no_errors_on_the_demo_files():
         )
         assert r.returncode == 0, r.stdout + r.stderr
         assert "error" not in (r.stdout + r.stderr).lower()
+    # both files were read, as what they are, and hold no problem at all
+    r = subprocess.run(
+        [sys.executable, "-m", "soundsync_tui", "check", "--json"]
+        + [str(DEMO / "frog.track"), str(DEMO / "frog.keyset")],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert r.returncode == 0, r.stdout + r.stderr
+    report = json.loads(r.stdout)
+    assert [(f["path"], f["kind"], f["diagnostics"]) for f in report["files"]] == [
+        (str(DEMO / "frog.track"), "track", []),
+        (str(DEMO / "frog.keyset"), "keyset", []),
+    ]
+    assert (report["errors"], report["warnings"]) == (0, 0)
 
 
 def test_the_generator_makes_the_same_marks_from_the_sound(tmp_path, espeak_line):

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from soundsync_tui.images import render
-from soundsync_tui.images.render import DEFAULT, UPPER, render_cells, to_ansi, to_segments
+from soundsync_tui.images.render import DEFAULT, UPPER, render_cells, to_ansi
+from soundsync_tui.widgets.cells import to_segments
 
 R, G, B, W = (255, 0, 0), (0, 255, 0), (0, 0, 255), (255, 255, 255)
 
