@@ -41,6 +41,13 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "--end", type=int, metavar="FRAME", help="last frame (default: the sound's)"
     )
+    parser.add_argument(
+        "--size", default="256x256", metavar="WxH", help="images: the picture size (256x256)"
+    )
+    parser.add_argument(
+        "--view", choices=("mixed", "keyset"), default="mixed",
+        help="images: the Mixed window (every keyset) or one keyset's pose (--keytrack)",
+    )  # fmt: skip
 
 
 def _sound_end(track) -> int | None:
@@ -94,8 +101,56 @@ def _out_path(out: Path, keytrack: str | None, several: bool) -> Path:
     return out.with_name(f"{out.stem}.{keytrack}{out.suffix}")
 
 
+def _images(args, track) -> int:
+    """The pose at every frame as PNG files ``OUT.0001.png`` ..."""
+    from soundsync_tui.interop.image_sequence import file_name, render_sequence
+
+    if args.output is None:
+        return fail("export", "images need -o NAME (files NAME.0001.png ...)")
+    try:
+        w, _, h = args.size.partition("x")
+        size = (int(w), int(h))
+        if not (1 <= size[0] <= 4096 and 1 <= size[1] <= 4096):
+            raise ValueError
+    except ValueError:
+        return fail("export", f"--size '{args.size}' is not WxH (1-4096 pixels a side)")
+    keyset = keyset_for(track, args.keyset)
+    if keyset is None:
+        return fail("export", f"{track.path}: no keyset file found (give --keyset)")
+    project = project_for(track.path)
+    names = args.keytrack or [kt.name for kt in track.keytracks if kt.name in keyset.sets]
+    if args.view == "keyset" and len(names) != 1:
+        return fail("export", "--view keyset draws one keyset: name it with --keytrack")
+    end = args.end if args.end is not None else _sound_end(track)
+    if end is None:
+        end = int(track.last_frame())
+
+    def image_path(name):
+        try:
+            return project.image_path(name)
+        except ValueError:
+            return None
+
+    stem = Path(args.output)
+    count = 0
+    try:
+        for frame, png in render_sequence(keyset, track, names, end, image_path, size):
+            atomic_write(file_name(stem, frame), png)
+            count += 1
+    except (InteropError, OSError) as exc:
+        return fail("export", str(exc) if isinstance(exc, InteropError) else f"{exc}")
+    first, last = file_name(stem, 0), file_name(stem, end)
+    say(f"{track.path}: {count} images, {first} ... {last.name}")
+    return 0
+
+
 def run(args) -> int:
     """Export; 1 (nothing written) when the export cannot be made."""
+    if args.format == "images":
+        try:
+            return _images(args, read_track_file(args.track))
+        except FileProblem as exc:
+            return fail("export", str(exc))
     try:
         fmt = format_of(args.output or "", args.format, EXPORT_FORMATS)
         track = read_track_file(args.track)

@@ -123,7 +123,9 @@ def blend(layers: Sequence[Layer]) -> np.ndarray | None:
     for layer in layers:
         for step, (_, rgb) in zip(quantise([w for w, _ in layer]), layer, strict=True):
             if step:
-                acc += acc.dtype.type(step) * fit_in_box(np.asarray(rgb, np.uint8), box_w, box_h)
+                # widen before multiplying: numpy 1.x gives uint8 * scalar a small type
+                picture = fit_in_box(np.asarray(rgb, np.uint8), box_w, box_h).astype(acc.dtype)
+                acc += acc.dtype.type(step) * picture
     # the exact quotient k + 1/2 is a float; any other is 1/(QUANTUM * layers) or more
     # away from it, far more than float64's error, so this rounds exactly, halves to even
     return np.rint(acc / (QUANTUM * len(layers))).astype(np.uint8)

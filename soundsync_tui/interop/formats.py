@@ -11,7 +11,7 @@ from .cues import Cues, InteropError
 
 IMPORT_FORMATS = ("tsv", "json", "xml", "dat", "pgo", "labels", "textgrid")
 EXPORT_FORMATS = (
-    "dat", "tsv", "json", "xml", "pgo", "labels", "textgrid", "csv", "curves-json", "blender",
+    "dat", "tsv", "json", "xml", "pgo", "labels", "textgrid", "csv", "curves-json", "blender", "images",
 )  # fmt: skip
 # formats that hold one keytrack per file (an export of several writes one file each)
 ONE_KEYTRACK = ("dat", "tsv", "json", "xml", "labels")
