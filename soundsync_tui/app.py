@@ -1,133 +1,19 @@
 """The Textual app, built by :func:`make_app` from services handed in (the
-session, the player, the sound, options), so tests can hand in a capturing
-player.  Wiring only: the logic is in the session and the screens."""
+session, the player, the sound, options: :class:`~soundsync_tui.services.Services`),
+so tests can hand in a capturing player.  Wiring only: the logic is in the
+session, the services and the screens."""
 
 from __future__ import annotations
 
 import asyncio
 from collections.abc import Iterable
-from dataclasses import dataclass, field
-from pathlib import Path
 
 from textual.app import App, SystemCommand
 from textual.screen import Screen
 
-from .images.labels import printable
 from .screens.editor import EditorScreen
 from .screens.keymap import KEYMAP, load_user_keymap
-from .session import Session
-from .viewport import Viewport
-
-
-@dataclass
-class Services:
-    session: Session
-    player: object | None = None
-    player_factory: object | None = None
-    sound_path: Path | None = None
-    sound_problem: str | None = None
-    ascii_only: bool = False
-    verbose: bool = False
-    images: bool = True
-    graphics: str = "cells"  # or "sixel" / "kitty", chosen before the app starts
-    viewport: Viewport = field(default=None)
-    keymap_file: Path | None = None
-    recovery: object | None = None
-    fps_question: tuple[float, float] | None = None  # (file's fps, -fps asked)
-
-    def __post_init__(self):
-        if self.viewport is None:
-            self.viewport = Viewport(80, self.session.length)
-
-    # -- hooks the editor screen calls ---------------------------------------------
-    @property
-    def make_palette(self):
-        if not self.images or self.session.keysets is None:
-            return None
-        from .screens.side import side_widgets
-
-        return lambda session: side_widgets(self, session)
-
-    def show_pose(self, screen, frame: int) -> None:
-        from .screens.side import show_pose
-
-        show_pose(screen, self.session, frame)
-
-    def lane_changed(self, screen) -> None:
-        from .screens.side import lane_changed
-
-        lane_changed(screen, self.session)
-
-    def on_change(self, session, screen=None) -> None:
-        if self.recovery is not None:
-            delay = self.recovery.changed(session)
-            if screen is not None:
-                screen.app.recovery_due(delay)
-
-    def quitting(self) -> None:
-        """A clean quit (saved, or unsaved edits given up): no recovery copy kept."""
-        if self.recovery is not None:
-            self.recovery.quit()
-
-    def save(self, screen) -> bool:
-        s = self.session
-        if s.track.path.startswith("<"):
-            s.message = (
-                "this track has no file yet: give it a name with ctrl+o… (saved as new.track)"
-            )
-            target = Path.cwd() / "new.track"
-        else:
-            target = None
-        try:
-            s.save(target)
-        except OSError as exc:
-            s.message = f"cannot save: {exc}"
-            screen.changed(follow=False)
-            return False
-        if self.recovery is not None:
-            self.recovery.saved(s)
-        screen.changed(follow=False)
-        return True
-
-    def open_path(self, screen, path: str) -> None:
-        from .loading import LoadError, load_session
-
-        try:
-            services = load_session([path])
-        except LoadError as exc:
-            self.session.message = str(exc)
-            screen.changed(follow=False)
-            return
-        if self.session.dirty:
-            self.session.message = "save first: there are unsaved changes"
-            screen.changed(follow=False)
-            return
-        if self.recovery is not None:  # the same copy keeper follows the opened track
-            self.recovery.session = services.session
-            services.recovery = self.recovery
-            screen.app.recovery_due(None)
-        screen.app.replace_editor(services)
-
-    def jump_to(self, screen, diagnostic) -> None:
-        s = self.session
-        if Path(diagnostic.path) == Path(s.track.path):
-            s.track.doc.renumber()  # line numbers as the file is now
-            line = diagnostic.line
-            for kt_index, name in enumerate(s.lane_names):
-                kt = s.track.keytrack(name)
-                if kt is None:
-                    continue
-                for ev in kt.events:
-                    if ev.line.lineno == line:
-                        s.set_lane(kt_index)
-                        s.move_to(ev.frame)
-                        break
-            for m in s.track.marks:
-                if m.line.lineno == line:
-                    s.set_lane(-1)
-                    s.move_to(m.frame)
-        s.message = printable(str(diagnostic))
-        screen.changed()
+from .services import Services
 
 
 class SoundSyncApp(App):
@@ -250,7 +136,7 @@ class SoundSyncApp(App):
             from .model import edits as E
 
             if choice in ("frames", "time"):
-                session._do(E.ChangeFps(session.track, asked, choice))
+                session.apply(E.ChangeFps(session.track, asked, choice))
             self.screen.changed(doc=True)
 
         self.push_screen(

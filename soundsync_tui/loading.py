@@ -11,6 +11,7 @@ from .model.keyset import load_keyset
 from .model.project import NameEscapes, Project
 from .model.track import load_track, new_track
 from .model.validate import find_keyset_for, looks_like_keyset
+from .services import LoadError, Services, free_track_path
 from .session import Session
 
 SOUND_MAGIC = (
@@ -26,10 +27,6 @@ SOUND_MAGIC = (
     b"RF64",
     b"caff",
 )
-
-
-class LoadError(Exception):
-    """A file that cannot be opened (the message names it and why)."""
 
 
 def parser() -> argparse.ArgumentParser:
@@ -81,15 +78,19 @@ def sniff(path: Path) -> str:
 
 
 def load_session(argv, make_player=None):
-    """Parse ``argv`` (editor options) and build the app's services."""
-    from .app import Services
+    """Parse ``argv`` (editor options) and build the app's services.
 
+    ``make_player(device)``, when given, makes the player (tests hand in a
+    capturing one); another file opened in the editor
+    (:meth:`Services.open_path`) gets the same player maker and the same
+    options of the interface (audio, drawing, images, bell, verbosity)."""
     args = parser().parse_args(argv)
     keysets = track = None
     sound_path = None
     sound_problem = None
     fps_question = None
     track_is_new = False
+    stem = "new"  # a new track's name: STEM.track or the next free one
     if args.file:
         path = Path(args.file)
         if not path.exists():
@@ -121,11 +122,7 @@ def load_session(argv, make_player=None):
         fps = asked_fps or timing.DEFAULT_FPS
         folder = path.parent if path else Path.cwd()
         stem = path.stem if path else "new"
-        target = folder / f"{stem}.track"
-        n = 2
-        while target.exists():
-            target = folder / f"{stem}-{n}.track"
-            n += 1
+        target = free_track_path(folder, stem)
         sound_name = sound_path.name if sound_path is not None else None
         track = new_track(fps, sound_name, path=str(target))
         track_is_new = True
@@ -141,8 +138,7 @@ def load_session(argv, make_player=None):
     if sound_path is not None and not sound_path.is_file():
         sound_problem = f"sound file {sound_path.name} not found"
         sound_path = None
-    session = Session(track, keysets, project, bell=args.bell)
-    session.track_is_new = track_is_new
+    session = Session(track, keysets, project, bell=args.bell, track_is_new=track_is_new)
     if args.verbose:
         session.message = (
             f"track {track.path} · keyset {keysets.path if keysets else 'none'} · "
@@ -171,5 +167,25 @@ def load_session(argv, make_player=None):
         verbose=args.verbose,
         images=not args.no_images,
         fps_question=fps_question,
+        new_stem=stem,
+        opener=lambda other: load_session([*_interface_options(args), "--", other], make_player),
     )
     return services
+
+
+def _interface_options(args) -> list[str]:
+    """The options of ``args`` that belong to the run, not to the opened file."""
+    out = [
+        flag
+        for flag, on in (
+            ("--bell", args.bell),
+            ("--verbose", args.verbose),
+            ("--ascii", args.ascii),
+            ("--no-audio", args.no_audio),
+            ("--no-images", args.no_images),
+        )
+        if on
+    ]
+    if args.audio_device is not None:
+        out += ["--audio-device", args.audio_device]
+    return out

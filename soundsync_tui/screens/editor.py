@@ -18,6 +18,7 @@ from ..widgets.infobar import InfoBar
 from ..widgets.timeline import Timeline
 from .keymap import bindings
 from .playback import Playback
+from .side import lane_changed, show_pose, side_widgets
 
 
 class EditorScreen(Screen):
@@ -51,7 +52,7 @@ class EditorScreen(Screen):
             with Vertical(id="lanes"):
                 yield Timeline(self.session, self.view, ascii_only=s.ascii_only, id="timeline")
             with Vertical(id="side"):
-                if self.services.make_palette is None:
+                if not self._images:
                     yield Static(self._key_list(), id="keys")
         yield DiagnosticsPanel(id="diagnostics")
         yield Footer()
@@ -59,15 +60,19 @@ class EditorScreen(Screen):
     def _mount_side(self) -> None:
         """The palette and the preview decode images: they are mounted after the
         first frame, so the lanes show at once."""
-        make = self.services.make_palette
-        if make is None:
+        if not self._images:
             return
         side = self.query_one("#side")
         side.remove_children()
         side.add_class("-images")
-        side.mount_all(list(make(self.session)))
+        side.mount_all(list(side_widgets(self.services, self.session)))
         self._fit_layout(self.size.width, self.size.height)
-        self.call_after_refresh(self.services.show_pose, self, self.session.playhead)
+        self.call_after_refresh(show_pose, self, self.session, self.session.playhead)
+
+    @property
+    def _images(self) -> bool:
+        """The side panel shows the palette and the preview (else a key list)."""
+        return self.services.images and self.session.keysets is not None
 
     def _key_list(self):
         from rich.text import Text
@@ -106,7 +111,7 @@ class EditorScreen(Screen):
         side = self.query_one("#side")
         # the threshold of the panel it will hold (the images arrive after the first
         # frame): deciding by what it holds now made it show, then hide, at 70-109
-        images = side.has_class("-images") or self.services.make_palette is not None
+        images = side.has_class("-images") or self._images
         side.set_class(width < (110 if images else 70), "-hidden")
         self.query_one(DiagnosticsPanel).set_class(height < 20, "-hidden")
         self.timeline.wave_height = 6 if height >= 30 else 4 if height >= 20 else 2
@@ -126,10 +131,10 @@ class EditorScreen(Screen):
         s.update_selection()
         if doc:
             self.view.set_length(s.length)
-            self.services.on_change(s, self)
+            self.app.recovery_due(self.services.on_change())
         self.timeline.update()
         self.query_one(InfoBar).refresh()
-        self.services.show_pose(self, s.playhead)
+        show_pose(self, s, s.playhead)
         if doc:
             self._schedule_diagnostics()
 
@@ -204,7 +209,7 @@ class EditorScreen(Screen):
 
     def action_lane(self, delta: int) -> None:
         self.session.step_lane(delta)
-        self.services.lane_changed(self)
+        lane_changed(self, self.session)
         self.changed(follow=False)
 
     # -- selection and zoom ------------------------------------------------------------
@@ -363,8 +368,7 @@ class EditorScreen(Screen):
             if not result:
                 return
             edit, keyset_changed = result
-            if self._edit(self.session._do, edit) and keyset_changed:
-                self.session.keysets_dirty = True
+            self._edit(self.session.apply, edit, keyset_changed)
 
         self.app.push_screen(RecognizeScreen(self.services), done)
 
@@ -428,14 +432,25 @@ class EditorScreen(Screen):
 
     # -- files ------------------------------------------------------------------------
     def action_save(self) -> None:
-        self.services.save(self)
+        self._save()
+
+    def _save(self) -> bool:
+        ok = self.services.save()
+        self.changed(follow=False)
+        return ok
 
     def action_open(self) -> None:
         from .file_picker import FilePicker
 
         def done(path):
-            if path:
-                self.services.open_path(self, path)
+            if not path:
+                return
+            services = self.services.open_path(path)
+            if services is None:
+                self.changed(follow=False)
+                return
+            self.app.recovery_due(None)
+            self.app.replace_editor(services)
 
         self.app.push_screen(FilePicker.for_track(self.session.track.path), done)
 
@@ -453,7 +468,7 @@ class EditorScreen(Screen):
 
         def done(choice):
             if choice == "save":
-                if self.services.save(self):
+                if self._save():
                     self._quit()
             elif choice == "discard":
                 self._quit()
@@ -478,7 +493,7 @@ class EditorScreen(Screen):
         s.move_to(msg.frame)
         if msg.lane is not None:
             s.set_lane(msg.lane)
-            self.services.lane_changed(self)
+            lane_changed(self, self.session)
         self.playback.stepped()
         self.changed(follow=False)
 
@@ -512,4 +527,5 @@ class EditorScreen(Screen):
 
     @on(DiagnosticsPanel.Jump)
     def _jump(self, msg: DiagnosticsPanel.Jump) -> None:
-        self.services.jump_to(self, msg.diagnostic)
+        self.services.jump_to(msg.diagnostic)
+        self.changed()

@@ -1,0 +1,207 @@
+"""The editing actions of the editor (insert, delete, move, retime, smoothing
+and value, marks) and the clipboard (copy, cut, paste).  Each builds an edit
+of :mod:`~soundsync_tui.model.edits` and hands it to
+:meth:`Session.apply <soundsync_tui.session.Session.apply>`.  A part of
+:class:`~soundsync_tui.session.Session`, the public face; no Textual import.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .model import edits as E
+from .model.track import SMOOTH_TYPES
+from .navigation import MARK_LANE, Selection
+
+
+@dataclass
+class Clip:
+    """Copied events/marks, frames relative to the selection start."""
+
+    events: dict[str, list[tuple]] = field(default_factory=dict)
+    marks: list[tuple] = field(default_factory=list)
+
+
+class Editing:
+    """The editing actions and the clipboard of a session.
+
+    Mixed into :class:`~soundsync_tui.session.Session`, which gives ``apply``,
+    the lanes, the playhead and the selection, ``clip`` and ``message``."""
+
+    def insert_key(self, n: int) -> bool:
+        """Insert the n-th (1-based) key of the current lane's keyset."""
+        ks = self.keyset_of()
+        if ks is None:
+            self.message = (
+                "no keyset for this lane" if self.lane != MARK_LANE else "marks are inserted with m"
+            )
+            return False
+        if not 1 <= n <= len(ks.keys):
+            self.message = f"{ks.name} has {len(ks.keys)} keys"
+            return False
+        return self.insert_named(ks.keys[n - 1].name)
+
+    def insert_named(self, key: str, smooth: str | None = None, value: float | None = None) -> bool:
+        name = self.lane_name()
+        if name is None:
+            self.message = "choose a keytrack lane first"
+            return False
+        old = self.track.keytrack(name)
+        old_ev = old.event_at(self.playhead) if old else None
+        smooth = smooth or (old_ev.smooth if old_ev else "flat")
+        value = 1.0 if value is None else value
+        return self.apply(
+            E.InsertEvent(self.track, name, self.playhead, key, smooth, value), bell=True
+        )
+
+    def _targets(self):
+        """Events of the current lane at the playhead or in the selection."""
+        kt = self.keytrack()
+        if kt is None:
+            return None, []
+        a, b = self.range()
+        return kt, kt.events_between(a, b)
+
+    def delete(self) -> bool:
+        a, b = self.range()
+        if self.selection is not None and self.selection.all_lanes:
+            edits = []
+            for kt in self.track.keytracks:
+                evs = kt.events_between(a, b)
+                if evs:
+                    edits.append(E.DeleteEvents(self.track, kt.name, evs))
+            marks = self.track.marks_between(a, b)
+            if marks:
+                edits.append(E.DeleteMarks(self.track, marks))
+            if not edits:
+                self.message = "nothing to delete"
+                return False
+            return self.apply(E.Compound(edits, "delete range"), bell=True)
+        if self.lane == MARK_LANE:
+            marks = self.track.marks_between(a, b)
+            if not marks:
+                self.message = "no mark here"
+                return False
+            return self.apply(E.DeleteMarks(self.track, marks))
+        kt, evs = self._targets()
+        if not evs:
+            self.message = "no event here"
+            return False
+        return self.apply(E.DeleteEvents(self.track, kt.name, evs), bell=True)
+
+    def move_events(self, delta: int) -> bool:
+        if self.lane == MARK_LANE:
+            a, b = self.range()
+            marks = self.track.marks_between(a, b)
+            if not marks:
+                self.message = "no mark here"
+                return False
+            ok = self.apply(E.MoveMarks(self.track, marks, delta))
+        else:
+            kt, evs = self._targets()
+            if not evs:
+                self.message = "no event here"
+                return False
+            ok = self.apply(E.MoveEvents(self.track, kt.name, evs, delta))
+        if ok:
+            if self.selection is not None:
+                self.selection = Selection(
+                    self.selection.start + delta,
+                    self.selection.end + delta,
+                    self.selection.all_lanes,
+                )
+            self.move_by(delta)
+        return ok
+
+    def cycle_smooth(self) -> bool:
+        kt, evs = self._targets()
+        if not evs:
+            self.message = "no event here"
+            return False
+        nxt = (
+            SMOOTH_TYPES[(SMOOTH_TYPES.index(evs[0].smooth) + 1) % 3]
+            if evs[0].smooth in SMOOTH_TYPES
+            else "flat"
+        )
+        return self.apply(E.SetEvents(self.track, kt.name, evs, smooth=nxt))
+
+    def nudge_value(self, delta: float) -> bool:
+        kt, evs = self._targets()
+        if not evs:
+            self.message = "no event here"
+            return False
+        return self.apply(
+            E.SetEvents(self.track, kt.name, evs, value=lambda v: round(v + delta, 4))
+        )
+
+    def set_event(self, frame: float, key: str, smooth: str, value: float) -> bool:
+        """The exact edit of the event at the playhead (the 'e' dialog)."""
+        kt, evs = self._targets()
+        name = self.lane_name()
+        if name is None:
+            self.message = "choose a keytrack lane first"
+            return False
+        old = kt.event_at(self.playhead) if kt else None
+        if old is None:
+            return self.apply(E.InsertEvent(self.track, name, frame, key, smooth, value), bell=True)
+        edits = [E.SetEvents(self.track, name, [old], key=key, smooth=smooth, value=value)]
+        if frame != old.frame:
+            edits.append(E.MoveEvents(self.track, name, [old], frame - old.frame))
+        ok = self.apply(E.Compound(edits, "edit event"))
+        if ok:
+            self.move_to(frame)
+        return ok
+
+    def insert_mark(self, char: str) -> bool:
+        try:
+            edit = E.InsertMark(self.track, self.playhead, char)
+        except E.EditError as exc:
+            self.message = str(exc)
+            return False
+        return self.apply(edit)
+
+    # -- clipboard ----------------------------------------------------------------
+    def copy(self) -> bool:
+        a, b = self.range()
+        clip = Clip()
+        lanes = (
+            self.lane_names
+            if (self.selection and self.selection.all_lanes)
+            else [self.lane_name()]
+            if self.lane != MARK_LANE
+            else []
+        )
+        for name in lanes:
+            kt = self.track.keytrack(name)
+            if kt:
+                clip.events[name] = [
+                    (e.frame - a, e.key, e.smooth, e.value) for e in kt.events_between(a, b)
+                ]
+        if self.lane == MARK_LANE or (self.selection and self.selection.all_lanes):
+            clip.marks = [(m.frame - a, m.char) for m in self.track.marks_between(a, b)]
+        n = sum(len(v) for v in clip.events.values()) + len(clip.marks)
+        if not n:
+            self.message = "nothing to copy"
+            return False
+        self.clip = clip
+        self.message = f"copied {n}"
+        return True
+
+    def cut(self) -> bool:
+        return self.copy() and self.delete()
+
+    def paste(self) -> bool:
+        if self.clip is None:
+            self.message = "the clipboard is empty"
+            return False
+        at = self.playhead
+        edits = []
+        for name, rows in self.clip.events.items():
+            target = (
+                name if len(self.clip.events) > 1 or self.lane_name() is None else self.lane_name()
+            )
+            for f, k, s, v in rows:
+                edits.append(E.InsertEvent(self.track, target, at + f, k, s, v))
+        for f, c in self.clip.marks:
+            edits.append(E.InsertMark(self.track, at + f, c))
+        return self.apply(E.Compound(edits, f"paste {len(edits)}"), bell=True)
