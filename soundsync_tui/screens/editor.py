@@ -52,7 +52,7 @@ class EditorScreen(Screen):
             with Vertical(id="lanes"):
                 yield Timeline(self.session, self.view, ascii_only=s.ascii_only, id="timeline")
             with Vertical(id="side"):
-                if not self._images:
+                if not self._shows_images:
                     yield Static(self._key_list(), id="keys")
         yield DiagnosticsPanel(id="diagnostics")
         yield Footer()
@@ -60,7 +60,7 @@ class EditorScreen(Screen):
     def _mount_side(self) -> None:
         """The palette and the preview decode images: they are mounted after the
         first frame, so the lanes show at once."""
-        if not self._images:
+        if not self._shows_images:
             return
         side = self.query_one("#side")
         side.remove_children()
@@ -70,7 +70,7 @@ class EditorScreen(Screen):
         self.call_after_refresh(show_pose, self, self.session, self.session.playhead)
 
     @property
-    def _images(self) -> bool:
+    def _shows_images(self) -> bool:
         """The side panel shows the palette and the preview (else a key list)."""
         return self.services.images and self.session.keysets is not None
 
@@ -111,7 +111,7 @@ class EditorScreen(Screen):
         side = self.query_one("#side")
         # the threshold of the panel it will hold (the images arrive after the first
         # frame): deciding by what it holds now made it show, then hide, at 70-109
-        images = side.has_class("-images") or self._images
+        images = side.has_class("-images") or self._shows_images
         side.set_class(width < (110 if images else 70), "-hidden")
         self.query_one(DiagnosticsPanel).set_class(height < 20, "-hidden")
         self.timeline.wave_height = 6 if height >= 30 else 4 if height >= 20 else 2
