@@ -30,9 +30,9 @@ def writes(monkeypatch):
     done = []
     real = model_save.atomic_write
 
-    def spy(path, data):
+    def spy(path, data, **kw):
         done.append(os.path.realpath(path))
-        return real(path, data)
+        return real(path, data, **kw)
 
     monkeypatch.setattr(model_save, "atomic_write", spy)
     return done
@@ -123,9 +123,9 @@ def test_an_opened_track_is_saved_over_its_file(demo, writes):
 
 
 def test_save_writes_track_and_keysets_atomically(demo, writes):
-    """Both go through model/save.py's atomic_write: a new file is renamed over
-    the old one (a hard link to the old file keeps the old bytes), and no
-    temporary file is left."""
+    """Both go through model/save.py's atomic_write: a file with another hard
+    link is written in place (after a verified backup), so both names see the
+    new text (issue #10), and no temporary or backup is left."""
     folder = demo.parent
     keyset = folder / "frog.keyset"
     old_track, old_keyset = demo.read_bytes(), keyset.read_bytes()
@@ -140,16 +140,16 @@ def test_save_writes_track_and_keysets_atomically(demo, writes):
     assert services.save()
     assert writes == [str(demo), str(keyset)]
     assert demo.read_bytes() != old_track and b"begin recognizer energy" in keyset.read_bytes()
-    assert (folder / "track.old").read_bytes() == old_track  # renamed over, not rewritten
-    assert (folder / "keyset.old").read_bytes() == old_keyset
-    assert not [p.name for p in folder.iterdir() if p.name.endswith(".tmp")]
+    assert (folder / "track.old").read_bytes() == demo.read_bytes()  # one file, two names
+    assert (folder / "keyset.old").read_bytes() == keyset.read_bytes() != old_keyset
+    assert not [p.name for p in folder.iterdir() if p.name.endswith((".tmp", ".bak"))]
 
 
 def test_a_failed_save_says_why_and_removes_its_claim(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "new.track").write_bytes(PRECIOUS)
 
-    def fail(path, data):
+    def fail(path, data, **kw):
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(model_save, "atomic_write", fail)
