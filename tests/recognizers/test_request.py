@@ -72,7 +72,7 @@ def test_plan_says_what_will_run(sound, registry):
         ({"settings": {"loudness": "1"}}, "volume has no setting 'loudness'"),
         ({"links": LINKS[:1]}, "not linked: half, extreme"),
         ({"mode": "overwrite"}, "mode must be replace or merge"),
-        ({"fps": 0}, "frame rate must be a number between 0 and 1000"),
+        ({"fps": 0}, "frame rate must be a number from 1 to 1000"),
         ({"span": (72, 90)}, "frames 72..90 are past the end of the sound (72 frames)"),
         ({"span": (-1, 5)}, "frames start at 0"),
         ({"span": (9, 5)}, "the range 9..5 is empty"),
