@@ -463,6 +463,16 @@ class EditorScreen(Screen):
 
         self.app.push_screen(FilePicker.for_track(self.session.track.path), done)
 
+    def action_import_cues(self) -> None:
+        from .interop_dialog import open_import
+
+        open_import(self)
+
+    def action_export_track(self) -> None:
+        from .interop_dialog import open_export
+
+        open_export(self)
+
     def action_help(self) -> None:
         from .help import HelpScreen
 

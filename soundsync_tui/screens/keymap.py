@@ -65,6 +65,8 @@ KEYMAP: list[tuple[str, str, str, bool, str]] = [
     ("alt+3", "window('reference')", "Reference window on/off", False, "preview.reference_window"),
     ("ctrl+s", "save", "Save", True, "file.save"),
     ("ctrl+o", "open", "Open…", False, "file.open"),
+    ("alt+i", "import_cues", "Import…", False, "file.import"),
+    ("alt+e", "export_track", "Export…", False, "file.export"),
     ("question_mark", "help", "Help", True, "app.help"),
     ("q", "quit_editor", "Quit", True, "app.quit"),
 ]
