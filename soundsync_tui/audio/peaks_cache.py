@@ -11,8 +11,8 @@ that cannot be written only costs the next open its speed.
 from __future__ import annotations
 
 import hashlib
+import io
 import os
-import tempfile
 import threading
 import zipfile
 from collections.abc import Callable
@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..model.save import atomic_write
 from .peaks import BASE, FACTOR, Pyramid, derive_levels
 from .peaks_build import _reader_for, build_pyramid
 from .source import SoundSource, open_sound
@@ -43,27 +44,24 @@ def cache_key(path: str | os.PathLike) -> str:
 
 
 def save_pyramid(pyramid: Pyramid, file: str | os.PathLike) -> None:
-    """Write ``pyramid``'s base level (coarser levels are derived on load) atomically."""
+    """Write ``pyramid``'s base level (coarser levels are derived on load)
+    through the project's one atomic writer (:func:`~soundsync_tui.model.save.atomic_write`:
+    temporary file, fsync, rename, folder fsync)."""
     file = Path(file)
     file.parent.mkdir(parents=True, exist_ok=True)
     mins, maxs, sumsq = pyramid.levels[0]
-    fd, tmp = tempfile.mkstemp(dir=file.parent, prefix=".peaks-", suffix=".npz")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(
-                fh,
-                meta=np.array(
-                    [CACHE_VERSION, BASE, FACTOR, pyramid.rate, pyramid.channels, pyramid.frames],
-                    dtype=np.int64,
-                ),
-                mins=mins,
-                maxs=maxs,
-                sumsq=sumsq,
-            )
-        os.replace(tmp, file)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    buf = io.BytesIO()
+    np.savez(
+        buf,
+        meta=np.array(
+            [CACHE_VERSION, BASE, FACTOR, pyramid.rate, pyramid.channels, pyramid.frames],
+            dtype=np.int64,
+        ),
+        mins=mins,
+        maxs=maxs,
+        sumsq=sumsq,
+    )
+    atomic_write(file, buf.getvalue(), force=True)  # the cache is ours to replace
 
 
 def load_pyramid(file: str | os.PathLike, source: SoundSource | None = None) -> Pyramid | None:

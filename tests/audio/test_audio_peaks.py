@@ -282,3 +282,25 @@ def test_default_cache_dir_is_the_user_cache(monkeypatch, tmp_path):
 def test_level_count(signals):
     src, data = signals["noise"]
     assert peaks_build.level_count(len(data)) == len(_cached_pyr(src).levels)
+
+
+def test_the_cache_is_written_by_the_one_atomic_writer(tmp_path, noise_wav, monkeypatch):
+    """The pyramid cache goes through model/save.py's atomic_write (temporary,
+    fsync, rename, folder fsync), not a writer of its own."""
+    import importlib
+
+    model_save = importlib.import_module("soundsync_tui.model.save")
+    written = []
+    real = model_save.atomic_write
+
+    def spy(path, data, **kw):
+        written.append((str(path), len(data)))
+        return real(path, data, **kw)
+
+    monkeypatch.setattr(peaks_cache, "atomic_write", spy)
+    cache = tmp_path / "cache"
+    path = noise_wav[0]
+    peaks_cache.load_or_build_pyramid(path, cache_dir=cache)
+    files = list(cache.glob("*.npz"))
+    assert [p for p, _ in written] == [str(f) for f in files] and len(files) == 1
+    assert not [p for p in cache.iterdir() if p.suffix == ".tmp"]
