@@ -21,7 +21,15 @@ from soundsync_tui.model.validate import (
     check_track_against,
 )
 
-from ._files import FileProblem, format_diagnostic, keyset_for, project_for, read_any, say
+from ._files import (
+    FileProblem,
+    _block_file,
+    format_diagnostic,
+    keyset_for,
+    project_for,
+    read_any,
+    say,
+)
 
 
 def add_arguments(parser) -> None:
@@ -66,6 +74,10 @@ def run(args) -> int:
             open(args.keyset, "rb").close()
         except OSError as exc:
             raise UsageError(f"--keyset {args.keyset}: {exc.strerror or exc}") from None
+        try:  # a UTF-16 or binary --keyset: one message naming it, not one per track
+            _block_file(args.keyset)
+        except FileProblem as exc:
+            raise UsageError(f"--keyset {exc}") from None
     errors = warnings = 0
     report = []
     for path in args.files:
