@@ -145,12 +145,18 @@ class SoundSource:
                 if want == "int16" and self.reads_as_float:
                     tmp = self._file.read(len(out), dtype="float32", always_2d=True)
                     got = len(tmp)
+                    # NaN and infinite samples (a corrupt float file) are silence
+                    # and full scale; the cast of a NaN to int16 is undefined
+                    np.nan_to_num(tmp, copy=False, nan=0.0)
+                    np.clip(tmp, -2.0, 2.0, out=tmp)
                     np.multiply(tmp, 32767.0, out=tmp)
                     np.clip(tmp, -32768.0, 32767.0, out=tmp)
                     np.rint(tmp, out=tmp)
                     out[:got] = tmp
                 else:
                     got = len(self._file.read(len(out), dtype=want, out=out))
+                    if self.reads_as_float and want == "float32":
+                        np.nan_to_num(out[:got], copy=False, nan=0.0, posinf=1.0, neginf=-1.0)
             except _OPEN_ERRORS as exc:
                 self._reopen()  # libsndfile's handle may be unusable after a failed read
                 raise SoundError(self.path, f"cannot read samples: {shown(exc)}") from exc
