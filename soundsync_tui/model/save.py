@@ -167,8 +167,10 @@ def _write_in_place(target: Path, data: bytes) -> None:
     then the backup is removed.  When the overwrite fails, the old bytes are
     written back from the backup; when even that fails, the backup is kept and
     the error names it."""
-    with open(target, "r+b") as fh:  # fails early when we may not write it
-        old = fh.read()
+    # unbuffered: a failed write leaves no bytes pending in a buffer that a
+    # later seek or close would try (and fail) to write over the restored text
+    with open(target, "r+b", buffering=0) as fh:  # fails early when we may not write it
+        old = fh.readall()
         fd, backup = tempfile.mkstemp(
             prefix=f".{target.name}.{os.getpid()}.", suffix=".bak", dir=target.parent
         )
@@ -201,11 +203,15 @@ def _write_in_place(target: Path, data: bytes) -> None:
 
 
 def _overwrite(fh, data: bytes) -> None:
-    fh.seek(0)
-    fh.write(data)
-    fh.truncate(len(data))
-    fh.flush()
-    os.fsync(fh.fileno())
+    """Write ``data`` over the whole file of ``fh`` (raw writes, short ones
+    continued), cut it to that length and fsync it."""
+    fd = fh.fileno()
+    view = memoryview(data)
+    done = 0
+    while done < len(data):
+        done += os.pwrite(fd, view[done:], done)
+    os.ftruncate(fd, len(data))
+    os.fsync(fd)
 
 
 def _fsync_folder(folder: Path) -> None:
