@@ -182,6 +182,9 @@ def _write_in_place(target: Path, data: bytes) -> None:
             with open(backup, "rb") as bh:
                 if bh.read() != old:
                     raise OSError(errno.EIO, f"the backup {backup} does not read back")
+            # read-only marks it finished (see clean_stale_temporaries)
+            with contextlib.suppress(OSError):
+                os.chmod(backup, 0o400)
             _fsync_folder(target.parent)
         except BaseException:
             with contextlib.suppress(OSError):
@@ -245,8 +248,10 @@ def clean_stale_temporaries(path) -> list[Path]:
     older ``.NAME.<random>.tmp`` form when over an hour old).
 
     A backup of an in-place save (``….bak``) whose process is gone is removed
-    when the file holds the same bytes; otherwise (the save died while
-    overwriting) it is kept: it holds the file's old content.
+    when the file holds the same bytes, or when the backup was not finished (it
+    is still writable and holds the start of the file: the save died writing
+    it, before touching the file); otherwise (the save died while overwriting)
+    it is kept: it holds the file's old content.
 
     Returns
     -------
@@ -273,8 +278,10 @@ def clean_stale_temporaries(path) -> list[Path]:
                 if _alive(int(m.group(1))):
                     continue
                 if m.group(2) == "bak" and not _same_bytes(entry.path, target):
-                    kept.append(Path(entry.path))
-                    continue
+                    if not (_unfinished(entry) and _is_prefix(entry.path, target)):
+                        kept.append(Path(entry.path))
+                        continue
+                    # killed while writing the backup: the file was not touched yet
             elif not (
                 older.fullmatch(entry.name)
                 and now - entry.stat(follow_symlinks=False).st_mtime > _OLD_TEMPORARY_AGE
@@ -285,6 +292,22 @@ def clean_stale_temporaries(path) -> list[Path]:
         except (OSError, ValueError, OverflowError):
             continue
     return kept
+
+
+def _unfinished(entry: os.DirEntry) -> bool:
+    """A backup still writable was not finished (a finished one is made
+    read-only once it reads back)."""
+    return bool(entry.stat(follow_symlinks=False).st_mode & stat.S_IWUSR)
+
+
+def _is_prefix(a, b) -> bool:
+    """The bytes of file ``a`` begin the bytes of file ``b``."""
+    try:
+        with open(a, "rb") as fa, open(b, "rb") as fb:
+            head = fa.read()
+            return fb.read(len(head)) == head
+    except OSError:
+        return False
 
 
 def _same_bytes(a, b) -> bool:
