@@ -21,6 +21,7 @@ import hashlib
 import json
 import os
 import random
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -146,6 +147,7 @@ def run_atheris(target: str, seconds, runs, seed: int, as_json: bool, save: bool
     import atheris
 
     with atheris.instrument_imports(include=["soundsync_tui"]):
+        from fuzz import targets
         from fuzz.targets import TARGETS
 
         try:  # imports what the target imports lazily, instrumented
@@ -163,6 +165,8 @@ def run_atheris(target: str, seconds, runs, seed: int, as_json: bool, save: bool
         ):
             s = tally.summary()
             report(s, as_json)
+            targets.cleanup()
+            shutil.rmtree(work, ignore_errors=True)
             os._exit(1 if s["exceptions"] or s["round_trip_failures"] else 0)
 
     work = tempfile.mkdtemp(prefix=f"soundsync-fuzz-{target}-")

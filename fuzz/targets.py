@@ -11,8 +11,10 @@ Python-side mutator of :mod:`fuzz.mutate`) and by ``tests/test_fuzz_short.py``.
 
 from __future__ import annotations
 
+import atexit
 import os
 import random
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -147,7 +149,14 @@ def _scratch(name: str) -> Path:
     global _TMP
     if _TMP is None or not _TMP.exists():
         _TMP = Path(tempfile.mkdtemp(prefix="soundsync-fuzz-"))
+        atexit.register(cleanup)
     return _TMP / name
+
+
+def cleanup() -> None:
+    """Remove the temporary folder of the loaders' targets."""
+    if _TMP is not None:
+        shutil.rmtree(_TMP, ignore_errors=True)
 
 
 def sound(data: bytes) -> None:
