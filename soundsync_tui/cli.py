@@ -4,17 +4,23 @@ quick-edit subcommands (``soundsync-tui check FILE`` ...).
 Each subcommand lives in ``soundsync_tui/commands/<name>.py`` and exposes
 ``add_arguments(parser)`` and ``run(args) -> int``; modules are imported only
 when their command runs.  Exit codes: 0 fine (warnings allowed), 1 an error was
-found, 2 bad usage.
+found, 2 bad usage, 141 (as for a tool killed by SIGPIPE) when the reader of
+the output went away (``soundsync-tui info x.track | head -1``): quietly, with
+no traceback.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from soundsync_tui.commands import UsageError  # also soundsync_tui.cli.UsageError
 from soundsync_tui.model.text import shown
+
+# what a shell reports for a command that a closed pipe stopped (128 + SIGPIPE)
+BROKEN_PIPE = 141
 
 # name -> (module, one-line help)
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
@@ -67,6 +73,31 @@ def _top_help() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the editor or a subcommand; its exit code."""
+    try:
+        code = _main(argv)
+        sys.stdout.flush()  # output still buffered fails here, not at exit
+        return code
+    except BrokenPipeError:
+        _drop_stdout()
+        return BROKEN_PIPE
+
+
+def _drop_stdout() -> None:
+    """Point stdout at the null device, so that the interpreter's last flush of
+    what is still buffered for the closed pipe does not fail again at exit."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # not a real file (a test's capture)
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, fd)
+    finally:
+        os.close(devnull)
+
+
+def _main(argv: list[str] | None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in SUBCOMMANDS:
         return _subcommand(argv[0], argv[1:])

@@ -164,10 +164,14 @@ def add_force(parser) -> None:
     )
 
 
-def apply_and_save(command: str, track: TrackFile, make_edit, *, force: bool = False) -> int:
+def apply_and_save(
+    command: str, track: TrackFile, make_edit, *, force: bool = False, hints=None
+) -> int:
     """Build the edit (``make_edit()``), apply it, save the track atomically and
     say what was done; 1 (nothing written) when the edit cannot be made or the
-    file is read-only or not yours to write (unless ``force``)."""
+    file is read-only or not yours to write (unless ``force``).  ``hints`` maps
+    kinds of :class:`~soundsync_tui.model.edits.EditError` to the option that
+    gets past them, added to the message (the model names no flag)."""
     from soundsync_tui.model.edits import EditError
     from soundsync_tui.model.save import SaveRefused, save
 
@@ -175,7 +179,8 @@ def apply_and_save(command: str, track: TrackFile, make_edit, *, force: bool = F
         edit = make_edit()
         edit.apply()
     except EditError as exc:
-        return fail(command, f"{track.path}: {exc}")
+        hint = next((h for kind, h in (hints or {}).items() if isinstance(exc, kind)), None)
+        return fail(command, f"{track.path}: {exc}" + (f"; {hint}" if hint else ""))
     try:
         save(track, force=force)
     except SaveRefused as exc:

@@ -1,11 +1,17 @@
 """``soundsync-tui event add|rm|move TRACK KEYTRACK FRAME ...``: one event.
 
 - ``event add TRACK KEYTRACK FRAME KEY [SMOOTH] [VALUE]`` (smooth ``flat`` and
-  value ``1.0`` by default; an event already on that frame is replaced; the
-  keytrack is created when absent).  When a keyset file is found (``--keyset``,
-  beside the track or in its project) the key must be in the keytrack's keyset.
+  value ``1.0`` by default; the keytrack is created when absent).  An event
+  already on that frame is named and kept (exit 1) unless ``--replace`` is
+  given.  When a keyset file is found (``--keyset``, beside the track or in
+  its project) the key must be in the keytrack's keyset.
 - ``event rm TRACK KEYTRACK FRAME``
-- ``event move TRACK KEYTRACK FRAME NEWFRAME``
+- ``event move TRACK KEYTRACK FRAME NEWFRAME``: refused (exit 1, naming the
+  event in the way and how far it could go) when the event would land on or
+  pass another event: a move never changes the order of a keytrack.
+
+An edit that would change nothing (a move to the same frame, a replace by the
+same event) is refused too.
 
 Frames are numbers, timecodes ``HH:MM:SS:FF`` or seconds ``1.5s``.  The file
 is written atomically; only the event's line changes (a new keytrack adds its
@@ -15,7 +21,10 @@ block).  Exit 1 when the edit cannot be made, 2 on bad usage.
 from __future__ import annotations
 
 from soundsync_tui.commands import UsageError
+from soundsync_tui.model.edit_base import describe
 from soundsync_tui.model.edits import DeleteEvents, InsertEvent, MoveEvents
+from soundsync_tui.model.numbers import format_value
+from soundsync_tui.model.timing import format_frame
 from soundsync_tui.model.track import SMOOTH_TYPES
 
 from ._files import (
@@ -34,7 +43,7 @@ from ._files import (
 def add_arguments(parser) -> None:
     """Declare the sub-actions and their arguments."""
     sub = parser.add_subparsers(dest="action", required=True, metavar="add|rm|move")
-    add = sub.add_parser("add", help="add (or replace) an event")
+    add = sub.add_parser("add", help="add an event (--replace: replace one on that frame)")
     add.add_argument("track", metavar="TRACK")
     add.add_argument("keytrack", metavar="KEYTRACK")
     add.add_argument("frame", metavar="FRAME")
@@ -55,6 +64,9 @@ def add_arguments(parser) -> None:
     )
     add.add_argument("--keyset", metavar="F", help="check the key against this keyset file")
     add.add_argument("--project", metavar="DIR", help="the project folder")
+    add.add_argument(
+        "--replace", action="store_true", help="replace an event already on that frame"
+    )
     add_force(add)
     rm = sub.add_parser("rm", help="remove the event on a frame")
     move = sub.add_parser("move", help="move the event on a frame to another frame")
@@ -105,10 +117,20 @@ def run(args) -> int:
             return fail(command, str(exc))
         if problem:
             return fail(command, problem)
+        kt = track.keytrack(args.keytrack)
+        old = kt.event_at(frame) if kt is not None else None
+        if old is not None:
+            held = f"{args.track}: frame {format_frame(old.frame)} already holds {describe(old)}"
+            if not args.replace:
+                return fail(command, f"{held}; --replace to replace it")
+            if old.as_tuple()[1:] == (args.key, args.smooth, float(format_value(value))):
+                return fail(command, f"{held}: nothing to change")
         return apply_and_save(
             command,
             track,
-            lambda: InsertEvent(track, args.keytrack, frame, args.key, args.smooth, value),
+            lambda: InsertEvent(
+                track, args.keytrack, frame, args.key, args.smooth, value, replace=args.replace
+            ),
             force=args.force,
         )
     kt = track.keytrack(args.keytrack)
@@ -125,9 +147,11 @@ def run(args) -> int:
             command, track, lambda: DeleteEvents(track, kt.name, [event]), force=args.force
         )
     new = usage_value(frame_arg, args.newframe, track.fps)
+    if float(format_frame(new)) == event.frame:
+        return fail(command, f"{args.track}: the event is already on frame {args.newframe}")
     return apply_and_save(
         command,
         track,
-        lambda: MoveEvents(track, kt.name, [event], new - event.frame),
+        lambda: MoveEvents(track, kt.name, [event], new - event.frame, clamp=False),
         force=args.force,
     )

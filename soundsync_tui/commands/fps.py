@@ -3,13 +3,14 @@
 ``--keep-frames`` rewrites only the ``fps`` line (every event keeps its frame
 number, so the sync with the sound moves); ``--keep-time`` also retimes every
 event and mark to the frame at the same moment of the sound (rounded to whole
-frames; refused when two events of a keytrack would share a frame).
+frames, refused when two events of a keytrack would share a frame; with
+``--fractional``, not rounded).  Refused when the track is already at that rate.
 """
 
 from __future__ import annotations
 
 from soundsync_tui.commands import UsageError
-from soundsync_tui.model.edits import ChangeFps
+from soundsync_tui.model.edits import ChangeFps, FramesCollide
 
 from ._files import add_force, apply_and_save, number_arg, open_track, usage_value
 
@@ -34,6 +35,11 @@ def add_arguments(parser) -> None:
         dest="keep",
         help="keep the frame numbers (the sync moves)",
     )
+    parser.add_argument(
+        "--fractional",
+        action="store_true",
+        help="with --keep-time: keep fractional frames instead of rounding to whole ones",
+    )
 
 
 def run(args) -> int:
@@ -48,4 +54,12 @@ def run(args) -> int:
         check_fps(rate)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    return apply_and_save("fps", track, lambda: ChangeFps(track, rate, args.keep), force=args.force)
+    if args.fractional and args.keep != "time":
+        raise UsageError("--fractional goes with --keep-time (--keep-frames changes no frame)")
+    return apply_and_save(
+        "fps",
+        track,
+        lambda: ChangeFps(track, rate, args.keep, whole_frames=not args.fractional),
+        force=args.force,
+        hints={FramesCollide: "--fractional keeps fractional frames"},
+    )

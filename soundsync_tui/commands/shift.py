@@ -1,8 +1,10 @@
 """``soundsync-tui shift TRACK FRAMES [--from F] [--to F]``.
 
 Shifts every event and mark with ``from <= frame <= to`` (default: all) by
-``FRAMES`` (negative to move earlier).  Refused, with nothing written, when an
-event would land on a frame another event keeps or before frame 0.
+``FRAMES`` (negative to move earlier), as one block.  Refused, with nothing
+written (exit 1), when an event would land on or pass an event outside the
+range (a shift never changes the order of a keytrack: the message says how
+far it could go), before frame 0, or when there is nothing to shift.
 """
 
 from __future__ import annotations
@@ -33,5 +35,5 @@ def run(args) -> int:
     if start is not None and end is not None and start > end:
         raise UsageError("--from must not be after --to")
     return apply_and_save(
-        "shift", track, lambda: ShiftRange(track, delta, start, end), force=args.force
+        "shift", track, lambda: ShiftRange(track, delta, start, end, clamp=False), force=args.force
     )

@@ -5,11 +5,12 @@ and revert exactly, :class:`Edit` (records its steps, replays them on redo),
 from __future__ import annotations
 
 import math
+from bisect import bisect_left, bisect_right
 
 from . import timing
 from .blockfile import BLANK, Block, Line
 from .lanes import EditError, LaneChange, MarkLane
-from .numbers import value_problem
+from .numbers import format_value, value_problem
 from .track import SMOOTH_TYPES, Keytrack, TrackFile
 
 __all__ = ["Edit", "EditError", "Compound", "History", "ensure_keytrack", "ensure_marktrack"]
@@ -303,3 +304,53 @@ def ensure_marktrack(edit: Edit, track: TrackFile) -> MarkLane:
 
 def _fmt(frame: float) -> str:
     return timing.format_frame(frame)
+
+
+def describe(event) -> str:
+    """An event's content as the file says it (``closed linear 1.0``)."""
+    return f"{event.key} {event.smooth} {format_value(event.value)}"
+
+
+def keep_order(kt: Keytrack, events: list, delta: float, *, clamp: bool = True):
+    """How far ``events`` of ``kt`` can move together by ``delta`` without one
+    of them passing or landing on an event that stays: ``(moved_by, stop)``,
+    where ``stop`` says why a clamped move stopped short (``"stopped at 13:
+    event at 12"``), else ``None``.  :class:`EditError` when they cannot move
+    at all, or (``clamp`` false) not the whole way."""
+    if delta == 0:
+        raise EditError("a move by 0 frames changes nothing")
+    frames, items = kt.frames, kt.events
+    moved = {id(e) for e in events}
+    room, mover, blocker = abs(delta), None, None
+    for e in events:
+        if delta > 0:
+            i = bisect_right(frames, e.frame)
+            if i == len(items) or id(items[i]) in moved:
+                continue  # the last event, or the next one moves too (its room is less)
+            gap = items[i].frame - 1 - e.frame
+        else:
+            i = bisect_left(frames, e.frame) - 1
+            if i < 0 or id(items[i]) in moved:
+                continue
+            gap = e.frame - (items[i].frame + 1)
+        if gap < room:
+            room, mover, blocker = gap, e, items[i]
+    if blocker is None:
+        return delta, None
+    direction = "later" if delta > 0 else "earlier"
+    stop = blocker.frame - 1 if delta > 0 else blocker.frame + 1
+    if room <= 0:
+        raise EditError(
+            f"the event at {_fmt(mover.frame)} cannot move {direction}: the event at "
+            f"{_fmt(blocker.frame)} ({describe(blocker)}) is next to it, and a move never "
+            "passes another event"
+        )
+    moved_by = room if delta > 0 else -room
+    if not clamp:
+        raise EditError(
+            f"the event at {_fmt(mover.frame)} cannot move to {_fmt(mover.frame + delta)}: "
+            f"the event at {_fmt(blocker.frame)} ({describe(blocker)}) is in the way; a move "
+            f"never passes another event, so it can go as far as {_fmt(stop)} "
+            f"(a move by {_fmt(moved_by)})"
+        )
+    return moved_by, f"stopped at {_fmt(stop)}: event at {_fmt(blocker.frame)}"

@@ -19,11 +19,13 @@ from .edit_base import (
     _check_smooth,
     _check_value,
     _fmt,
+    describe,
     ensure_keytrack,
     ensure_marktrack,
+    keep_order,
 )
 from .lanes import EventLane, LaneChange, MarkLane
-from .range_edits import ChangeFps, ReplaceRange, SetRecognizerConfig, ShiftRange
+from .range_edits import ChangeFps, FramesCollide, ReplaceRange, SetRecognizerConfig, ShiftRange
 from .text import mark_problem
 from .track import Event, Mark, TrackFile
 
@@ -42,6 +44,7 @@ __all__ = [
     "RetimeMarks",
     "ShiftRange",
     "ChangeFps",
+    "FramesCollide",
     "ReplaceRange",
     "SetRecognizerConfig",
     "Compound",
@@ -59,8 +62,11 @@ __all__ = [
 
 # -- event edits ------------------------------------------------------------------
 class InsertEvent(Edit):
-    """Insert an event; an event already on that frame is replaced (its line is
-    rewritten) unless ``replace`` is false.  Creates the keytrack when absent."""
+    """Insert an event; the keytrack is created when absent.  An event already
+    on that frame is replaced (its line is rewritten, and :attr:`replaced`
+    holds a copy of it as it was) when ``replace`` is true, the default (the
+    editor's insert keys); refused when it is false (``event add`` without
+    ``--replace``)."""
 
     def __init__(
         self,
@@ -80,6 +86,7 @@ class InsertEvent(Edit):
         self.smooth = _check_smooth(smooth)
         self.value = _check_value(value)
         self.replace = replace
+        self.replaced: Event | None = None
         self.label = f"insert {key} at {_fmt(self.frame)}"
 
     def build(self):
@@ -88,7 +95,9 @@ class InsertEvent(Edit):
         lane = EventLane(kt)
         if old is not None:
             if not self.replace:
-                raise EditError(f"frame {_fmt(self.frame)} already has an event")
+                raise EditError(f"frame {_fmt(self.frame)} already holds {describe(old)}")
+            self.replaced = Event(old.frame, old.key, old.smooth, old.value)
+            self.label = f"replaced {old.key} at {_fmt(self.frame)} with {self.key}"
             self.step(
                 LaneChange(
                     self.track.doc,
@@ -124,21 +133,38 @@ class DeleteEvents(_KeytrackEdit):
 
 
 class MoveEvents(_KeytrackEdit):
-    """Move events by ``delta`` frames (refused onto an occupied frame)."""
+    """Move events together by ``delta`` frames, keeping the keytrack's order:
+    no event passes or lands on one that stays.  A move that would is clamped
+    (``clamp``, the default: the events stop next to the neighbour, and
+    :attr:`stopped` says so, e.g. ``"stopped at 13: event at 12"``) or refused
+    (``clamp=False``); a move that cannot move at all, or by 0, is refused.
+    :attr:`moved_by` is the delta applied."""
 
-    def __init__(self, track, keytrack, events, delta: float):
+    def __init__(self, track, keytrack, events, delta: float, *, clamp: bool = True):
         super().__init__(track, keytrack, events)
-        self.delta = delta
-        self.label = f"move {len(self.events)} event(s) by {_fmt(delta)}"
+        self.delta, self.clamp = delta, clamp
+        self.moved_by: float = delta
+        self.stopped: str | None = None
+        self.label = self._label()
+
+    def _label(self) -> str:
+        text = f"move {len(self.events)} event(s) by {_fmt(self.moved_by)}"
+        return text if self.stopped is None else f"{text}, {self.stopped}"
 
     def build(self):
         fps = self.track.fps
-        changes = [(e, {"frame": _check_frame(e.frame + self.delta, fps)}) for e in self.events]
-        self.step(LaneChange(self.track.doc, self.lane(), changes=changes))
+        lane = self.lane()
+        self.moved_by, self.stopped = keep_order(lane.kt, self.events, self.delta, clamp=self.clamp)
+        self.label = self._label()
+        delta = self.moved_by
+        changes = [(e, {"frame": _check_frame(e.frame + delta, fps)}) for e in self.events]
+        self.step(LaneChange(self.track.doc, lane, changes=changes))
 
 
 class RetimeEvents(_KeytrackEdit):
-    """Give each of ``events`` the frame at the same place in ``frames``."""
+    """Give each of ``events`` the frame at the same place in ``frames`` (an
+    explicit retime, e.g. a stretch: it may change the events' order, but
+    never lands one on a frame another event keeps)."""
 
     def __init__(self, track, keytrack, events, frames):
         super().__init__(track, keytrack, events)
@@ -247,9 +273,11 @@ def DeleteEvent(track: TrackFile, keytrack: str, event: Event) -> DeleteEvents:
     return DeleteEvents(track, keytrack, [event])
 
 
-def MoveEvent(track: TrackFile, keytrack: str, event: Event, frame: float) -> RetimeEvents:
-    """Move one event to ``frame``."""
-    return RetimeEvents(track, keytrack, [event], [frame])
+def MoveEvent(
+    track: TrackFile, keytrack: str, event: Event, frame: float, *, clamp: bool = True
+) -> MoveEvents:
+    """Move one event to ``frame``, keeping the keytrack's order (see :class:`MoveEvents`)."""
+    return MoveEvents(track, keytrack, [event], frame - event.frame, clamp=clamp)
 
 
 def SetEventKey(track: TrackFile, keytrack: str, event: Event, key: str) -> SetEvents:

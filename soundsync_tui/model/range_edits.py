@@ -22,18 +22,34 @@ from .edit_base import (
     _SetAttr,
     ensure_keytrack,
     ensure_marktrack,
+    keep_order,
 )
 from .lanes import EventLane, LaneChange, MarkLane
 from .recognizer_links import Link, RecognizerConfig
 from .text import mark_problem
 from .track import Event, Mark, TrackFile
 
-__all__ = ["ShiftRange", "ChangeFps", "ReplaceRange", "ReplaceMarks", "SetRecognizerConfig"]
+__all__ = [
+    "ShiftRange",
+    "ChangeFps",
+    "FramesCollide",
+    "ReplaceRange",
+    "ReplaceMarks",
+    "SetRecognizerConfig",
+]
 
 
 # -- whole-track edits -----------------------------------------------------------------
 class ShiftRange(Edit):
-    """Shift every event and mark with ``start <= frame <= end`` by ``delta``."""
+    """Shift every event and mark with ``start <= frame <= end`` by ``delta``,
+    as one block: every keytrack's events keep their order (none passes or
+    lands on an event outside the range).  A shift that would is clamped
+    (``clamp``, the default: the block stops next to the first event outside
+    it, by the same amount in every keytrack and for the marks, and
+    :attr:`stopped` says so) or refused (``clamp=False``); a shift that moves
+    nothing (an empty range, a delta of 0) is refused.  Marks may share
+    frames, so they do not stop the block.  :attr:`moved_by` is the delta
+    applied."""
 
     def __init__(
         self,
@@ -44,28 +60,61 @@ class ShiftRange(Edit):
         *,
         keytracks: list[str] | None = None,
         marks: bool = True,
+        clamp: bool = True,
     ):
         super().__init__()
         self.track, self.delta = track, delta
         self.start = -math.inf if start is None else start
         self.end = math.inf if end is None else end
-        self.keytracks, self.marks = keytracks, marks
+        self.keytracks, self.marks, self.clamp = keytracks, marks, clamp
+        self.moved_by: float = delta
+        self.stopped: str | None = None
         self.label = f"shift by {_fmt(delta)}"
+
+    def _where(self) -> str:
+        if self.start == -math.inf and self.end == math.inf:
+            return "in the track"
+        if self.end == math.inf:
+            return f"from frame {_fmt(self.start)} on"
+        if self.start == -math.inf:
+            return f"up to frame {_fmt(self.end)}"
+        return f"between frames {_fmt(self.start)} and {_fmt(self.end)}"
 
     def build(self):
         fps = self.track.fps
+        lanes = []
         for kt in self.track.keytracks:
             if self.keytracks is not None and kt.name not in self.keytracks:
                 continue
             evs = kt.events_between(self.start, self.end)
             if evs:
-                changes = [(e, {"frame": _check_frame(e.frame + self.delta, fps)}) for e in evs]
-                self.step(LaneChange(self.track.doc, EventLane(kt), changes=changes))
+                lanes.append((kt, evs))
+        ms = []
         if self.marks and self.track.marktrack is not None:
             ms = self.track.marks_between(self.start, self.end)
-            if ms:
-                changes = [(m, {"frame": _check_frame(m.frame + self.delta, fps)}) for m in ms]
-                self.step(LaneChange(self.track.doc, MarkLane(self.track), changes=changes))
+        if not lanes and not ms:
+            what = "event or mark" if self.marks else "event"
+            raise EditError(f"no {what} {self._where()}: nothing to shift")
+        if self.delta == 0:
+            raise EditError("a shift by 0 frames changes nothing")
+        delta, stopped = self.delta, None
+        for kt, evs in lanes:  # the block moves by the least room of any keytrack
+            room, stop = keep_order(kt, evs, self.delta, clamp=self.clamp)
+            if abs(room) < abs(delta):
+                delta, stopped = room, f"{stop} in keytrack '{kt.name}'"
+        self.moved_by, self.stopped = delta, stopped
+        if stopped is not None:
+            self.label = f"shift by {_fmt(delta)}, not {_fmt(self.delta)}: {stopped}"
+        for kt, evs in lanes:
+            changes = [(e, {"frame": _check_frame(e.frame + delta, fps)}) for e in evs]
+            self.step(LaneChange(self.track.doc, EventLane(kt), changes=changes))
+        if ms:
+            changes = [(m, {"frame": _check_frame(m.frame + delta, fps)}) for m in ms]
+            self.step(LaneChange(self.track.doc, MarkLane(self.track), changes=changes))
+
+
+class FramesCollide(EditError):
+    """A retime that would put two events of a keytrack on one frame."""
 
 
 class ChangeFps(Edit):
@@ -95,6 +144,8 @@ class ChangeFps(Edit):
 
     def build(self):
         track, old = self.track, self.track.fps
+        if track.fps_line is not None and old == self.fps:
+            raise EditError(f"the track is already at {_fmt(old)} fps: nothing to change")
         text = timing.format_frame(self.fps)
         if track.fps_line is not None:
             self.step(_Rewrite(track.fps_line, track.fps_line.with_token(1, text)))
@@ -125,9 +176,9 @@ class ChangeFps(Edit):
                 try:
                     self.step(LaneChange(track.doc, EventLane(kt), changes=changes))
                 except EditError as exc:
-                    raise EditError(
-                        f"keytrack '{kt.name}': two events would land on one frame ({exc}); "
-                        "keep fractional frames instead to keep every event"
+                    raise FramesCollide(
+                        f"keytrack '{kt.name}': two events would land on one frame ({exc}) "
+                        "when rounded to whole frames (at fractional frames they stay apart)"
                     ) from None
         if track.marks:
             changes = [(m, {"frame": self._retime(m.frame, ratio)}) for m in track.marks]

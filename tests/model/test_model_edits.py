@@ -126,10 +126,11 @@ def test_move_event_within_its_neighbours_changes_one_token():
     assert sum(a != b for a, b in zip(lines(after), lines(TRACK), strict=True)) == 1
 
 
-def test_move_event_past_neighbours_moves_its_line_to_the_sorted_place():
+def test_retime_past_neighbours_moves_its_line_to_the_sorted_place():
+    # a move never passes an event (below); an explicit retime may
     tf = parse_track(TRACK)
     ev = tf.keytrack("head").event_at(0)
-    after = check_undo_redo(tf, MoveEvents(tf, "head", [ev], 10))
+    after = check_undo_redo(tf, RetimeEvents(tf, "head", [ev], [10]))
     out = lines(after)
     assert out[9:14] == [
         "    # a comment between events",
@@ -155,8 +156,83 @@ def test_move_onto_an_occupied_frame_is_refused_and_changes_nothing():
     tf = parse_track(TRACK)
     ev = tf.keytrack("head").event_at(4)
     with pytest.raises(EditError):
-        History().do(MoveEvents(tf, "head", [ev], 5))
+        History().do(MoveEvents(tf, "head", [ev], 5, clamp=False))
     assert dump(tf.doc) == TRACK
+
+
+def test_a_move_stops_next_to_its_neighbour_and_says_so():
+    tf = parse_track(TRACK)
+    kt = tf.keytrack("head")
+    ev = kt.event_at(4)
+    edit = MoveEvents(tf, "head", [ev], 5)  # onto 9: stops at 8
+    after = check_undo_redo(tf, edit)
+    assert lines(after)[11] == "    event 8  open   flat 1.0"
+    assert kt.frames == [0, 8, 9, 14]
+    assert edit.moved_by == 4 and edit.stopped == "stopped at 8: event at 9"
+    assert edit.label == "move 1 event(s) by 4, stopped at 8: event at 9"
+    # far past two neighbours, earlier (the 14 -> 4 of the issue): stops at 10
+    ev = kt.event_at(14)
+    edit = MoveEvents(tf, "head", [ev], -10)
+    check_undo_redo(tf, edit)
+    assert kt.frames == [0, 8, 9, 10] and edit.stopped == "stopped at 10: event at 9"
+    # a move within the room is not clamped
+    edit = MoveEvents(tf, "head", [kt.event_at(0)], 3)
+    check_undo_redo(tf, edit)
+    assert kt.frames == [3, 8, 9, 10] and edit.stopped is None
+    assert edit.label == "move 1 event(s) by 3"
+
+
+def test_a_move_that_cannot_move_at_all_is_refused():
+    tf = parse_track(TRACK.replace("event 4  open", "event 8  open"))
+    kt = tf.keytrack("head")
+    with pytest.raises(EditError, match="the event at 8 cannot move later: the event at 9"):
+        History().do(MoveEvents(tf, "head", [kt.event_at(8)], 1))
+    with pytest.raises(EditError, match="changes nothing"):
+        History().do(MoveEvents(tf, "head", [kt.event_at(8)], 0))
+    assert dump(tf.doc) == TRACK.replace("event 4  open", "event 8  open")
+
+
+def test_an_unclamped_move_names_the_neighbour_and_how_far_it_could_go():
+    tf = parse_track(TRACK)
+    ev = tf.keytrack("head").event_at(14)
+    with pytest.raises(EditError) as err:
+        MoveEvents(tf, "head", [ev], -10, clamp=False).apply()
+    assert str(err.value) == (
+        "the event at 14 cannot move to 4: the event at 9 (closed linear 1.0) is in the way; "
+        "a move never passes another event, so it can go as far as 10 (a move by -4)"
+    )
+    assert dump(tf.doc) == TRACK
+
+
+def test_a_selection_moves_as_one_block():
+    tf = parse_track(TRACK)
+    kt = tf.keytrack("head")
+    block = kt.events_between(4, 9)
+    edit = MoveEvents(tf, "head", block, 10)  # 9 stops at 13, next to 14: by 4
+    check_undo_redo(tf, edit)
+    assert kt.frames == [0, 8, 13, 14] and edit.moved_by == 4
+    assert edit.stopped == "stopped at 13: event at 14"
+    edit = MoveEvents(tf, "head", kt.events_between(8, 13), -20)  # 8 stops at 1
+    check_undo_redo(tf, edit)
+    assert kt.frames == [0, 1, 6, 14] and edit.moved_by == -7
+    # events that are not neighbours keep every gap between them: each is stopped
+    # by its own neighbour, the whole move by the nearest
+    a, c = kt.event_at(1), kt.event_at(14)
+    edit = MoveEvents(tf, "head", [a, c], 10)
+    check_undo_redo(tf, edit)
+    assert kt.frames == [0, 5, 6, 18] and edit.stopped == "stopped at 5: event at 6"
+
+
+def test_move_event_keeps_the_order_too():
+    from soundsync_tui.model import MoveEvent
+
+    tf = parse_track(TRACK)
+    kt = tf.keytrack("head")
+    edit = MoveEvent(tf, "head", kt.event_at(0), 12)
+    check_undo_redo(tf, edit)
+    assert kt.frames == [3, 4, 9, 14]
+    with pytest.raises(EditError, match="as far as 13"):
+        MoveEvent(tf, "head", kt.event_at(9), 20, clamp=False).apply()
 
 
 def test_swapping_two_events_is_allowed():
@@ -359,7 +435,10 @@ def test_failed_compound_leaves_nothing_behind():
     tf = parse_track(TRACK)
     kt = tf.keytrack("head")
     edit = Compound(
-        [InsertEvent(tf, "head", 30, "open"), MoveEvents(tf, "head", [kt.event_at(9)], 5)]
+        [
+            InsertEvent(tf, "head", 30, "open"),
+            MoveEvents(tf, "head", [kt.event_at(9)], 5, clamp=False),
+        ]
     )  # onto 14
     with pytest.raises(EditError):
         History().do(edit)
@@ -415,8 +494,10 @@ def test_one_item_forms_and_retime_marks():
     check_undo_redo(tf, SetEventSmooth(tf, "head", ev, "smooth"))
     after = check_undo_redo(tf, SetEventValue(tf, "head", ev, 0.5))
     assert lines(after)[12] == "    event 9 wide smooth 0.5"
-    after = check_undo_redo(tf, MoveEvent(tf, "head", ev, 20))
+    after = check_undo_redo(tf, RetimeEvents(tf, "head", [ev], [20]))
     assert lines(after)[13] == "    event 20 wide smooth 0.5" and kt.frames[-1] == 20
+    check_undo_redo(tf, MoveEvent(tf, "head", ev, 16))
+    assert kt.frames[-1] == 16
     check_undo_redo(tf, DeleteEvent(tf, "head", ev))
     assert kt.event_at(20) is None
     r, i = tf.marks
