@@ -173,7 +173,7 @@ def apply_and_save(
     kinds of :class:`~soundsync_tui.model.edits.EditError` to the option that
     gets past them, added to the message (the model names no flag)."""
     from soundsync_tui.model.edits import EditError
-    from soundsync_tui.model.save import SaveRefused, save
+    from soundsync_tui.model.save import save
 
     try:
         edit = make_edit()
@@ -183,12 +183,21 @@ def apply_and_save(
         return fail(command, f"{track.path}: {exc}" + (f"; {hint}" if hint else ""))
     try:
         save(track, force=force)
-    except SaveRefused as exc:
-        return fail(command, str(exc))
     except OSError as exc:
-        return fail(command, f"{track.path}: cannot be written ({exc.strerror or exc})")
+        return fail(command, not_written(track.path, exc))
     say(shown(f"{track.path}: {edit.label}"))
     return 0
+
+
+def not_written(path, exc: OSError) -> str:
+    """Why ``path`` was not written, for a command that has ``--force``: a save
+    refused to protect a read-only file names that option (the model's message
+    also names the editor's "save anyway")."""
+    from soundsync_tui.model.save import SaveRefused
+
+    if isinstance(exc, SaveRefused):
+        return f"{exc.path}: {exc.reason}; --force to replace it"
+    return f"{path}: cannot be written ({exc.strerror or exc})"
 
 
 def usage_value(parse, *args):

@@ -20,7 +20,16 @@ from soundsync_tui.interop.maps import NameMap
 from soundsync_tui.interop.sheet import sheet_of
 from soundsync_tui.model.save import atomic_write
 
-from ._files import FileProblem, fail, keyset_for, project_for, read_track_file, say
+from ._files import (
+    FileProblem,
+    add_force,
+    fail,
+    keyset_for,
+    not_written,
+    project_for,
+    read_track_file,
+    say,
+)
 
 
 def add_arguments(parser) -> None:
@@ -48,6 +57,7 @@ def add_arguments(parser) -> None:
         "--view", choices=("mixed", "keyset"), default="mixed",
         help="images: the Mixed window (every keyset) or one keyset's pose (--keytrack)",
     )  # fmt: skip
+    add_force(parser)
 
 
 def _sound_end(track) -> int | None:
@@ -132,13 +142,16 @@ def _images(args, track) -> int:
             return None
 
     stem = Path(args.output)
-    count = 0
+    count, path = 0, stem
     try:
         for frame, png in render_sequence(keyset, track, names, end, image_path, size):
-            atomic_write(file_name(stem, frame), png)
+            path = file_name(stem, frame)
+            atomic_write(path, png, force=args.force)
             count += 1
-    except (InteropError, OSError) as exc:
-        return fail("export", str(exc) if isinstance(exc, InteropError) else f"{exc}")
+    except InteropError as exc:
+        return fail("export", str(exc))
+    except OSError as exc:
+        return fail("export", not_written(path, exc))
     first, last = file_name(stem, 0), file_name(stem, end)
     say(f"{track.path}: {count} images, {first} ... {last.name}")
     return 0
@@ -172,9 +185,9 @@ def run(args) -> int:
     for keytrack, text in files:
         path = _out_path(Path(args.output), keytrack, len(files) > 1)
         try:
-            atomic_write(path, text.encode("utf-8"))
+            atomic_write(path, text.encode("utf-8"), force=args.force)
         except OSError as exc:
-            return fail("export", f"{path}: cannot be written ({exc.strerror or exc})")
+            return fail("export", not_written(path, exc))
         written.append(str(path))
     say(f"{track.path}: exported to {', '.join(written)}")
     return 0

@@ -13,10 +13,10 @@ import sys
 
 from soundsync_tui.model.diagnostics import ERROR
 from soundsync_tui.model.fmt import STRUCTURE_CODES, format_text
-from soundsync_tui.model.save import SaveRefused, atomic_write
+from soundsync_tui.model.save import atomic_write
 from soundsync_tui.model.text import shown
 
-from ._files import FileProblem, add_force, fail, format_diagnostic, read_doc, say
+from ._files import FileProblem, add_force, fail, format_diagnostic, not_written, read_doc, say
 
 
 def add_arguments(parser) -> None:
@@ -48,8 +48,8 @@ def run(args) -> int:
         if old != data:
             try:
                 atomic_write(args.file, data, force=args.force)
-            except SaveRefused as exc:
-                return fail("fmt", str(exc))
+            except OSError as exc:
+                return fail("fmt", not_written(args.file, exc))
             say(shown(f"reformatted {args.file}"))
         else:
             say(shown(f"{args.file} is already formatted"))

@@ -19,7 +19,7 @@ from soundsync_tui.model import timing
 from soundsync_tui.model.save import save
 from soundsync_tui.model.track import new_track
 
-from ._files import FileProblem, fail, keyset_for, read_track_file, say
+from ._files import FileProblem, add_force, fail, keyset_for, not_written, read_track_file, say
 
 
 def add_arguments(parser) -> None:
@@ -40,6 +40,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--fps", type=float, help="frame rate of a new track and of a .dat file")
     parser.add_argument("--keyset", metavar="F", help="the keyset file (default: found)")
     parser.add_argument("--no-marks", action="store_true", help="do not import words as marks")
+    add_force(parser)
     parser.add_argument(
         "--pgo-base", type=int, choices=(0, 1), default=0,
         help="first frame number of a .pgo (Papagayo writes 0; openfacefx writes 1)",
@@ -100,9 +101,9 @@ def run(args) -> int:
     except (InteropError, FileProblem, EditError, ValueError) as exc:
         return fail("import", str(exc))
     try:
-        save(track)
+        save(track, force=args.force)
     except OSError as exc:
-        return fail("import", f"{track.path}: cannot be written ({exc.strerror or exc})")
+        return fail("import", not_written(track.path, exc))
     for note in notes:
         say(f"soundsync-tui import: note: {note}", err=True)
     say(f"{track.path}: {edit.label}")
