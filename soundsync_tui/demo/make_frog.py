@@ -1,7 +1,9 @@
 """Regenerate the demo track's marks and mouth keytrack from the demo's sound.
 
 The demo sound ``frog/sound/frog.wav`` is espeak-ng speaking :data:`TEXT` (the
-command is in ``frog/sound/README.txt``).  This runs the project's ``dialog``
+command is in ``frog/sound/README.txt``), whose transcript ``frog/sound/frog.txt``
+lies beside it, as in a user's project (the dialog recognizer finds
+``SOUND-STEM.txt`` on its own).  This runs the project's ``dialog``
 recognizer over it, as an animator would in the editor: one run per phrase
 (the text cut at its punctuation, the sound cut at its pauses, each run over
 the frames from one phrase's first sound to the next one's), with the head
@@ -9,7 +11,9 @@ keyset's keys linked to the recognizer's mouth shapes (:data:`LINKS`).  Each
 run replaces the ``head`` keytrack's events and the marks of its frames
 (each word's first letter at the word's start); everything else in
 ``frog.track`` (the ``foot`` keytrack, the order of the blocks) is kept as it
-is, through the lossless model.
+is, through the lossless model.  The file is then written in the layout
+``soundsync-tui fmt`` gives (:func:`make`), so the demo is laid out as a
+user's formatted project is.
 
 No mark is moved by hand (:data:`MARK_FIXES` is empty): since the dialog
 recognizer's alignment allows pauses between words, the words after the pause
@@ -34,9 +38,11 @@ from pathlib import Path
 import numpy as np
 
 from soundsync_tui.audio.source import open_sound
-from soundsync_tui.model import Link, dump_bytes, load_keyset, load_track, parse_track, save
+from soundsync_tui.model import Link, load_keyset, load_track, parse_track
 from soundsync_tui.model.edits import MoveMarks
+from soundsync_tui.model.fmt import format_text
 from soundsync_tui.model.range_edits import SetRecognizerConfig
+from soundsync_tui.model.save import atomic_write
 from soundsync_tui.recognizers.request import Request
 from soundsync_tui.recognizers.speech import loudness_db
 
@@ -45,7 +51,9 @@ TRACK = FROG / "frog.track"
 KEYSET = FROG / "frog.keyset"
 SOUND = FROG / "sound" / "frog.wav"
 
-TEXT = "Ribbit. I am the frog, and I sing all night long."
+TRANSCRIPT = SOUND.with_suffix(".txt")
+# what the sound says: its transcript, the one home of the text
+TEXT = TRANSCRIPT.read_text(encoding="utf-8").strip()
 
 # Rhubarb's mouth shapes (the dialog recognizer's default targets) on the frog's
 # five head keys: closed lips for M/B/P, F/V and rest; the small open mouth for
@@ -134,6 +142,15 @@ def regenerate(track_path: Path = TRACK, keyset_path: Path = KEYSET, sound_path:
     return track
 
 
+def make(track_path: Path = TRACK, keyset_path: Path = KEYSET, sound_path: Path = SOUND) -> bytes:
+    """The regenerated track file's bytes, in the canonical layout of
+    :func:`~soundsync_tui.model.fmt.format_text` (what ``fmt`` writes)."""
+    track = regenerate(track_path, keyset_path, sound_path)
+    data = format_text(track.doc).encode("utf-8")
+    parse_track(data, str(track_path))  # still a track file
+    return data
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -142,14 +159,12 @@ def main(argv: list[str] | None = None) -> int:
         help="do not write; exit 1 when frog.track is not what this makes",
     )
     args = parser.parse_args(argv)
-    track = regenerate()
-    new = dump_bytes(track.doc)
+    new = make()
     if args.check:
         same = new == TRACK.read_bytes()
         print("frog.track is current" if same else "frog.track differs from what this makes")
         return 0 if same else 1
-    parse_track(new, str(TRACK))  # still a track file
-    save(track, TRACK)
+    atomic_write(TRACK, new)
     print(f"wrote {TRACK}")
     return 0
 
