@@ -311,7 +311,7 @@ def describe(event) -> str:
     return f"{event.key} {event.smooth} {format_value(event.value)}"
 
 
-def keep_order(kt: Keytrack, events: list, delta: float, *, clamp: bool = True):
+def keep_order(kt: Keytrack, events: list, delta: float, *, clamp: bool = False):
     """How far ``events`` of ``kt`` can move together by ``delta`` without one
     of them passing or landing on an event that stays: ``(moved_by, stop)``,
     where ``stop`` says why a clamped move stopped short (``"stopped at 13:

@@ -134,13 +134,15 @@ class DeleteEvents(_KeytrackEdit):
 
 class MoveEvents(_KeytrackEdit):
     """Move events together by ``delta`` frames, keeping the keytrack's order:
-    no event passes or lands on one that stays.  A move that would is clamped
-    (``clamp``, the default: the events stop next to the neighbour, and
-    :attr:`stopped` says so, e.g. ``"stopped at 13: event at 12"``) or refused
-    (``clamp=False``); a move that cannot move at all, or by 0, is refused.
-    :attr:`moved_by` is the delta applied."""
+    no event passes or lands on one that stays.  A move that would is refused
+    (the default: the message names the event in the way and how far the move
+    could go) or, with ``clamp``, clamped: the events stop next to the
+    neighbour and :attr:`stopped` says so (``"stopped at 13: event at 12"``).
+    A move that cannot move at all, or by 0, is refused.  :attr:`moved_by` is
+    the delta applied: a caller that moves the playhead or a selection with
+    the events moves it by that, not by ``delta``."""
 
-    def __init__(self, track, keytrack, events, delta: float, *, clamp: bool = True):
+    def __init__(self, track, keytrack, events, delta: float, *, clamp: bool = False):
         super().__init__(track, keytrack, events)
         self.delta, self.clamp = delta, clamp
         self.moved_by: float = delta
@@ -274,7 +276,7 @@ def DeleteEvent(track: TrackFile, keytrack: str, event: Event) -> DeleteEvents:
 
 
 def MoveEvent(
-    track: TrackFile, keytrack: str, event: Event, frame: float, *, clamp: bool = True
+    track: TrackFile, keytrack: str, event: Event, frame: float, *, clamp: bool = False
 ) -> MoveEvents:
     """Move one event to ``frame``, keeping the keytrack's order (see :class:`MoveEvents`)."""
     return MoveEvents(track, keytrack, [event], frame - event.frame, clamp=clamp)

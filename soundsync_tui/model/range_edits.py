@@ -43,13 +43,13 @@ __all__ = [
 class ShiftRange(Edit):
     """Shift every event and mark with ``start <= frame <= end`` by ``delta``,
     as one block: every keytrack's events keep their order (none passes or
-    lands on an event outside the range).  A shift that would is clamped
-    (``clamp``, the default: the block stops next to the first event outside
-    it, by the same amount in every keytrack and for the marks, and
-    :attr:`stopped` says so) or refused (``clamp=False``); a shift that moves
-    nothing (an empty range, a delta of 0) is refused.  Marks may share
-    frames, so they do not stop the block.  :attr:`moved_by` is the delta
-    applied."""
+    lands on an event outside the range).  A shift that would is refused (the
+    default: the message says how far it could go) or, with ``clamp``,
+    clamped: the block stops next to the first event outside it, by the same
+    amount in every keytrack and for the marks, and :attr:`stopped` says so.
+    A shift that moves nothing (an empty range, a delta of 0) is refused.
+    Marks may share frames, so they do not stop the block.  :attr:`moved_by`
+    is the delta applied."""
 
     def __init__(
         self,
@@ -60,7 +60,7 @@ class ShiftRange(Edit):
         *,
         keytracks: list[str] | None = None,
         marks: bool = True,
-        clamp: bool = True,
+        clamp: bool = False,
     ):
         super().__init__()
         self.track, self.delta = track, delta

@@ -156,7 +156,7 @@ def test_move_onto_an_occupied_frame_is_refused_and_changes_nothing():
     tf = parse_track(TRACK)
     ev = tf.keytrack("head").event_at(4)
     with pytest.raises(EditError):
-        History().do(MoveEvents(tf, "head", [ev], 5, clamp=False))
+        History().do(MoveEvents(tf, "head", [ev], 5))
     assert dump(tf.doc) == TRACK
 
 
@@ -164,7 +164,7 @@ def test_a_move_stops_next_to_its_neighbour_and_says_so():
     tf = parse_track(TRACK)
     kt = tf.keytrack("head")
     ev = kt.event_at(4)
-    edit = MoveEvents(tf, "head", [ev], 5)  # onto 9: stops at 8
+    edit = MoveEvents(tf, "head", [ev], 5, clamp=True)  # onto 9: stops at 8
     after = check_undo_redo(tf, edit)
     assert lines(after)[11] == "    event 8  open   flat 1.0"
     assert kt.frames == [0, 8, 9, 14]
@@ -172,11 +172,11 @@ def test_a_move_stops_next_to_its_neighbour_and_says_so():
     assert edit.label == "move 1 event(s) by 4, stopped at 8: event at 9"
     # far past two neighbours, earlier (the 14 -> 4 of the issue): stops at 10
     ev = kt.event_at(14)
-    edit = MoveEvents(tf, "head", [ev], -10)
+    edit = MoveEvents(tf, "head", [ev], -10, clamp=True)
     check_undo_redo(tf, edit)
     assert kt.frames == [0, 8, 9, 10] and edit.stopped == "stopped at 10: event at 9"
     # a move within the room is not clamped
-    edit = MoveEvents(tf, "head", [kt.event_at(0)], 3)
+    edit = MoveEvents(tf, "head", [kt.event_at(0)], 3, clamp=True)
     check_undo_redo(tf, edit)
     assert kt.frames == [3, 8, 9, 10] and edit.stopped is None
     assert edit.label == "move 1 event(s) by 3"
@@ -192,11 +192,11 @@ def test_a_move_that_cannot_move_at_all_is_refused():
     assert dump(tf.doc) == TRACK.replace("event 4  open", "event 8  open")
 
 
-def test_an_unclamped_move_names_the_neighbour_and_how_far_it_could_go():
+def test_a_refused_move_names_the_neighbour_and_how_far_it_could_go():
     tf = parse_track(TRACK)
     ev = tf.keytrack("head").event_at(14)
     with pytest.raises(EditError) as err:
-        MoveEvents(tf, "head", [ev], -10, clamp=False).apply()
+        MoveEvents(tf, "head", [ev], -10).apply()
     assert str(err.value) == (
         "the event at 14 cannot move to 4: the event at 9 (closed linear 1.0) is in the way; "
         "a move never passes another event, so it can go as far as 10 (a move by -4)"
@@ -208,17 +208,17 @@ def test_a_selection_moves_as_one_block():
     tf = parse_track(TRACK)
     kt = tf.keytrack("head")
     block = kt.events_between(4, 9)
-    edit = MoveEvents(tf, "head", block, 10)  # 9 stops at 13, next to 14: by 4
+    edit = MoveEvents(tf, "head", block, 10, clamp=True)  # 9 stops at 13, next to 14: by 4
     check_undo_redo(tf, edit)
     assert kt.frames == [0, 8, 13, 14] and edit.moved_by == 4
     assert edit.stopped == "stopped at 13: event at 14"
-    edit = MoveEvents(tf, "head", kt.events_between(8, 13), -20)  # 8 stops at 1
+    edit = MoveEvents(tf, "head", kt.events_between(8, 13), -20, clamp=True)  # 8 stops at 1
     check_undo_redo(tf, edit)
     assert kt.frames == [0, 1, 6, 14] and edit.moved_by == -7
     # events that are not neighbours keep every gap between them: each is stopped
     # by its own neighbour, the whole move by the nearest
     a, c = kt.event_at(1), kt.event_at(14)
-    edit = MoveEvents(tf, "head", [a, c], 10)
+    edit = MoveEvents(tf, "head", [a, c], 10, clamp=True)
     check_undo_redo(tf, edit)
     assert kt.frames == [0, 5, 6, 18] and edit.stopped == "stopped at 5: event at 6"
 
@@ -228,11 +228,11 @@ def test_move_event_keeps_the_order_too():
 
     tf = parse_track(TRACK)
     kt = tf.keytrack("head")
-    edit = MoveEvent(tf, "head", kt.event_at(0), 12)
+    edit = MoveEvent(tf, "head", kt.event_at(0), 12, clamp=True)
     check_undo_redo(tf, edit)
     assert kt.frames == [3, 4, 9, 14]
     with pytest.raises(EditError, match="as far as 13"):
-        MoveEvent(tf, "head", kt.event_at(9), 20, clamp=False).apply()
+        MoveEvent(tf, "head", kt.event_at(9), 20).apply()  # refused by default
 
 
 def test_swapping_two_events_is_allowed():
@@ -437,7 +437,7 @@ def test_failed_compound_leaves_nothing_behind():
     edit = Compound(
         [
             InsertEvent(tf, "head", 30, "open"),
-            MoveEvents(tf, "head", [kt.event_at(9)], 5, clamp=False),
+            MoveEvents(tf, "head", [kt.event_at(9)], 5),
         ]
     )  # onto 14
     with pytest.raises(EditError):

@@ -1,6 +1,6 @@
 """No edit destroys silently: an insert on an occupied frame is refused or
 says what it replaced; a shift keeps every keytrack's order (the block stops
-next to the first event outside it, or is refused); an edit that changes
+next to the first event outside it with ``clamp``, else is refused); an edit that changes
 nothing is refused."""
 
 from __future__ import annotations
@@ -76,7 +76,7 @@ def test_insert_replacing_says_what_it_replaced():
 def test_shift_stops_the_block_next_to_the_first_event_outside_it():
     # the issue's case: shift 5 --from 70 --to 80 moved 79 past the event at 83
     tf = parse_track(TRACK)
-    edit = ShiftRange(tf, 5, 70, 80)
+    edit = ShiftRange(tf, 5, 70, 80, clamp=True)
     after = undo_restores(tf, edit)
     assert frames(tf) == [5, 73, 82, 83]  # by 3: 79 stops at 82
     assert frames(tf, "foot") == [78, 90]  # the same 3 in every keytrack
@@ -89,24 +89,24 @@ def test_shift_stops_the_block_next_to_the_first_event_outside_it():
 
 def test_shift_earlier_stops_after_the_event_before_the_range():
     tf = parse_track(TRACK)
-    edit = ShiftRange(tf, -100, 70, 80)
+    edit = ShiftRange(tf, -100, 70, 80, clamp=True)
     undo_restores(tf, edit)
     assert frames(tf) == [5, 6, 15, 83] and frames(tf, "foot") == [11, 90]
     assert edit.moved_by == -64 and edit.stopped.startswith("stopped at 6: event at 5")
 
 
-def test_shift_unclamped_is_refused_and_names_the_room():
+def test_shift_is_refused_by_default_and_names_the_room():
     tf = parse_track(TRACK)
     with pytest.raises(EditError, match=r"the event at 79 cannot move to 84: the event at 83 "):
-        History().do(ShiftRange(tf, 5, 70, 80, clamp=False))
+        History().do(ShiftRange(tf, 5, 70, 80))  # refused by default
     assert dump(tf.doc) == TRACK
-    undo_restores(tf, ShiftRange(tf, 3, 70, 80, clamp=False))  # within the room: done
+    undo_restores(tf, ShiftRange(tf, 3, 70, 80))  # within the room: done
 
 
 def test_shift_that_cannot_move_or_moves_nothing_is_refused():
     tf = parse_track(TRACK.replace("event 83", "event 80"))
     with pytest.raises(EditError, match="cannot move later"):
-        ShiftRange(tf, 5, 70, 79).apply()
+        ShiftRange(tf, 5, 70, 79, clamp=True).apply()
     tf = parse_track(TRACK)
     with pytest.raises(EditError, match="no event or mark between frames 10 and 60"):
         ShiftRange(tf, 5, 10, 60).apply()
