@@ -125,14 +125,16 @@ def run(args) -> int:
                 return fail(command, f"{held}; --replace to replace it")
             if old.as_tuple()[1:] == (args.key, args.smooth, float(format_value(value))):
                 return fail(command, f"{held}: nothing to change")
-        return apply_and_save(
-            command,
-            track,
-            lambda: InsertEvent(
+
+        def insert():
+            edit = InsertEvent(
                 track, args.keytrack, frame, args.key, args.smooth, value, replace=args.replace
-            ),
-            force=args.force,
-        )
+            )
+            if old is not None:
+                edit.label = f"replaced {old.key} at {format_frame(old.frame)} with {args.key}"
+            return edit
+
+        return apply_and_save(command, track, insert, force=args.force)
     kt = track.keytrack(args.keytrack)
     if kt is None:
         names = ", ".join(k.name for k in track.keytracks) or "none"

@@ -64,9 +64,10 @@ __all__ = [
 class InsertEvent(Edit):
     """Insert an event; the keytrack is created when absent.  An event already
     on that frame is replaced (its line is rewritten, and :attr:`replaced`
-    holds a copy of it as it was) when ``replace`` is true, the default (the
-    editor's insert keys); refused when it is false (``event add`` without
-    ``--replace``)."""
+    holds a copy of it as it was, for the caller to say what it replaced: the
+    label stays "insert KEY at FRAME") when ``replace`` is true, the default
+    (the editor's insert keys); refused when it is false (``event add``
+    without ``--replace``)."""
 
     def __init__(
         self,
@@ -97,7 +98,6 @@ class InsertEvent(Edit):
             if not self.replace:
                 raise EditError(f"frame {_fmt(self.frame)} already holds {describe(old)}")
             self.replaced = Event(old.frame, old.key, old.smooth, old.value)
-            self.label = f"replaced {old.key} at {_fmt(self.frame)} with {self.key}"
             self.step(
                 LaneChange(
                     self.track.doc,

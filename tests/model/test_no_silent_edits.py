@@ -67,7 +67,7 @@ def test_insert_replacing_says_what_it_replaced():
     assert "\tevent 5 open flat 1.0\n" in after
     assert edit.replaced is not None
     assert edit.replaced.as_tuple() == (5, "closed", "linear", 1.0)
-    assert edit.label == "replaced closed at 5 with open"
+    assert edit.label == "insert open at 5"  # the caller says what was replaced
     fresh = InsertEvent(tf, "head", 6, "open", replace=False)
     undo_restores(tf, fresh)
     assert fresh.replaced is None and fresh.label == "insert open at 6"
