@@ -6,12 +6,15 @@ nothing is refused."""
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from soundsync_tui.model import (
     ChangeFps,
     EditError,
     History,
     InsertEvent,
+    MoveEvents,
     ShiftRange,
     dump,
     parse_track,
@@ -134,3 +137,49 @@ def test_change_fps_to_the_same_rate_is_refused():
     bare = parse_track("begin keytrack a\nend\n")
     ChangeFps(bare, bare.fps).apply()
     assert dump(bare.doc).startswith("fps ")
+
+
+# -- any move keeps the order ---------------------------------------------------------
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    st.lists(st.integers(0, 60), min_size=1, max_size=12, unique=True),
+    st.integers(0, 11),
+    st.integers(0, 4),
+    st.integers(-30, 30),
+    st.booleans(),
+    st.booleans(),
+)
+def test_a_block_move_or_shift_never_reorders_or_stacks_events(
+    frames, first, size, delta, clamp, shift
+):
+    frames = sorted(frames)
+    text = "fps 24\nbegin keytrack a\n" + "".join(f"\tevent {f} k flat 1.0\n" for f in frames)
+    text += "end\n"
+    tf = parse_track(text)
+    kt = tf.keytrack("a")
+    block = kt.events[first % len(frames) :][: size + 1]
+    order = [id(e) for e in kt.events]
+    before = [e.frame for e in block]
+    if shift:
+        edit = ShiftRange(tf, delta, block[0].frame, block[-1].frame, clamp=clamp)
+    else:
+        edit = MoveEvents(tf, "a", block, delta, clamp=clamp)
+    h = History()
+    try:
+        h.do(edit)
+    except EditError:
+        assert dump(tf.doc) == text  # refused: nothing changed
+        return
+    assert [id(e) for e in kt.events] == order  # the same events in the same order
+    assert kt.frames == sorted(set(kt.frames)) == [e.frame for e in kt.events]
+    assert edit.moved_by != 0 and abs(edit.moved_by) <= abs(delta)
+    assert (edit.moved_by == delta) == (edit.stopped is None)
+    if not clamp:
+        assert edit.moved_by == delta
+    assert [e.frame for e in block] == [f + edit.moved_by for f in before]
+    others = [e for e in kt.events if all(e is not b for b in block)]
+    assert [e.frame for e in others] == [f for f in frames if f not in before]
+    h.undo()
+    assert dump(tf.doc) == text
