@@ -68,6 +68,7 @@ def tones(tmp_path, monkeypatch):
     tone = 0.8 * np.clip(np.sin(2 * np.pi * 1.3 * t), 0, None) ** 2 * np.sin(2 * np.pi * 220 * t)
     (target / "sound").mkdir(exist_ok=True)
     sf.write(target / "sound" / "frog.wav", tone.astype(np.float32), rate, subtype="PCM_16")
+    (target / "sound" / "frog.txt").unlink(missing_ok=True)  # the tones say no words
     monkeypatch.setenv("SOUNDSYNC_TUI_STATE", str(tmp_path / "state"))
     monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
