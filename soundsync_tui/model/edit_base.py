@@ -327,10 +327,14 @@ def keep_order(kt: Keytrack, events: list, delta: float, *, clamp: bool = False)
             i = bisect_right(frames, e.frame)
             if i == len(items) or id(items[i]) in moved:
                 continue  # the last event, or the next one moves too (its room is less)
+            if e.frame + delta < items[i].frame:
+                continue  # stays before it (a fractional move may come near)
             gap = items[i].frame - 1 - e.frame
         else:
             i = bisect_left(frames, e.frame) - 1
             if i < 0 or id(items[i]) in moved:
+                continue
+            if e.frame + delta > items[i].frame:
                 continue
             gap = e.frame - (items[i].frame + 1)
         if gap < room:

@@ -182,6 +182,19 @@ def test_a_move_stops_next_to_its_neighbour_and_says_so():
     assert edit.label == "move 1 event(s) by 3"
 
 
+def test_a_fractional_move_may_come_near_its_neighbour_but_not_reach_it():
+    tf = parse_track(TRACK.replace("event 9 closed", "event 8.5 closed"))
+    kt = tf.keytrack("head")
+    edit = MoveEvents(tf, "head", [kt.event_at(4)], 4.25)
+    check_undo_redo(tf, edit)
+    assert kt.frames == [0, 8.25, 8.5, 14] and edit.stopped is None
+    with pytest.raises(EditError, match="cannot move later: the event at 8.5"):
+        MoveEvents(tf, "head", [kt.event_at(8.25)], 0.25, clamp=True).apply()
+    edit = MoveEvents(tf, "head", [kt.event_at(0)], 20, clamp=True)
+    check_undo_redo(tf, edit)
+    assert kt.frames == [7.25, 8.25, 8.5, 14] and edit.stopped == "stopped at 7.25: event at 8.25"
+
+
 def test_a_move_that_cannot_move_at_all_is_refused():
     tf = parse_track(TRACK.replace("event 4  open", "event 8  open"))
     kt = tf.keytrack("head")
