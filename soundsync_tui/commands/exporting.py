@@ -18,7 +18,16 @@ from soundsync_tui.interop.cues import InteropError
 from soundsync_tui.interop.formats import EXPORT_FORMATS
 from soundsync_tui.interop.jobs import ExportRequest, export_files, export_images, write_files
 
-from ._files import FileProblem, fail, keyset_for, project_for, read_track_file, say
+from ._files import (
+    FileProblem,
+    add_force,
+    fail,
+    keyset_for,
+    not_written,
+    project_for,
+    read_track_file,
+    say,
+)
 
 
 def add_arguments(parser) -> None:
@@ -46,6 +55,7 @@ def add_arguments(parser) -> None:
         "--view", choices=("mixed", "keyset"), default="mixed",
         help="images: the Mixed window (every keyset) or one keyset's pose (--keytrack)",
     )  # fmt: skip
+    add_force(parser)
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -60,7 +70,7 @@ def run(args) -> int:
     """Export; 1 (nothing written) when the export cannot be made."""
     request = ExportRequest(
         args.format, args.output, args.keytrack, list(args.map), args.rest, args.opentoonz,
-        args.end,
+        args.end, args.force,
     )  # fmt: skip
     try:
         track = read_track_file(args.track)
@@ -79,15 +89,15 @@ def run(args) -> int:
     except (InteropError, FileProblem, ValueError) as exc:
         return fail("export", str(exc))
     except OSError as exc:
-        return fail("export", f"cannot be written ({exc.strerror or exc})")
+        return fail("export", not_written(args.output, exc))
     if args.output is None:
         if len(files) > 1:
             return fail("export", f"{len(files)} keytracks: give -o OUT to write one file each")
         sys.stdout.write(files[0][1])
         return 0
     try:
-        written = write_files(files)
+        written = write_files(files, force=args.force)
     except OSError as exc:
-        return fail("export", f"cannot be written ({exc.strerror or exc})")
+        return fail("export", not_written(getattr(exc, "filename", None) or args.output, exc))
     say(f"{track.path}: exported to {', '.join(written)}")
     return 0

@@ -93,6 +93,7 @@ class ExportRequest:
     rest: str | None = None
     opentoonz: bool = False
     end: int | None = None  # the last frame (default: the sound's, else the events')
+    force: bool = False  # replace read-only files
 
 
 def sound_end(track, project) -> int | None:
@@ -158,11 +159,11 @@ def export_files(track, request: ExportRequest, keysets=None, project=None):
     return fmt, [(_out_path(out, kt, several), text) for kt, text in texts]
 
 
-def write_files(files) -> list[str]:
+def write_files(files, *, force: bool = False) -> list[str]:
     """Write each ``(path, text)`` atomically; the paths written."""
     written = []
     for path, text in files:
-        atomic_write(path, text.encode("utf-8"))
+        atomic_write(path, text.encode("utf-8"), force=force)
         written.append(str(path))
     return written
 
@@ -191,6 +192,6 @@ def export_images(track, request: ExportRequest, keysets, project, size, view: s
     stem = Path(request.output)
     count = 0
     for frame, png in render_sequence(keysets, track, names, end, image_path, size):
-        atomic_write(file_name(stem, frame), png)
+        atomic_write(file_name(stem, frame), png, force=request.force)
         count += 1
     return count, file_name(stem, 0), file_name(stem, end)
