@@ -11,8 +11,10 @@ A copy is written
 * when the SSH link drops (SIGHUP) or the editor is terminated (SIGTERM),
   from the signal handler (:meth:`Recovery.guard`).
 
-It is removed when the track is saved, when the edits are undone back to the
-saved state, and on a clean quit.  kill -9 leaves the last periodic copy."""
+It is removed when the track is saved (this run's copy only), when the edits
+are undone back to the saved state, and on a clean quit.  kill -9 leaves the
+last periodic copy, and the edit journal (journal.py), which has every edit.
+Copies are private: mode 0600 in a 0700 folder."""
 
 from __future__ import annotations
 
@@ -24,6 +26,7 @@ import threading
 import time
 from pathlib import Path
 
+from .journal import private_dir
 from .model.blockfile import dump_bytes
 from .model.save import atomic_write
 
@@ -123,7 +126,12 @@ class Recovery:
         with self._lock:
             if generation != self._generation or self._closed or number <= self._stored:
                 return None
-            path.parent.mkdir(parents=True, exist_ok=True)
+            private_dir(path.parent)
+            fd = os.open(path, os.O_WRONLY | os.O_CREAT, 0o600)  # atomic_write keeps the mode
+            try:
+                os.fchmod(fd, 0o600)
+            finally:
+                os.close(fd)
             atomic_write(path, data)
             self._stored = number
             self._written.add(path)
@@ -150,8 +158,16 @@ class Recovery:
         self._written.add(self.path)
 
     def saved(self, session) -> None:
+        """Saved: this run's copies go (another editor's copy of the file stays:
+        its edits are not in this save)."""
         self.session = session
-        self.discard()
+        with self._lock:
+            self._generation += 1
+            self._first_unwritten = None
+            for path in self._written:
+                with contextlib.suppress(OSError):
+                    path.unlink()
+            self._written.clear()
 
     def quit(self) -> None:
         """A clean quit: this run's copy is removed, none is written after.  A copy

@@ -20,10 +20,14 @@ from __future__ import annotations
 import contextlib
 import itertools
 import os
+import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .external import CHANGED, DELETED
+from .keeper import Keeper
+from .model.save import SaveRefused
 from .model.text import shown
 from .session import Session
 from .viewport import Viewport
@@ -88,22 +92,83 @@ class Services:
     new_stem: str = "new"
     # opens another file with this run's options (set by loading.load_session)
     opener: Callable[[str], Services] | None = None
+    # when this editor started (its lock and journal say so)
+    started: float = field(default_factory=time.time)
 
     def __post_init__(self):
         if self.viewport is None:
             self.viewport = Viewport(80, self.session.length)
+        # the files as loaded, the edit log, the journal and the lock (keeper.py)
+        self.keeper = Keeper(self.session, self.started)
+        # why the last save stopped to ask: CHANGED (the file changed on disk) or
+        # "refused" (a read-only file: SaveRefused); None when it did not
+        self.conflict: str | None = None
 
-    # -- recovery copies ---------------------------------------------------------
+    # -- recovery copies and the journal -----------------------------------------------
     def on_change(self) -> float | None:
-        """After an edit: the seconds until the recovery copy is due (None: none is)."""
+        """After an edit: the edit goes into the log and journal; the seconds
+        until the recovery copy is due (None: none is)."""
+        if self.recovery is not None and self.keeper.journal_folder is None:
+            from .recovery import recovery_dir
+
+            self.keeper.journal_folder = recovery_dir()
+        problem = self.keeper.record()
+        if problem:
+            self.session.message = problem
         if self.recovery is None:
             return None
         return self.recovery.changed(self.session)
 
     def quitting(self) -> None:
-        """A clean quit (saved, or unsaved edits given up): no recovery copy kept."""
+        """A clean quit (saved, or unsaved edits given up): no recovery copy or
+        journal kept, the lock removed."""
+        self.keeper.close()
         if self.recovery is not None:
             self.recovery.quit()
+
+    def pending_journals(self):
+        """The journals of this track left by editors that are gone, with edits
+        this editor does not have (see :meth:`Keeper.pending_journals`)."""
+        if self.recovery is None:
+            return []
+        if self.keeper.journal_folder is None:
+            from .recovery import recovery_dir
+
+            self.keeper.journal_folder = recovery_dir()
+        return self.keeper.pending_journals(self.recovery.pending())
+
+    def restore_journal(self, found) -> None:
+        n, lost = self.keeper.restore_journal(found)
+        msg = f"restored {n} edit{'s' if n != 1 else ''} of the journal (not saved yet)"
+        self.session.message = msg + (f"; not restored: {', '.join(lost)}" if lost else "")
+
+    # -- changes behind the editor's back ------------------------------------------------
+    def disk_changed(self) -> str | None:
+        """CHANGED / DELETED when the track (or a keyset file a save would write)
+        is no longer what this editor loaded or saved."""
+        return self.keeper.change()
+
+    def compare(self) -> str:
+        return self.keeper.compare()
+
+    def reload(self) -> bool:
+        """Read the track again from disk and re-apply this editor's edits on it
+        (the editor screen is then rebuilt); the message names the conflicts."""
+        got = self.keeper.reload()
+        if isinstance(got, str):
+            self.session.message = got
+            return False
+        n, lost = got
+        name = shown(os.path.basename(self.session.track.path))
+        msg = f"reloaded {name}: {n} of your edits re-applied"
+        self.session.message = msg + (
+            f"; not re-applied (conflict): {', '.join(lost)}" if lost else ""
+        )
+        return True
+
+    def claim_lock(self):
+        """Lock the track: the other live editor holding it (a lockfile.Holder), if any."""
+        return self.keeper.claim_lock()
 
     # -- save --------------------------------------------------------------------
     def _proposed(self) -> Path | None:
@@ -113,16 +178,41 @@ class Services:
             return Path.cwd() / f"{self.new_stem}{TRACK_SUFFIX}"
         return Path(s.track.path) if s.track_is_new else None
 
-    def save(self) -> bool:
+    def save(self, *, overwrite: bool = False, force: bool = False) -> bool:
         """Save the track (and the keyset file when it changed) by the save
-        policy; :attr:`Session.message` says where, or why not."""
+        policy; :attr:`Session.message` says where, or why not.
+
+        A file changed on disk since it was loaded or saved is not replaced
+        unless ``overwrite`` (:attr:`conflict` is then CHANGED); one deleted
+        is written again with its mode; a read-only one only with ``force``
+        (:attr:`conflict` is then ``"refused"``)."""
         s = self.session
+        self.conflict = None
         proposed = self._proposed()
         claimed = None
+        recreate = None
+        if proposed is None:
+            change = self.keeper.change()
+            if change == CHANGED and not overwrite:
+                self.conflict = CHANGED
+                s.message = (
+                    f"{shown(os.path.basename(s.track.path))} changed on disk since it was "
+                    "opened: not saved"
+                )
+                return False
+            if change == DELETED:
+                recreate = self.keeper.disk.mode
         try:
             if proposed is not None:
                 claimed = claim_free_track_path(proposed.parent, self.new_stem, proposed)
-            s.save(claimed)
+            target = s.save(claimed, force=force)
+            if recreate is not None:
+                os.chmod(target, recreate)
+                s.message = f"saved {shown(target.name)} again (it was deleted)"
+        except SaveRefused as exc:
+            self.conflict = "refused"
+            s.message = f"not saved: {shown(exc)}"
+            return False
         except OSError as exc:
             if claimed is not None:
                 with contextlib.suppress(OSError):
@@ -134,6 +224,7 @@ class Services:
             s.message = (
                 f"saved {shown(claimed.name)} ({shown(proposed.name)} exists: left as it is)"
             )
+        self.keeper.saved()
         if self.recovery is not None:
             self.recovery.saved(s)
         return True
@@ -156,6 +247,8 @@ class Services:
             return None
         services.graphics = self.graphics
         services.keymap_file = self.keymap_file
+        services.started = services.keeper.started = self.started  # the same editor
+        self.keeper.close()  # its lock and (empty) journal: the new file gets its own
         if self.recovery is not None:  # the same copy keeper follows the opened track
             self.recovery.session = services.session
             services.recovery = self.recovery

@@ -126,13 +126,14 @@ class Session(Navigation, Editing):
         return True
 
     # -- files ------------------------------------------------------------------
-    def replace_track(self, track: TrackFile) -> None:
-        """Edit another version of the track (a restored recovery copy): a new
-        history, and unsaved until saved."""
+    def replace_track(self, track: TrackFile, *, unsaved: bool = True) -> None:
+        """Edit another version of the track (a restored recovery copy, the file
+        reloaded from disk): a new history, and unsaved until saved (``unsaved``
+        False: it is the file as saved)."""
         self.track = track
         self.history = E.History()
         self._keyset_edits.clear()
-        self._restored = True
+        self._restored = unsaved
         self.clear_selection()
         self.version += 1
         self._ensure_lanes()
@@ -143,13 +144,15 @@ class Session(Navigation, Editing):
         saved, a restored copy not saved yet."""
         return self.history.dirty or self.track_is_new or self._restored
 
-    def save(self, path: str | None = None) -> Path:
+    def save(self, path: str | None = None, *, force: bool = False) -> Path:
+        """Write the track (and the keyset file when it changed); ``force``
+        replaces read-only files (:class:`~soundsync_tui.model.save.SaveRefused`)."""
         target = Path(path or self.track.path)
-        save(self.track, target)
+        save(self.track, target, force=force)
         self.track.path = str(target)
         self.track.doc.path = str(target)
         if self.keysets is not None and self.keysets_dirty:
-            save(self.keysets)
+            save(self.keysets, force=force)
             self.keysets_dirty = False
         self.history.mark_saved()
         self.track_is_new = self._restored = False

@@ -80,6 +80,8 @@ def read_folder(
             except OSError:
                 is_dir, link = False, False
             group = group_of(de.name, is_dir)
+            if not show_all and de.name.startswith(".") and de.name.endswith(".track.lock"):
+                continue  # an open editor's lock (soundsync_tui/lockfile.py): not a file of yours
             if not show_all and (de.name.startswith(".") or group == "other"):
                 hidden += 1
                 continue

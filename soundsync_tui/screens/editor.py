@@ -103,6 +103,10 @@ class EditorScreen(Screen):
         self.playback.start()
         self._fit_layout(self.size.width, self.size.height)
         self.call_after_refresh(self._mount_side)
+        from . import conflict  # the file guards: lock, journals, changes on disk
+
+        conflict.watch_disk(self)
+        self.call_after_refresh(conflict.on_open, self)
 
     def on_resize(self, event: events.Resize) -> None:
         self._fit_layout(event.size.width, event.size.height)
@@ -443,9 +447,17 @@ class EditorScreen(Screen):
     def action_save(self) -> None:
         self._save()
 
-    def _save(self) -> bool:
+    def _save(self, then=None) -> bool:
+        """Save; a file changed on disk or read-only asks first (conflict.py),
+        and ``then`` runs once that save is done."""
         ok = self.services.save()
         self.changed(follow=False)
+        if ok:
+            self.services.claim_lock()  # a new track has a file now
+        elif self.services.conflict is not None:
+            from .conflict import resolve_save
+
+            resolve_save(self, then)
         return ok
 
     def action_open(self) -> None:
@@ -477,7 +489,7 @@ class EditorScreen(Screen):
 
         def done(choice):
             if choice == "save":
-                if self._save():
+                if self._save(then=self._quit):
                     self._quit()
             elif choice == "discard":
                 self._quit()

@@ -1,0 +1,202 @@
+"""The edit log: what each applied edit changed, as the lines of the file it
+replaced, so the edits can be replayed onto another version of the file (one
+changed behind the editor's back, or the saved file after a crash).  No
+Textual import.
+
+A :class:`Hunk` is one edit's effect: at line ``at`` (0-based) of the text
+before it, the lines ``old`` became ``new``; ``before`` and ``after`` are up
+to :data:`CONTEXT` lines around it, so that :func:`replay` finds the place
+again in a file whose other lines moved.  :class:`EditLog` turns each new
+state of the document into a hunk (the common first and last lines are cut
+off, so an edit of one event is a hunk of one line); an undo that exactly
+reverts the last hunk removes it instead.
+
+:func:`replay` applies hunks in order, each where its old lines and context
+are found nearest to where they were; a hunk whose lines are not found (the
+other change touched them) is a conflict, named by its label.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+
+CONTEXT = 2  # lines kept on each side of a hunk (see _CONTEXTS)
+
+
+def split_lines(text: str) -> list[str]:
+    """``text`` cut after each ``\\n`` only (``str.splitlines`` also cuts at
+    form feeds, U+2028 …, which are text inside a line here)."""
+    parts = text.split("\n")
+    lines = [p + "\n" for p in parts[:-1]]
+    if parts[-1]:
+        lines.append(parts[-1])
+    return lines
+
+
+def as_text(data: bytes) -> str:
+    return data.decode("utf-8", "surrogateescape")
+
+
+def as_bytes(text: str) -> bytes:
+    return text.encode("utf-8", "surrogateescape")
+
+
+@dataclass
+class Hunk:
+    at: int
+    old: list[str]
+    new: list[str]
+    before: list[str] = field(default_factory=list)
+    after: list[str] = field(default_factory=list)
+    label: str = "edit"
+
+    def to_json(self) -> dict:
+        return {
+            "label": self.label,
+            "at": self.at,
+            "old": self.old,
+            "new": self.new,
+            "before": self.before,
+            "after": self.after,
+        }
+
+    @classmethod
+    def from_json(cls, d: dict) -> Hunk:
+        lines = [d.get(k, []) for k in ("old", "new", "before", "after")]
+        if not isinstance(d.get("at"), int) or not all(
+            isinstance(x, list) and all(isinstance(s, str) for s in x) for x in lines
+        ):
+            raise ValueError("not a hunk")
+        return cls(int(d["at"]), *lines, label=str(d.get("label", "edit")))
+
+    def inverts(self, other: Hunk) -> bool:
+        """``self`` undoes ``other`` exactly (applied right after it)."""
+        return self.at == other.at and self.old == other.new and self.new == other.old
+
+
+def hunk_between(old: list[str], new: list[str], label: str = "edit") -> Hunk | None:
+    """The one hunk that turns ``old`` into ``new`` (None: the same lines)."""
+    n, m = len(old), len(new)
+    start = 0
+    while start < n and start < m and old[start] == new[start]:
+        start += 1
+    if start == n == m:
+        return None
+    end = 0
+    while end < n - start and end < m - start and old[n - 1 - end] == new[m - 1 - end]:
+        end += 1
+    return Hunk(
+        start,
+        old[start : n - end],
+        new[start : m - end],
+        old[max(0, start - CONTEXT) : start],
+        old[n - end : n - end + CONTEXT],
+        label,
+    )
+
+
+class EditLog:
+    """The hunks of the edits since ``base`` (the text loaded or last saved)."""
+
+    def __init__(self, base: str):
+        self.reset(base)
+
+    def reset(self, base: str, hunks: list[Hunk] | None = None) -> None:
+        self.base = base
+        self.hunks: list[Hunk] = list(hunks or [])
+        self._lines = split_lines(base)
+        if self.hunks:
+            self._lines = replay(self._lines, self.hunks)[0]
+
+    def record(self, text: str, label: str) -> tuple[str, Hunk | None]:
+        """The document is now ``text``: ``("add", hunk)``, ``("pop", last)`` (an
+        undo of the last hunk) or ``("none", None)``."""
+        lines = split_lines(text)
+        hunk = hunk_between(self._lines, lines, label)
+        self._lines = lines
+        if hunk is None:
+            return "none", None
+        if self.hunks and hunk.inverts(self.hunks[-1]):
+            return "pop", self.hunks.pop()
+        self.hunks.append(hunk)
+        return "add", hunk
+
+
+def _find(lines: list[str], pattern: list[str], near: int) -> int | None:
+    """The start of ``pattern`` in ``lines`` nearest to ``near``."""
+    if not pattern:
+        return max(0, min(near, len(lines)))
+    size, top = len(pattern), len(lines) - len(pattern)
+    near = max(0, min(near, top))
+    for d in range(max(near, top - near) + 1):
+        for p in (near - d, near + d) if d else (near,):
+            if 0 <= p <= top and lines[p : p + size] == pattern:
+                return p
+    return None
+
+
+# (lines of context before, after) tried in turn: all of it, then less, then
+# one side only (the other side's lines were changed by someone else)
+_CONTEXTS = [(2, 2), (1, 1), (0, 2), (2, 0), (0, 1), (1, 0), (0, 0)]
+
+
+def _place(lines: list[str], hunk: Hunk, near: int) -> int | None:
+    """Where ``hunk``'s old lines start in ``lines``: found with all its context,
+    then with less (an insertion needs at least one line of context, unless it
+    was made in an empty file)."""
+    for nb, na in _CONTEXTS:
+        before = hunk.before[len(hunk.before) - nb :] if nb else []
+        pattern = before + hunk.old + hunk.after[:na]
+        if not pattern:
+            if hunk.before or hunk.after:
+                return None
+            return max(0, min(near, len(lines)))
+        p = _find(lines, pattern, near - len(before))
+        if p is not None:
+            return p + len(before)
+    return None
+
+
+def replay(lines: list[str], hunks: list[Hunk]) -> tuple[list[str], list[Hunk], list[Hunk]]:
+    """Apply ``hunks`` in order onto ``lines``.
+
+    Returns
+    -------
+    (lines, applied, conflicts)
+        The new lines; the hunks applied, re-targeted to where they went (their
+        ``at`` and context as in the result's history); those that did not apply.
+    """
+    lines = list(lines)
+    applied: list[Hunk] = []
+    conflicts: list[Hunk] = []
+    drift = 0
+    for hunk in hunks:
+        at = _place(lines, hunk, hunk.at + drift)
+        if at is None:
+            conflicts.append(hunk)
+            continue
+        drift = at - hunk.at
+        placed = Hunk(
+            at,
+            list(hunk.old),
+            list(hunk.new),
+            lines[max(0, at - CONTEXT) : at],
+            lines[at + len(hunk.old) : at + len(hunk.old) + CONTEXT],
+            hunk.label,
+        )
+        lines[at : at + len(hunk.old)] = hunk.new
+        applied.append(placed)
+    return lines, applied, conflicts
+
+
+def unified_diff(on_disk: str, ours: str, name: str) -> str:
+    """The difference between the file on disk and what a save would write."""
+    return "".join(
+        difflib.unified_diff(
+            split_lines(on_disk),
+            split_lines(ours),
+            f"{name} (on disk)",
+            f"{name} (yours, unsaved)",
+        )
+    )
