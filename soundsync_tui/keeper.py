@@ -217,6 +217,10 @@ class Keeper:
         self.lock = TrackLock(s.track.path, self.started)
         return self.lock.acquire()
 
+    def release_lock(self) -> None:
+        if self.lock is not None:
+            self.lock.release()
+
     def close(self) -> None:
         """A clean quit (or another file opened): no journal kept, the lock gone."""
         if self.journal is not None:

@@ -60,6 +60,7 @@ class Recovery:
         self.session = None
         self.idle, self.longest, self.clock = idle, longest, clock
         self.on_term = None  # set by the running app: ask it to exit (from the signal handler)
+        self.on_signal = None  # set by the services: the editor ends (its lock is removed)
         self._first_unwritten: float | None = None  # clock time of the oldest edit not in the copy
         self._generation = 0  # bumped by discard: a write taken before it is dropped
         self._taken = self._stored = 0  # numbers of copies taken / last written (in order)
@@ -202,6 +203,11 @@ class Recovery:
             try:
                 self.write(self.session)
             except Exception:  # dying anyway; the copy is best effort
+                pass
+            try:
+                if self.on_signal is not None:
+                    self.on_signal()
+            except Exception:
                 pass
             if signum == signal.SIGTERM and not terminated and self.on_term is not None:
                 terminated.append(signum)

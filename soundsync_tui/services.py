@@ -168,6 +168,8 @@ class Services:
 
     def claim_lock(self):
         """Lock the track: the other live editor holding it (a lockfile.Holder), if any."""
+        if self.recovery is not None:  # SIGHUP/SIGTERM: this editor ends, its lock goes
+            self.recovery.on_signal = self.keeper.release_lock
         return self.keeper.claim_lock()
 
     # -- save --------------------------------------------------------------------
