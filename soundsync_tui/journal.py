@@ -115,9 +115,11 @@ class Found:
 
         n = len(self.hunks)
         when = time.strftime("%H:%M", time.localtime(self.stopped))
+        labels = [shown(h.label, 40) for h in self.hunks[-3:]]
+        last = ("…, " if n > 3 else "") + ", ".join(labels)
         return (
             f"{n} unsaved edit{'s' if n != 1 else ''} of {shown(track_name)} from an editor that "
-            f"stopped at {when} (pid {self.pid}): restore?"
+            f"stopped at {when} (pid {self.pid}; {last}): restore?"
         )
 
 

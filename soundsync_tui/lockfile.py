@@ -35,6 +35,22 @@ def alive(pid: int) -> bool:
     return True
 
 
+def process_start(pid: int) -> float | None:
+    """When process ``pid`` started (seconds since the epoch), where the system
+    says (Linux ``/proc``); None elsewhere or when it cannot be read."""
+    try:
+        stat_line = Path(f"/proc/{pid}/stat").read_text()
+        ticks = int(stat_line.rsplit(")", 1)[1].split()[19])
+        boot = next(
+            float(line.split()[1])
+            for line in Path("/proc/stat").read_text().splitlines()
+            if line.startswith("btime ")
+        )
+        return boot + ticks / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError, StopIteration):
+        return None
+
+
 @dataclass(frozen=True)
 class Holder:
     pid: int
@@ -47,9 +63,15 @@ class Holder:
 
     @property
     def stale(self) -> bool:
-        """Left by a process of this host that is gone (another host's lock is
-        never stale: its process cannot be seen from here)."""
-        return self.host == socket.gethostname() and not alive(self.pid)
+        """Left by a process of this host that is gone, or whose pid a later
+        process has now (another host's lock is never stale: its process
+        cannot be seen from here)."""
+        if self.host != socket.gethostname():
+            return False
+        if not alive(self.pid):
+            return True
+        start = process_start(self.pid)
+        return start is not None and start > self.started + 2.0  # the pid was reused
 
     def describe(self, track_name: str) -> str:
         since = time.strftime("%H:%M", time.localtime(self.started))

@@ -165,8 +165,9 @@ async def test_focus_back_finds_a_change_on_disk(demo):
         assert not isinstance(app.screen, ConflictDialog)
 
 
-def _write_lock(track, pid):
-    data = {"pid": pid, "host": socket.gethostname(), "started": time.time() - 60}
+def _write_lock(track, pid, started=None):
+    started = time.time() if started is None else started
+    data = {"pid": pid, "host": socket.gethostname(), "started": started}
     lock_path(track).write_text(json.dumps(data))
 
 
@@ -205,3 +206,19 @@ async def test_a_stale_lock_is_taken_over_silently_and_removed_on_quit(demo):
         await pilot.press("q")
         await pilot.pause()
     assert not lock_path(demo).exists()
+
+
+async def test_a_lock_whose_pid_a_later_process_has_is_taken_over(demo):
+    """The pid is alive, but its process started after the lock was written:
+    the editor that wrote it is gone (its pid was reused)."""
+    other = subprocess.Popen(["sleep", "60"])
+    try:
+        _write_lock(demo, other.pid, started=time.time() - 3600)
+        app, services = make(demo)
+        async with app.run_test(size=(120, 40)) as pilot:
+            await pilot.pause(0.3)
+            assert not app.screen.query("#edit")
+            assert json.loads(lock_path(demo).read_text())["pid"] == os.getpid()
+    finally:
+        other.kill()
+        other.wait()

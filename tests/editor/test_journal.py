@@ -144,6 +144,7 @@ async def test_a_gone_editors_journal_is_offered_and_restored(demo):
         assert await _until(pilot, lambda: app.screen.query("#restore"))
         question = str(app.screen.query_one("Label").render())
         assert "2 unsaved edits of frog.track from an editor that stopped at" in question
+        assert "insert closed at 1, insert closed at 3): restore?" in question
         await pilot.pause(0.1)
         await pilot.click("#restore")
         assert await _until(pilot, lambda: "restored 2 edits" in services.session.message)
