@@ -13,7 +13,7 @@ import os
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical, VerticalScroll
-from textual.widgets import Button, Label, Static
+from textual.widgets import Button, Static
 
 from ..external import CHANGED, DELETED
 from ..model.text import shown, shown_lines
@@ -29,9 +29,11 @@ class ConflictDialog(_Dialog):
     DEFAULT_CSS = (
         DIALOG_CSS.format(name="ConflictDialog")
         + """
-    ConflictDialog > Vertical { max-width: 100; }
-    ConflictDialog #diff { height: auto; max-height: 20; width: 96; display: none; }
+    ConflictDialog > Vertical { width: 100; max-width: 100%; }
+    ConflictDialog #question { width: 100%; }
+    ConflictDialog #diff { height: auto; max-height: 20; width: 100%; display: none; }
     ConflictDialog #diff.-shown { display: block; }
+    ConflictDialog #diff-text { width: auto; text-wrap: nowrap; }
     """
     )
 
@@ -41,7 +43,7 @@ class ConflictDialog(_Dialog):
 
     def compose(self) -> ComposeResult:
         with Vertical():
-            yield Label(Text(shown_lines(self.question)))
+            yield Static(Text(shown_lines(self.question)), id="question")
             with VerticalScroll(id="diff"):
                 yield Static(Text(""), id="diff-text")
             with Horizontal():
