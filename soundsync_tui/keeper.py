@@ -163,6 +163,23 @@ class Keeper:
         return len(applied), labels
 
     # -- journals of other editors ------------------------------------------------------
+    def _journal_result(self, found: Found) -> bytes | None:
+        """What ``found`` makes of the file, when it was made on the file as
+        this editor loaded it (else None: it cannot be said exactly)."""
+        if found.base != (self.disk.digest if self.disk is not None else None):
+            return None
+        return as_bytes("".join(replay(split_lines(self.log.base), found.hunks)[0]))
+
+    def forget_journals_like(self, copy: bytes) -> None:
+        """A recovery copy was given up: the gone editors' journals that would
+        restore the same text go with it."""
+        if self.journal_folder is None or not _named(self.session.track.path):
+            return
+        for found in journals_for(self.journal_folder, self.session.track.path):
+            if self._journal_result(found) == copy:
+                with contextlib.suppress(OSError):
+                    found.path.unlink()
+
     def pending_journals(self, copy: bytes | None = None) -> list[Found]:
         """The journals of this track left by editors that are gone, that would
         restore something this editor does not have (one that only repeats the
@@ -171,19 +188,17 @@ class Keeper:
         if self.journal_folder is None or not _named(path):
             return []
         out = []
-        here = self.text()
-        base = self.disk.digest if self.disk is not None else None
+        here = as_bytes(self.text())
         for found in journals_for(self.journal_folder, path):
             if found.path in self.declined:
                 continue
-            if found.base == base:
-                result = "".join(replay(split_lines(self.log.base), found.hunks)[0])
-                if result == here:
-                    with contextlib.suppress(OSError):
-                        found.path.unlink()  # nothing this editor has not
-                    continue
-                if copy is not None and as_bytes(result) == copy:
-                    continue
+            result = self._journal_result(found)
+            if result == here:
+                with contextlib.suppress(OSError):
+                    found.path.unlink()  # nothing this editor has not
+                continue
+            if result is not None and result == copy:
+                continue  # the copy's offer asks about these edits
             out.append(found)
         return out
 

@@ -61,6 +61,7 @@ class Recovery:
         self.idle, self.longest, self.clock = idle, longest, clock
         self.on_term = None  # set by the running app: ask it to exit (from the signal handler)
         self.on_signal = None  # set by the services: the editor ends (its lock is removed)
+        self.on_discard = None  # set by the services: journals holding the same edits go too
         self._first_unwritten: float | None = None  # clock time of the oldest edit not in the copy
         self._generation = 0  # bumped by discard: a write taken before it is dropped
         self._taken = self._stored = 0  # numbers of copies taken / last written (in order)
@@ -146,6 +147,9 @@ class Recovery:
             return self.write_taken(taken) if taken is not None else None
 
     def discard(self) -> None:
+        """The copy is given up (undone to the saved state, or the user said
+        so): removed, and :attr:`on_discard` told what it held."""
+        data = self.pending()
         with self._lock:
             self._generation += 1
             self._first_unwritten = None
@@ -153,6 +157,9 @@ class Recovery:
                 with contextlib.suppress(OSError):
                     path.unlink()
             self._written.clear()
+        if data is not None and self.on_discard is not None:
+            with contextlib.suppress(Exception):
+                self.on_discard(data)
 
     def restored(self) -> None:
         """The pending copy was restored into this run: it is this run's copy now."""

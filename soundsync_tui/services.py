@@ -170,6 +170,7 @@ class Services:
         """Lock the track: the other live editor holding it (a lockfile.Holder), if any."""
         if self.recovery is not None:  # SIGHUP/SIGTERM: this editor ends, its lock goes
             self.recovery.on_signal = self.keeper.release_lock
+            self.recovery.on_discard = self.keeper.forget_journals_like
         return self.keeper.claim_lock()
 
     # -- save --------------------------------------------------------------------

@@ -168,3 +168,25 @@ async def test_discard_removes_a_gone_editors_journal(demo):
         await pilot.pause()
         assert not services.session.dirty
     assert journals_for(recovery_dir(), str(demo)) == []
+
+
+async def test_a_journal_with_the_copys_edits_is_asked_once_with_the_copy(demo):
+    """A copy written on SIGHUP and the journal of the same editor hold the same
+    edits: only the copy is offered, and discarding it discards the journal."""
+    writer = WRITER.replace(
+        "print(services.keeper.journal.path)",
+        "services.recovery.write(s)\nprint(services.keeper.journal.path)",
+    )
+    subprocess.run([sys.executable, "-c", writer, str(demo)], capture_output=True, check=True)
+    assert len(journals_for(recovery_dir(), str(demo))) == 1
+    app, services = _app(demo)
+    async with app.run_test(size=(120, 40)) as pilot:
+        assert await _until(pilot, lambda: app.screen.query("#discard"))
+        await pilot.pause(0.3)
+        assert len(app.screen_stack) == 2  # one question, not two
+        assert "recovery copy" in str(app.screen.query_one("Label").render())
+        await pilot.click("#discard")
+        await pilot.pause(0.3)
+        assert len(app.screen_stack) == 1 and not services.session.dirty
+    assert journals_for(recovery_dir(), str(demo)) == []
+    assert not services.recovery.path.exists()
