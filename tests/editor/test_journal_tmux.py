@@ -117,6 +117,8 @@ def test_two_editors_keep_their_own_journals(demo, tmp_path):
         assert len({j.pid for j in mine}) == 2  # one journal per editor
         _keys(first, "C-s")
         assert _wait(lambda: "saved frog.track" in _screen(first)), _screen(first)
+        # the second sees the first's save within a few seconds (its timer)
+        assert _wait(lambda: "was changed on disk" in _screen(second), 15), _screen(second)
         # the first one's save removed its own journal only
         [left] = [read_journal(p) for p in (state / "recovery").glob("*.journal")]
         second_pid = _kill_9(second)
