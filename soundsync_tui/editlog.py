@@ -76,22 +76,67 @@ class Hunk:
 
 
 def hunk_between(old: list[str], new: list[str], label: str = "edit") -> Hunk | None:
-    """The one hunk that turns ``old`` into ``new`` (None: the same lines)."""
-    n, m = len(old), len(new)
-    start = 0
-    while start < n and start < m and old[start] == new[start]:
-        start += 1
-    if start == n == m:
+    """The one hunk that turns the lines ``old`` into ``new`` (None: the same)."""
+    return hunk_of("".join(old), "".join(new), label)
+
+
+_CHUNK = 1 << 14
+
+
+def _prefix(a: str, b: str, limit: int) -> int:
+    """The length of the common start of ``a`` and ``b`` (at most ``limit``),
+    compared a chunk at a time (C speed: a long file costs little)."""
+    i = 0
+    while i + _CHUNK <= limit and a[i : i + _CHUNK] == b[i : i + _CHUNK]:
+        i += _CHUNK
+    while i < limit and a[i] == b[i]:
+        i += 1
+    return i
+
+
+def _suffix(a: str, b: str, limit: int) -> int:
+    """The length of the common end of ``a`` and ``b`` (at most ``limit``)."""
+    la, lb, i = len(a), len(b), 0
+    while i + _CHUNK <= limit and a[la - i - _CHUNK : la - i] == b[lb - i - _CHUNK : lb - i]:
+        i += _CHUNK
+    while i < limit and a[la - 1 - i] == b[lb - 1 - i]:
+        i += 1
+    return i
+
+
+def hunk_of(old: str, new: str, label: str = "edit") -> Hunk | None:
+    """The one hunk of whole lines that turns the text ``old`` into ``new``
+    (the common first and last lines cut off), or None when they are the same."""
+    if old == new:
         return None
-    end = 0
-    while end < n - start and end < m - start and old[n - 1 - end] == new[m - 1 - end]:
-        end += 1
+    p = _prefix(old, new, min(len(old), len(new)))
+    start = old.rfind("\n", 0, p) + 1  # the first line that differs
+    s = _suffix(old, new, min(len(old), len(new)) - start)
+    end_old = len(old) - s
+    while True:  # the common end from a line start in both texts on
+        end_new = len(new) - (len(old) - end_old)
+        if end_old == len(old) or (
+            (end_old == 0 or old[end_old - 1] == "\n")
+            and (end_new == 0 or new[end_new - 1] == "\n")
+        ):
+            break
+        nl = old.find("\n", end_old)
+        end_old = len(old) if nl < 0 else nl + 1
+    first = start
+    for _ in range(CONTEXT):
+        if first == 0:
+            break
+        first = old.rfind("\n", 0, first - 1) + 1
+    last = end_old
+    for _ in range(CONTEXT):
+        nl = old.find("\n", last)
+        last = len(old) if nl < 0 else nl + 1
     return Hunk(
-        start,
-        old[start : n - end],
-        new[start : m - end],
-        old[max(0, start - CONTEXT) : start],
-        old[n - end : n - end + CONTEXT],
+        old.count("\n", 0, start),
+        split_lines(old[start:end_old]),
+        split_lines(new[start:end_new]),
+        split_lines(old[first:start]),
+        split_lines(old[end_old:last]),
         label,
     )
 
@@ -100,21 +145,17 @@ class EditLog:
     """The hunks of the edits since ``base`` (the text loaded or last saved)."""
 
     def __init__(self, base: str):
-        self.reset(base)
+        self.take(base, [], base)
 
-    def reset(self, base: str, hunks: list[Hunk] | None = None) -> None:
-        self.base = base
-        self.hunks: list[Hunk] = list(hunks or [])
-        self._lines = split_lines(base)
-        if self.hunks:
-            self._lines = replay(self._lines, self.hunks)[0]
+    def take(self, base: str, hunks: list[Hunk], text: str) -> None:
+        """The edits are now ``hunks`` on ``base``, the document ``text``."""
+        self.base, self.hunks, self._text = base, list(hunks), text
 
     def record(self, text: str, label: str) -> tuple[str, Hunk | None]:
         """The document is now ``text``: ``("add", hunk)``, ``("pop", last)`` (an
         undo of the last hunk) or ``("none", None)``."""
-        lines = split_lines(text)
-        hunk = hunk_between(self._lines, lines, label)
-        self._lines = lines
+        hunk = hunk_of(self._text, text, label)
+        self._text = text
         if hunk is None:
             return "none", None
         if self.hunks and hunk.inverts(self.hunks[-1]):

@@ -120,13 +120,14 @@ class Keeper:
         if self.lock is not None and self.lock.track != self.session.track.path:
             self.claim_lock()  # saved under another name: the lock moves with it
 
-    def _take(self, lines: list[str], hunks: list[Hunk], base: str | None) -> None:
-        """The document is now ``lines``: the log's edits are ``hunks`` on ``base``."""
+    def _take(self, lines: list[str], hunks: list[Hunk], base: str | None, base_text: str) -> None:
+        """The document is now ``lines``: the log's edits are ``hunks`` on the
+        file ``base_text`` (of hash ``base``)."""
         s = self.session
         from .model.track import parse_track
 
         s.replace_track(parse_track(as_bytes("".join(lines)), s.track.path), unsaved=bool(hunks))
-        self.log.hunks, self.log._lines = list(hunks), list(lines)
+        self.log.take(base_text, hunks, "".join(lines))
         journal = self._journal()
         if journal is not None:
             with contextlib.suppress(OSError):
@@ -145,7 +146,6 @@ class Keeper:
         theirs = as_text(data)
         lines, applied, conflicts = replay(split_lines(theirs), self.log.hunks)
         self.disk = disk
-        self.log.base = theirs
         labels = [h.label for h in conflicts]
         ks = s.keysets
         if self.keyset_disk is not None and ks is not None:
@@ -159,7 +159,7 @@ class Keeper:
                 with contextlib.suppress(OSError):
                     s.keysets = load_keyset(ks.path)
                     self.keyset_disk = now
-        self._take(lines, applied, disk.digest)
+        self._take(lines, applied, disk.digest, theirs)
         return len(applied), labels
 
     # -- journals of other editors ------------------------------------------------------
@@ -207,7 +207,8 @@ class Keeper:
         then this editor's to remove.  ``(edits restored, labels not restored)``."""
         self.record("unsaved changes")
         lines, applied, conflicts = replay(split_lines(self.text()), found.hunks)
-        self._take(lines, self.log.hunks + applied, self.disk.digest if self.disk else None)
+        digest = self.disk.digest if self.disk else None
+        self._take(lines, self.log.hunks + applied, digest, self.log.base)
         with contextlib.suppress(OSError):
             found.path.unlink()
         return len(applied), [h.label for h in conflicts]

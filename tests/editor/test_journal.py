@@ -190,3 +190,45 @@ async def test_a_journal_with_the_copys_edits_is_asked_once_with_the_copy(demo):
         assert len(app.screen_stack) == 1 and not services.session.dirty
     assert journals_for(recovery_dir(), str(demo)) == []
     assert not services.recovery.path.exists()
+
+
+def test_hunks_are_the_changed_whole_lines(monkeypatch):
+    """The fast (chunked) comparison finds the same hunk as a line-by-line one,
+    whatever the text (lines without an end, edits inside a line)."""
+    import random
+
+    from soundsync_tui import editlog
+
+    def by_lines(old, new):
+        o, n = split_lines(old), split_lines(new)
+        a = 0
+        while a < len(o) and a < len(n) and o[a] == n[a]:
+            a += 1
+        e = 0
+        while e < len(o) - a and e < len(n) - a and o[-1 - e] == n[-1 - e]:
+            e += 1
+        return (a, o[a : len(o) - e], n[a : len(n) - e], o[max(0, a - 2) : a], o[len(o) - e :][:2])
+
+    rnd = random.Random(10)
+    for chunk in (3, 1 << 14):
+        monkeypatch.setattr(editlog, "_CHUNK", chunk)
+        for _ in range(3000):
+            pieces = ("a", "b", "ab", "", "x y")
+            old = "".join(
+                rnd.choice(pieces) + rnd.choice(("\n", "\n", "")) for _ in range(rnd.randint(0, 12))
+            )
+            new = list(old)
+            for _ in range(rnd.randint(1, 3)):
+                i = rnd.randint(0, len(new))
+                if rnd.random() < 0.5 and new:
+                    del new[min(i, len(new) - 1)]
+                else:
+                    new.insert(i, rnd.choice("ab\n"))
+            new = "".join(new)
+            hunk = editlog.hunk_of(old, new)
+            if old == new:
+                assert hunk is None
+                continue
+            assert (hunk.at, hunk.old, hunk.new, hunk.before, hunk.after) == by_lines(old, new)
+            lines, applied, conflicts = replay(split_lines(old), [hunk])
+            assert "".join(lines) == new and not conflicts
