@@ -19,7 +19,9 @@ from .model.text import shown
 
 
 def lock_path(track_path) -> Path:
-    track = Path(os.path.abspath(track_path))
+    """``.NAME.lock`` beside the file itself (a symlink's target: every name
+    of the track finds the same lock)."""
+    track = Path(os.path.realpath(track_path))
     return track.with_name(f".{track.name}.lock")
 
 

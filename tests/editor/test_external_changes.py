@@ -222,3 +222,18 @@ async def test_a_lock_whose_pid_a_later_process_has_is_taken_over(demo):
     finally:
         other.kill()
         other.wait()
+
+
+async def test_a_track_opened_through_a_symlink_finds_the_same_lock(demo):
+    other = subprocess.Popen(["sleep", "60"])
+    try:
+        link = demo.parent / "link.track"
+        link.symlink_to(demo.name)
+        _write_lock(demo, other.pid)
+        assert lock_path(link) == lock_path(demo)
+        app, services = make(link)
+        async with app.run_test(size=(120, 40)) as pilot:
+            assert await _until(pilot, lambda: app.screen.query("#edit"))
+    finally:
+        other.kill()
+        other.wait()
