@@ -237,3 +237,25 @@ async def test_a_track_opened_through_a_symlink_finds_the_same_lock(demo):
     finally:
         other.kill()
         other.wait()
+
+
+def test_a_keyset_file_changed_on_disk_is_not_overwritten_either(demo):
+    """The keyset file is written with the track when its recognizer settings
+    changed: a change of it behind the editor's back stops the save too."""
+    from soundsync_tui.external import CHANGED
+    from soundsync_tui.loading import load_session
+
+    services = load_session([str(demo), "--no-audio"])
+    s = services.session
+    keyset = demo.parent / "frog.keyset"
+    assert s.keysets is not None and s.keysets.path == str(keyset)
+    s.keysets_dirty = True  # as after a recognizer's settings were changed
+    theirs = keyset.read_bytes() + b"# theirs\n"
+    subprocess.run(
+        [sys.executable, "-c", f"open({str(keyset)!r}, 'ab').write(b'# theirs\\n')"], check=True
+    )
+    assert not services.save()
+    assert services.conflict == CHANGED and keyset.read_bytes() == theirs
+    assert "-# theirs" in services.compare().splitlines()
+    assert services.save(overwrite=True)
+    assert b"# theirs" not in keyset.read_bytes()
