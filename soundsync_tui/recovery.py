@@ -11,8 +11,10 @@ A copy is written
 * when the SSH link drops (SIGHUP) or the editor is terminated (SIGTERM),
   from the signal handler (:meth:`Recovery.guard`).
 
-It is removed when the track is saved, when the edits are undone back to the
-saved state, and on a clean quit.  kill -9 leaves the last periodic copy."""
+It is removed when the track is saved (this run's copy only), when the edits
+are undone back to the saved state, and on a clean quit.  kill -9 leaves the
+last periodic copy, and the edit journal (journal.py), which has every edit.
+Copies are private: mode 0600 in a 0700 folder."""
 
 from __future__ import annotations
 
@@ -24,6 +26,7 @@ import threading
 import time
 from pathlib import Path
 
+from .journal import private_dir
 from .model.blockfile import dump_bytes
 from .model.save import atomic_write
 
@@ -57,6 +60,8 @@ class Recovery:
         self.session = None
         self.idle, self.longest, self.clock = idle, longest, clock
         self.on_term = None  # set by the running app: ask it to exit (from the signal handler)
+        self.on_signal = None  # set by the services: the editor ends (its lock is removed)
+        self.on_discard = None  # set by the services: journals holding the same edits go too
         self._first_unwritten: float | None = None  # clock time of the oldest edit not in the copy
         self._generation = 0  # bumped by discard: a write taken before it is dropped
         self._taken = self._stored = 0  # numbers of copies taken / last written (in order)
@@ -123,7 +128,12 @@ class Recovery:
         with self._lock:
             if generation != self._generation or self._closed or number <= self._stored:
                 return None
-            path.parent.mkdir(parents=True, exist_ok=True)
+            private_dir(path.parent)
+            fd = os.open(path, os.O_WRONLY | os.O_CREAT, 0o600)  # atomic_write keeps the mode
+            try:
+                os.fchmod(fd, 0o600)
+            finally:
+                os.close(fd)
             atomic_write(path, data)
             self._stored = number
             self._written.add(path)
@@ -137,6 +147,9 @@ class Recovery:
             return self.write_taken(taken) if taken is not None else None
 
     def discard(self) -> None:
+        """The copy is given up (undone to the saved state, or the user said
+        so): removed, and :attr:`on_discard` told what it held."""
+        data = self.pending()
         with self._lock:
             self._generation += 1
             self._first_unwritten = None
@@ -144,14 +157,25 @@ class Recovery:
                 with contextlib.suppress(OSError):
                     path.unlink()
             self._written.clear()
+        if data is not None and self.on_discard is not None:
+            with contextlib.suppress(Exception):
+                self.on_discard(data)
 
     def restored(self) -> None:
         """The pending copy was restored into this run: it is this run's copy now."""
         self._written.add(self.path)
 
     def saved(self, session) -> None:
+        """Saved: this run's copies go (another editor's copy of the file stays:
+        its edits are not in this save)."""
         self.session = session
-        self.discard()
+        with self._lock:
+            self._generation += 1
+            self._first_unwritten = None
+            for path in self._written:
+                with contextlib.suppress(OSError):
+                    path.unlink()
+            self._written.clear()
 
     def quit(self) -> None:
         """A clean quit: this run's copy is removed, none is written after.  A copy
@@ -186,6 +210,11 @@ class Recovery:
             try:
                 self.write(self.session)
             except Exception:  # dying anyway; the copy is best effort
+                pass
+            try:
+                if self.on_signal is not None:
+                    self.on_signal()
+            except Exception:
                 pass
             if signum == signal.SIGTERM and not terminated and self.on_term is not None:
                 terminated.append(signum)
