@@ -341,6 +341,7 @@ def keep_order(kt: Keytrack, events: list, delta: float, *, clamp: bool = False)
             room, mover, blocker = gap, e, items[i]
     if blocker is None:
         return delta, None
+    assert mover is not None  # set with the blocker
     direction = "later" if delta > 0 else "earlier"
     stop = blocker.frame - 1 if delta > 0 else blocker.frame + 1
     if room <= 0:

@@ -24,7 +24,7 @@ THEIRS = b"event 30 stomp flat 1.0"  # added in foot by the other process
 
 def _event_add(track, *args):
     subprocess.run(
-        [sys.executable, "-m", "soundsync_tui", "event", "add", str(track), *args],
+        [sys.executable, "-m", "soundsync_tui", "event", "add", "--replace", str(track), *args],
         check=True,
         capture_output=True,
     )
