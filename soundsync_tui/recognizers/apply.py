@@ -37,7 +37,10 @@ def plan_events(
     track; a match at frame ``f`` of the sound lands at ``f + offset``).
 
     The pose held at ``start`` (from an earlier match) is written at ``start``, so the
-    range looks as recognized from its first frame.
+    range looks as recognized from its first frame.  Consecutive matches that come
+    to the same key with the same value (targets linked to one key: ``B``, ``C`` and
+    ``H`` all to ``head.open``) make one event, the first: the pose does not change,
+    so an animator would not keep the others.
     """
     if smooth not in SMOOTH_TYPES:
         raise RecognizerError(f"smooth must be one of {', '.join(SMOOTH_TYPES)}, not {smooth!r}")
@@ -64,7 +67,17 @@ def plan_events(
         events = plan[keyset]
         if not events or events[0][0] != start:
             events.insert(0, (start, *event[1:]))
-    return plan
+    return {keyset: _changes(events) for keyset, events in plan.items()}
+
+
+def _changes(events: list[tuple[int, str, str, float]]) -> list[tuple[int, str, str, float]]:
+    """``events`` (in frame order) without those repeating the previous one's key and
+    value."""
+    out: list[tuple[int, str, str, float]] = []
+    for event in events:
+        if not out or (out[-1][1], out[-1][3]) != (event[1], event[3]):
+            out.append(event)
+    return out
 
 
 def result_edit(

@@ -9,7 +9,7 @@ import numpy as np
 from soundsync_tui.model.timing import frames_in
 
 from .base import Match
-from .rules import Rules, apply_rules, frame_shapes, frames_to_matches
+from .rules import CLOSED, Rules, apply_rules, frame_shapes, frames_to_matches
 from .shapes import REST
 from .signal import frame_rms
 
@@ -60,15 +60,18 @@ def shapes_from_frames(
 ) -> list[Match]:
     """Per-frame shapes to matches: corrected by loudness (quiet frames are pauses;
     a pause over sound is speech; ``reference`` as for :func:`loudness_db`), then
-    the animation rules."""
+    the animation rules.  A quiet frame of the closed shape stays closed: the lips
+    shut on a P, B or M silence the sound, which must not make it a pause."""
     rules = Rules.from_settings(settings)
     frames = list(frames)
     rest, filler = REST[rules.shape_set], FILLER[rules.shape_set]
+    closed = CLOSED[rules.shape_set]
     db = loudness_db(mono, rate, fps, reference)
     threshold = float(settings.get("silence_db", -38.0))
     for f in range(min(len(frames), len(db))):
         if db[f] < threshold:
-            frames[f] = rest
+            if frames[f] != closed:
+                frames[f] = rest
         elif frames[f] == rest:
             frames[f] = filler
     frames = apply_rules(frames, rules)

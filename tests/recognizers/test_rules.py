@@ -83,8 +83,12 @@ SHAPES = st.lists(st.sampled_from(list("ABCDX")), min_size=1, max_size=60)
 def test_minimum_hold_holds_every_shape_but_the_first(frames, hold):
     out = apply_rules(frames, rules(min_hold=hold, short_pause=0, long_pause=0))
     assert len(out) == len(frames)
-    runs = [len(list(g)) for _, g in __import__("itertools").groupby(out)]
-    assert all(r >= hold for r in runs[1:])
+    runs = [(s, len(list(g))) for s, g in __import__("itertools").groupby(out)]
+    # a closure ending a sound too short to hold it after the first shape is kept short
+    last_closure = runs[-1][0] == "A" and len(frames) <= hold and len(runs) > 1
+    assert all(r >= hold for _, r in runs[1 : len(runs) - last_closure])
+    # and a bilabial closure is never dropped
+    assert ("A" in out) == ("A" in frames)
 
 
 @settings(max_examples=200, deadline=None)
