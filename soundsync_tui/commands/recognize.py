@@ -3,19 +3,20 @@ over sound files and write a track per sound.
 
 Links and settings come from the keyset file's ``begin recognizer NAME`` block,
 overridden by ``--link TARGET=KEYSET.KEY`` and ``--set SETTING=VALUE``.  Files
-run in parallel over a process pool (``-j N``); each reports its own line, and
-one failing file does not stop the others.  Each sound is one
-:class:`~soundsync_tui.recognizers.request.Request` over the whole sound, read a few
-seconds at a time.
+run in parallel over a process pool (``-j N``: spawned workers, each loading the
+recognizer once, with the cores' numeric threads shared among them) or on a Dask
+distributed cluster (``--executor dask --scheduler ADDRESS``); each reports its own
+line, and one failing file does not stop the others.  A long batch shows a progress
+bar with its ETA on a terminal and can be resumed (``--skip-existing``).  Each sound
+is one :class:`~soundsync_tui.recognizers.request.Request` over the whole sound,
+read a few seconds at a time (:mod:`soundsync_tui.recognizers.batch`); the tracks
+are the same byte for byte wherever they are made.
 """
 
 from __future__ import annotations
 
 import os
 import sys
-import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
 from pathlib import Path
 
 from soundsync_tui.cli import UsageError
@@ -78,21 +79,27 @@ def add_arguments(parser) -> None:
         type=int,
         default=1,
         metavar="N",
-        help="sounds processed in parallel (default 1; 0 = one per core)",
+        help="sounds processed in parallel (default 1, in this process; 0 = one per core)",
     )
-    parser.add_argument("--force", action="store_true", help="overwrite existing track files")
-
-
-@dataclass(frozen=True)
-class _Job:
-    sound: str
-    output: str
-    text_path: str | None
-    name: str
-    settings: dict
-    links: tuple
-    fps: float
-    force: bool
+    existing = parser.add_mutually_exclusive_group()
+    existing.add_argument("--force", action="store_true", help="overwrite existing track files")
+    existing.add_argument(
+        "--skip-existing",
+        action="store_true",
+        help="skip (and count) the sounds whose track already exists: resumes a batch",
+    )
+    parser.add_argument(
+        "--executor",
+        choices=("local", "dask"),
+        default="local",
+        help="local: this machine (-j); dask: an existing Dask distributed cluster "
+        "(--scheduler; see docs/batch.md)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="the Dask scheduler's address, e.g. tcp://10.0.0.5:8786 (with --executor dask)",
+    )
 
 
 def _text_for(sound: Path, text: str | None, many: bool) -> str | None:
@@ -183,6 +190,13 @@ def run(args) -> int:
             print(f"{args.keyset}: error: {shown(e)}", file=sys.stderr)
         return 1
 
+    if args.executor == "dask" and not args.scheduler:
+        raise UsageError("--executor dask needs --scheduler ADDRESS (tcp://host:8786)")
+    if args.scheduler and args.executor != "dask":
+        raise UsageError("--scheduler is for --executor dask")
+
+    from soundsync_tui.recognizers.batch import BatchJob
+
     many = len(args.sounds) > 1
     jobs = []
     for s in args.sounds:
@@ -193,32 +207,107 @@ def run(args) -> int:
             folder = Path(args.out_dir) if args.out_dir else sound.parent
             out = folder / (sound.stem + ".track")
         text = _text_for(sound, args.text, many)
-        jobs.append(_Job(str(sound), str(out), text, name, settings, tuple(links), fps, args.force))
+        jobs.append(BatchJob(str(sound), str(out), text, name, settings, tuple(links), fps))
     if args.out_dir:
         Path(args.out_dir).mkdir(parents=True, exist_ok=True)
     outputs = [j.output for j in jobs]
     if len(set(outputs)) != len(outputs):
         raise UsageError("two sounds would write the same track (same name in one folder)")
+    return _run_batch(jobs, args, jobs_n)
 
-    failures = 0
+
+def _run_batch(jobs, args, jobs_n: int) -> int:
+    """Run the jobs whose track may be written (the others are refused or skipped),
+    report a line each (and a progress bar on a terminal), write the tracks."""
+    from soundsync_tui.recognizers import batch
+    from soundsync_tui.recognizers.base import RecognizerError
+
     total = len(jobs)
-    done = 0
-
-    def report(ok: bool, line: str) -> None:
-        nonlocal done, failures
-        done += 1
-        failures += not ok
-        print(f"[{done}/{total}] {line}", file=sys.stdout if ok else sys.stderr, flush=True)
-
-    if jobs_n == 1 or total == 1:
-        for job in jobs:
-            report(*_run_one(job))
+    done = failures = 0
+    todo = []
+    skipped = 0
+    for job in jobs:
+        if not Path(job.output).exists() or args.force:
+            todo.append(job)
+        elif args.skip_existing:
+            skipped += 1
+        else:
+            done += 1
+            failures += 1
+            print(
+                f"[{done}/{total}] {shown(job.sound)}: error: {shown(job.output)} exists "
+                "(use --force to replace it, --skip-existing to keep it)",
+                file=sys.stderr,
+                flush=True,
+            )
+    if skipped:
+        print(f"skipped {skipped} of {total} sounds: their tracks exist", flush=True)
+    total -= skipped
+    if args.executor == "dask":
+        outcomes = batch.run_dask(todo, args.scheduler)
+    elif jobs_n == 1 or len(todo) <= 1:
+        outcomes = batch.run_here(todo)
     else:
-        with ProcessPoolExecutor(max_workers=min(jobs_n, total)) as pool:
-            futures = [pool.submit(_run_one, job) for job in jobs]
-            for fut in as_completed(futures):
-                report(*fut.result())
+        outcomes = batch.run_pool(todo, jobs_n)
+    with _Progress(len(todo)) as bar:
+        try:
+            for job, outcome in outcomes:
+                outcome = batch.write(job, outcome)
+                done += 1
+                failures += not outcome.ok
+                line = f"[{done}/{total}] {outcome.line}"
+                print(line, file=sys.stdout if outcome.ok else sys.stderr, flush=True)
+                bar.advance()
+        except RecognizerError as exc:  # the cluster cannot be used
+            print(f"error: {shown(exc)}", file=sys.stderr)
+            return 1
     return 1 if failures else 0
+
+
+class _Progress:
+    """A progress bar with the ETA on stderr when it is a terminal (Rich's progress;
+    the report lines print above it); nothing otherwise (the lines say it)."""
+
+    def __init__(self, total: int) -> None:
+        self.total = total
+        self.progress = None
+        self.task = None
+
+    def __enter__(self) -> _Progress:
+        if self.total > 1 and sys.stderr.isatty():
+            from rich.console import Console
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TextColumn,
+                TimeElapsedColumn,
+                TimeRemainingColumn,
+            )
+
+            self.progress = Progress(
+                TextColumn("recognizing"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TimeElapsedColumn(),
+                TextColumn("ETA"),
+                TimeRemainingColumn(),
+                console=Console(file=sys.stderr),
+                redirect_stdout=sys.stdout.isatty(),
+                redirect_stderr=True,
+                transient=False,
+            )
+            self.progress.start()
+            self.task = self.progress.add_task("recognizing", total=self.total)
+        return self
+
+    def advance(self) -> None:
+        if self.progress is not None:
+            self.progress.advance(self.task)
+
+    def __exit__(self, *exc) -> None:
+        if self.progress is not None:
+            self.progress.stop()
 
 
 def _list(registry) -> int:
@@ -249,60 +338,3 @@ def _list(registry) -> int:
             line = f"  {st.name} ({kind}, default {st.format(st.default)})"
             print(shown(line + (f": {st.help}" if st.help else "")))
     return 1 if failed else 0
-
-
-def _run_one(job: _Job) -> tuple[bool, str]:
-    """Recognize one sound and write its track; never raises."""
-    try:
-        return _recognize_file(job)
-    except Exception as exc:  # one bad file must not stop the batch
-        return False, f"{shown(job.sound)}: error: {shown(exc)}"
-
-
-def _recognize_file(job: _Job) -> tuple[bool, str]:
-    from soundsync_tui.audio.source import SoundError
-    from soundsync_tui.model import SetRecognizerConfig, new_track, save
-    from soundsync_tui.recognizers.base import RecognizerError
-    from soundsync_tui.recognizers.request import Request
-
-    out = Path(job.output)
-    name = Path(job.sound).name
-    if not name.isprintable() or any(c.isspace() for c in name):
-        return False, (
-            f"{shown(job.sound)}: error: a track file cannot name this sound "
-            "(names cannot hold spaces or control characters); rename the file"
-        )
-    if out.exists() and not job.force:
-        return (
-            False,
-            f"{shown(job.sound)}: error: {shown(out)} exists (use --force to replace it)",
-        )
-    text = None
-    if job.text_path is not None:
-        try:
-            text = Path(job.text_path).read_text(encoding="utf-8", errors="replace")
-        except OSError as exc:
-            return (
-                False,
-                f"{shown(job.text_path)}: error: cannot read the text: {shown(exc.strerror)}",
-            )
-    t0 = time.perf_counter()
-    request = Request(job.name, job.settings, job.links, job.sound, None, job.fps, text)
-    try:
-        plan = request.plan()
-        result = request.run()
-    except RecognizerError as exc:
-        if isinstance(exc.__cause__, SoundError):  # the message names the sound
-            return False, shown(exc)
-        return False, f"{shown(job.sound)}: error: {shown(exc)}"
-    track = new_track(job.fps, sound=name, path=str(out))
-    request.edit(result, track).apply()
-    SetRecognizerConfig(track, job.name, dict(job.settings), list(job.links)).apply()
-    save(track, out)
-    took = time.perf_counter() - t0
-    events = sum(len(kt.events) for kt in track.keytracks)
-    notes = "".join(f"; note: {shown(n)}" for n in result.notes)
-    return True, (
-        f"{shown(job.sound)} -> {shown(out)}: {events} events, {len(track.marks)} marks, "
-        f"{plan.seconds:.1f} s of sound in {took:.2f} s{notes}"
-    )

@@ -1,0 +1,164 @@
+"""Batches: models loaded once per worker, thread pools sized to the cores, the same
+tracks byte for byte in this process, a process pool and a Dask cluster, and a
+batch that can be resumed (issue #14, deliverables 4 and 5)."""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor
+
+import pytest
+import soundfile as sf
+
+from soundsync_tui.cli import main
+from soundsync_tui.recognizers import batch
+from soundsync_tui.recognizers.evaluation.espeak import synthesize
+
+LINES = {
+    "bob": ("Bob, map, pump.", "en-us"),
+    "frog": ("I am the frog.", "en-us+f3"),
+    "sing": ("We sing all night.", "en"),
+}
+VOLUME = ["--link", "closed=head.closed", "--link", "half=head.open", "--link", "extreme=head.wide"]
+DIALOG = [f"--link={t}=mouth.{t}" for t in "ABCDEFGHX"]
+
+
+@pytest.fixture(scope="module")
+def lines(tmp_path_factory):
+    """Three short espeak-ng lines with their transcripts beside them."""
+    folder = tmp_path_factory.mktemp("lines")
+    for stem, (text, voice) in LINES.items():
+        u = synthesize(text, voice=voice)
+        sf.write(folder / f"{stem}.wav", u.samples, u.rate)
+        (folder / f"{stem}.txt").write_text(text)
+    return folder
+
+
+def recognize(lines, keyset, out, recognizer, *extra):
+    links = VOLUME if recognizer == "volume" else DIALOG
+    sounds = [str(lines / f"{stem}.wav") for stem in LINES]
+    args = ["recognize", *sounds, "-r", recognizer, "-k", str(keyset), *links]
+    return main([*args, "-fps", "24", "--out-dir", str(out), *extra])
+
+
+@pytest.fixture
+def keyset(tmp_path, keyset_text):
+    path = tmp_path / "mouth.keyset"
+    path.write_text(keyset_text)
+    return path
+
+
+def tracks(folder):
+    return {p.name: p.read_bytes() for p in sorted(folder.glob("*.track"))}
+
+
+def test_workers_times_threads_never_exceeds_the_cores():
+    assert batch.threads_per_worker(1, 2) == 2
+    assert batch.threads_per_worker(2, 2) == 1
+    assert batch.threads_per_worker(3, 2) == 1
+    assert batch.threads_per_worker(2, 8) == 4
+    assert set(batch.thread_env(3).values()) == {"3"}
+    assert {"OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"} <= set(
+        batch.thread_env(1)
+    )
+
+
+def blas_threads():
+    from threadpoolctl import threadpool_info
+
+    return [pool["num_threads"] for pool in threadpool_info()]
+
+
+def test_a_pool_worker_sizes_its_threads_before_numpy_and_loads_the_recognizer_once():
+    pool = ProcessPoolExecutor(
+        max_workers=1,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=batch.init_worker,
+        initargs=(1, "volume", {}),
+    )
+    with pool:
+        assert pool.submit(os.getenv, "OMP_NUM_THREADS").result() == "1"
+        assert pool.submit(os.getenv, "OPENBLAS_NUM_THREADS").result() == "1"
+        # numpy was imported after the limit: its BLAS runs one thread
+        assert set(pool.submit(blas_threads).result()) <= {1}
+        assert pool.submit(batch.warmed).result() == (1, 1)  # the initializer loaded it
+
+
+@pytest.mark.parametrize("recognizer", ["volume", "dialog"])
+def test_j1_and_j2_write_the_same_tracks_byte_for_byte(lines, keyset, tmp_path, capsys, recognizer):
+    one, two = tmp_path / "one", tmp_path / "two"
+    assert recognize(lines, keyset, one, recognizer, "-j", "1") == 0, capsys.readouterr().err
+    assert recognize(lines, keyset, two, recognizer, "-j", "2") == 0, capsys.readouterr().err
+    a, b = tracks(one), tracks(two)
+    assert sorted(a) == ["bob.track", "frog.track", "sing.track"]
+    assert a == b
+    assert all(b"begin keytrack" in data for data in a.values())
+
+
+def test_skip_existing_resumes_a_batch(lines, keyset, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert recognize(lines, keyset, out, "volume") == 0
+    capsys.readouterr()
+    first = tracks(out)
+    (out / "frog.track").unlink()
+    stamp = (out / "bob.track").stat().st_mtime_ns
+    assert recognize(lines, keyset, out, "volume", "--skip-existing") == 0
+    captured = capsys.readouterr()
+    assert "skipped 2 of 3 sounds" in captured.out
+    assert "[1/1]" in captured.out and "frog.wav" in captured.out and "bob.wav" not in captured.out
+    assert tracks(out) == first
+    assert (out / "bob.track").stat().st_mtime_ns == stamp
+    # without it an existing track is an error per file that names both ways out
+    assert recognize(lines, keyset, out, "volume") == 1
+    err = capsys.readouterr().err
+    assert err.count("exists (use --force to replace it, --skip-existing to keep it)") == 3
+
+
+def test_no_progress_bar_when_stderr_is_not_a_terminal(lines, keyset, tmp_path, capsys):
+    assert recognize(lines, keyset, tmp_path / "out", "volume") == 0
+    captured = capsys.readouterr()
+    assert captured.err == ""
+    assert [line[:5] for line in captured.out.splitlines()] == ["[1/3]", "[2/3]", "[3/3]"]
+
+
+def test_dask_needs_a_scheduler_and_says_when_it_cannot_reach_it(
+    lines, keyset, tmp_path, capsys, monkeypatch
+):
+    pytest.importorskip("distributed")
+    monkeypatch.setattr(batch, "CONNECT_TIMEOUT", 1.0)
+    assert recognize(lines, keyset, tmp_path / "out", "volume", "--executor", "dask") == 2
+    assert "--scheduler" in capsys.readouterr().err
+    rc = recognize(
+        lines, keyset, tmp_path / "out", "volume", "--executor", "dask", "--scheduler",
+        "tcp://127.0.0.1:9",
+    )  # fmt: skip
+    assert rc == 1
+    assert "cannot reach the Dask scheduler" in capsys.readouterr().err
+
+
+def test_a_dask_cluster_writes_the_same_tracks_as_the_local_pool(lines, keyset, tmp_path, capsys):
+    distributed = pytest.importorskip("distributed")
+    local = tmp_path / "local"
+    for recognizer in ("volume", "dialog"):
+        assert recognize(lines, keyset, local / recognizer, recognizer, "-j", "2") == 0
+    with distributed.LocalCluster(
+        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
+    ) as cluster:
+        address = cluster.scheduler_address
+        remote = tmp_path / "dask"
+        for recognizer in ("volume", "dialog"):
+            rc = recognize(
+                lines, keyset, remote / recognizer, recognizer, "--executor", "dask",
+                "--scheduler", address,
+            )  # fmt: skip
+            assert rc == 0, capsys.readouterr().err
+            assert tracks(remote / recognizer) == tracks(local / recognizer)
+            assert len(tracks(local / recognizer)) == 3
+        with distributed.Client(address) as client:
+            caches = client.run(batch.warmed)
+            threads = client.run(lambda: os.environ.get("OMP_NUM_THREADS"))
+    # each worker loaded each recognizer at most once (the cache is keyed by it)
+    assert len(caches) == 2
+    assert all(1 <= size == loads <= 2 for size, loads in caches.values())
+    assert set(threads.values()) == {"1"}  # the nanny's default: one numeric thread
