@@ -36,7 +36,7 @@ from soundsync_tui.recognizers.evaluation.corpus import (
     VOICES,
 )
 from soundsync_tui.recognizers.evaluation.espeak import synthesize
-from soundsync_tui.recognizers.evaluation.scoring import Score, score_matches
+from soundsync_tui.recognizers.evaluation.scoring import Score, change_rates, score_matches
 from soundsync_tui.recognizers.registry import Registry
 from soundsync_tui.recognizers.shapes import RHUBARB, phone_shapes
 
@@ -103,16 +103,21 @@ def main() -> None:
     }
     figures = {}
     scores = {}
+    rates = {}  # name -> [changes proposed, changes in the truth, seconds of speech]
     for name, fn in runs.items():
         fn(utts[0])  # warm-up: decoders are made once per process
         score = Score()
         spent = wall = 0.0
+        rates[name] = [0, 0, 0.0]
         for u in utts:
             t, w = time.process_time(), time.perf_counter()
             matches = fn(u)
             spent += time.process_time() - t
             wall += time.perf_counter() - w
             score.add(score_matches(u, matches, fps))
+            rates[name] = [
+                a + b for a, b in zip(rates[name], change_rates(u, matches, fps), strict=True)
+            ]
         figures[name] = (audio / spent, score, audio / wall)
         scores[name] = score
 
@@ -130,6 +135,12 @@ def main() -> None:
         s = scores[name]
         print(f"{name}_accuracy_{f}fps {s.accuracy:.3f}")
         print(f"{name}_exact_accuracy_{f}fps {s.exact_accuracy:.3f}")
+    for name in ("phoneme", "dialog", "baseline_allphone"):
+        made, truth, speech = rates[name]
+        print(
+            f"{name}_events_per_second_of_speech {made / speech:.2f}  "
+            f"(the truth's shape changes per second: {truth / speech:.2f})"
+        )
     g = scores["dialog_garbled"]
     print(f"dialog_accuracy_{f}fps_garbled_text {g.accuracy:.3f}  (a word replaced, one left out)")
     marks_hit = marks_total = 0

@@ -138,3 +138,19 @@ def test_the_demo_run_whole_closes_the_mouth_in_its_silence_with_one_event_per_p
     # frames 12-19 are digital silence between "Ribbit." and "I"
     assert (12, "closed") in events
     assert all(a[1] != b[1] for a, b in zip(events, events[1:], strict=False))
+
+
+def test_change_rates_count_shape_changes_per_second_of_speech():
+    from soundsync_tui.recognizers.evaluation.espeak import PhonemeSegment, Utterance
+    from soundsync_tui.recognizers.evaluation.scoring import change_rates
+
+    # at 10 fps: a pause, "m" (A) 0.2-0.4, "A:" (D) 0.4-0.8, a pause to 1.0
+    phones = [("_", 0.0, 0.2), ("m", 0.2, 0.4), ("A:", 0.4, 0.8), ("_", 0.8, 1.0)]
+    utt = Utterance(
+        "ma", np.zeros(16000, np.float32), 16000, [PhonemeSegment(*p) for p in phones], []
+    )
+    made, truth, speech = change_rates(utt, [Match(0, "X"), Match(2, "A"), Match(4, "D")], 10)
+    assert (made, truth) == (2, 3) and speech == pytest.approx(0.6)
+    # repeated matches of one shape are no change
+    same = [Match(0, "X"), Match(2, "A"), Match(3, "A"), Match(4, "D"), Match(6, "D")]
+    assert change_rates(utt, same, 10)[0] == 2

@@ -162,3 +162,22 @@ def test_a_dask_cluster_writes_the_same_tracks_as_the_local_pool(lines, keyset, 
     assert len(caches) == 2
     assert all(1 <= size == loads <= 2 for size, loads in caches.values())
     assert set(threads.values()) == {"1"}  # the nanny's default: one numeric thread
+
+
+def test_a_progress_bar_with_eta_when_stderr_is_a_terminal(lines, keyset, tmp_path, monkeypatch):
+    import io
+    import sys
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    err, out = Terminal(), io.StringIO()
+    monkeypatch.setattr(sys, "stderr", err)
+    monkeypatch.setattr(sys, "stdout", out)
+    monkeypatch.setenv("COLUMNS", "100")
+    assert recognize(lines, keyset, tmp_path / "out", "volume") == 0
+    shown = err.getvalue()
+    assert "ETA" in shown and "3/3" in shown
+    # the report lines still go to stdout (not a terminal here), one per sound
+    assert [line[:5] for line in out.getvalue().splitlines()] == ["[1/3]", "[2/3]", "[3/3]"]

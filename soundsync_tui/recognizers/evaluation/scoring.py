@@ -99,3 +99,20 @@ def score_matches(utt: Utterance, matches: list[Match], fps: float, shape_set="r
     """Score a recognizer's matches for ``utt`` at ``fps``."""
     truth = reference_frames(utt, fps, shape_set)
     return score(truth, matches_to_frames(matches, len(truth), REST[shape_set]))
+
+
+def change_rates(
+    utt: Utterance, matches: list[Match], fps: float, shape_set="rhubarb"
+) -> tuple[int, int, float]:
+    """``(shape changes proposed, shape changes in the truth, seconds of speech)`` of
+    ``utt``: how busy a recognizer's mouth is beside the truth's (changes from one
+    frame to the next, at ``fps``; speech: espeak-ng's phonemes that are not pauses).
+    Divide by the seconds for events per second of speech."""
+    truth = reference_frames(utt, fps, shape_set)
+    pred = matches_to_frames(matches, len(truth), REST[shape_set])
+
+    def changes(frames: list[str]) -> int:
+        return sum(a != b for a, b in zip(frames, frames[1:], strict=False))
+
+    speech = sum(p.end - p.start for p in utt.phonemes if espeak_to_arpabet(p.name) != "SIL")
+    return changes(pred), changes(truth), speech

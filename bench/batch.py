@@ -1,0 +1,131 @@
+"""Benchmark: batch throughput of ``soundsync-tui recognize`` on short lines.
+
+    python bench/batch.py [--lines 200] [--recognizer dialog] [--jobs 1 2]
+
+Synthesises ``--lines`` espeak-ng lines of 1-3 s (four voices, transcripts beside
+them), then times the whole command (a fresh process each time, models loaded and
+all) with each ``-j`` and prints:
+
+- ``batch_rtf_short_lines``: seconds of audio per second of wall clock with
+  ``-j 1`` (one core: also the figure per core);
+- ``batch_rtf_short_lines_j2`` and per core, and ``batch_scaling_j2_vs_j1`` (wall
+  clock of -j 1 over that of -j 2);
+- the load average (``os.getloadavg``) before each run: the machine may be shared.
+
+The tracks of every ``-j`` are compared byte for byte.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import random
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import soundfile as sf
+
+from soundsync_tui.recognizers.evaluation.corpus import HARVARD, HARVARD_TUNING
+from soundsync_tui.recognizers.evaluation.espeak import synthesize
+
+VOICES = ("en-us", "en-us+f3", "en", "en-us+m3")
+KEYSET = """wire mywirefile 0
+
+begin keyset mouth
+    key A 0
+    key B 1
+    key C 2
+    key D 3
+    key E 4
+    key F 5
+    key G 6
+    key H 7
+    key X 8
+end
+"""
+
+
+def short_lines(n: int, seed: int = 0) -> list[tuple[str, str]]:
+    """``n`` (text, voice): runs of 2-7 words from the Harvard sentences."""
+    words = " ".join(HARVARD + HARVARD_TUNING).replace(".", "").split()
+    rng = random.Random(seed)
+    out = []
+    for i in range(n):
+        k = rng.randint(2, 7)
+        at = rng.randrange(0, len(words) - k)
+        out.append((" ".join(words[at : at + k]) + ".", VOICES[i % len(VOICES)]))
+    return out
+
+
+def make_corpus(folder: Path, n: int) -> float:
+    """Write the lines as WAV files with their transcripts; the summed seconds."""
+    total = 0.0
+    made = 0
+    for i, (text, voice) in enumerate(short_lines(4 * n)):
+        u = synthesize(text, voice=voice)
+        if not 1.0 <= u.duration <= 3.0:
+            continue
+        sf.write(folder / f"line{i:05d}.wav", u.samples, u.rate)
+        (folder / f"line{i:05d}.txt").write_text(text)
+        total += u.duration
+        made += 1
+        if made == n:
+            return total
+    raise SystemExit(f"only {made} lines of 1-3 s from {4 * n} tried")
+
+
+def run(folder: Path, out: Path, recognizer: str, jobs: int) -> float:
+    sounds = sorted(str(p) for p in folder.glob("*.wav"))
+    links = [f"--link={t}=mouth.{t}" for t in "ABCDEFGHX"]
+    cmd = [sys.executable, "-m", "soundsync_tui", "recognize", *sounds, "-r", recognizer]
+    cmd += ["-k", str(folder / "mouth.keyset"), *links, "-fps", "24", "--out-dir", str(out)]
+    cmd += ["-j", str(jobs)]
+    t = time.perf_counter()
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    if done.returncode != 0:
+        raise SystemExit(f"-j {jobs} failed:\n{done.stderr[-2000:]}")
+    return wall
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--lines", type=int, default=200)
+    parser.add_argument("--recognizer", default="dialog")
+    parser.add_argument("--jobs", type=int, nargs="+", default=[1, 2])
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory(prefix="soundsync-batch-") as tmp:
+        folder = Path(tmp)
+        (folder / "mouth.keyset").write_text(KEYSET)
+        audio = make_corpus(folder, args.lines)
+        print(
+            f"corpus: {args.lines} espeak-ng lines of 1-3 s, {audio:.1f} s in all "
+            f"(voices {', '.join(VOICES)}); recognizer {args.recognizer}; "
+            f"{os.cpu_count()} cores"
+        )
+        walls, outputs = {}, {}
+        for j in args.jobs:
+            load = os.getloadavg()[0]
+            out = folder / f"tracks-j{j}"
+            walls[j] = run(folder, out, args.recognizer, j)
+            outputs[j] = {p.name: p.read_bytes() for p in out.glob("*.track")}
+            rtf = audio / walls[j]
+            name = "batch_rtf_short_lines" + ("" if j == 1 else f"_j{j}")
+            print(
+                f"{name} {rtf:.1f}  (-j {j}: {walls[j]:.2f} s wall, {rtf / j:.1f} per core; "
+                f"load average {load:.2f} before)"
+            )
+        if 1 in walls:
+            for j in args.jobs:
+                if j != 1:
+                    print(f"batch_scaling_j{j}_vs_j1 {walls[1] / walls[j]:.2f}")
+        first = outputs[args.jobs[0]]
+        same = all(o == first for o in outputs.values()) and len(first) == args.lines
+        print(f"tracks byte-identical across -j {' '.join(map(str, args.jobs))}: {same}")
+
+
+if __name__ == "__main__":
+    main()
