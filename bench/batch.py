@@ -1,18 +1,20 @@
 """Benchmark: batch throughput of ``soundsync-tui recognize`` on short lines.
 
-    python bench/batch.py [--lines 200] [--recognizer dialog] [--jobs 1 2]
+    python bench/batch.py [--lines 200] [--recognizer phoneme dialog] [--jobs 1 2]
 
 Synthesises ``--lines`` espeak-ng lines of 1-3 s (four voices, transcripts beside
-them), then times the whole command (a fresh process each time, models loaded and
-all) with each ``-j`` and prints:
+them), then, for each recognizer, times the whole command (a fresh process each
+time, models loaded and all) with each ``-j`` and prints:
 
 - ``batch_rtf_short_lines``: seconds of audio per second of wall clock with
-  ``-j 1`` (one core: also the figure per core);
+  ``-j 1`` (one process, numeric threads as the machine allows);
+- ``batch_rtf_short_lines_j1_threads1``: the same with ``--threads 1`` (one core:
+  the figure per core);
 - ``batch_rtf_short_lines_j2`` and per core, and ``batch_scaling_j2_vs_j1`` (wall
   clock of -j 1 over that of -j 2);
 - the load average (``os.getloadavg``) before each run: the machine may be shared.
 
-The tracks of every ``-j`` are compared byte for byte.
+The tracks of every run are compared byte for byte.
 """
 
 from __future__ import annotations
@@ -77,12 +79,12 @@ def make_corpus(folder: Path, n: int) -> float:
     raise SystemExit(f"only {made} lines of 1-3 s from {4 * n} tried")
 
 
-def run(folder: Path, out: Path, recognizer: str, jobs: int) -> float:
+def run(folder: Path, out: Path, recognizer: str, jobs: int, *extra: str) -> float:
     sounds = sorted(str(p) for p in folder.glob("*.wav"))
     links = [f"--link={t}=mouth.{t}" for t in "ABCDEFGHX"]
     cmd = [sys.executable, "-m", "soundsync_tui", "recognize", *sounds, "-r", recognizer]
     cmd += ["-k", str(folder / "mouth.keyset"), *links, "-fps", "24", "--out-dir", str(out)]
-    cmd += ["-j", str(jobs)]
+    cmd += ["-j", str(jobs), *extra]
     t = time.perf_counter()
     done = subprocess.run(cmd, capture_output=True, text=True)
     wall = time.perf_counter() - t
@@ -94,7 +96,7 @@ def run(folder: Path, out: Path, recognizer: str, jobs: int) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--lines", type=int, default=200)
-    parser.add_argument("--recognizer", default="dialog")
+    parser.add_argument("--recognizer", nargs="+", default=["phoneme", "dialog"])
     parser.add_argument("--jobs", type=int, nargs="+", default=[1, 2])
     args = parser.parse_args()
     with tempfile.TemporaryDirectory(prefix="soundsync-batch-") as tmp:
@@ -103,28 +105,39 @@ def main() -> None:
         audio = make_corpus(folder, args.lines)
         print(
             f"corpus: {args.lines} espeak-ng lines of 1-3 s, {audio:.1f} s in all "
-            f"(voices {', '.join(VOICES)}); recognizer {args.recognizer}; "
-            f"{os.cpu_count()} cores"
+            f"(voices {', '.join(VOICES)}); {os.cpu_count()} cores"
         )
-        walls, outputs = {}, {}
-        for j in args.jobs:
-            load = os.getloadavg()[0]
-            out = folder / f"tracks-j{j}"
-            walls[j] = run(folder, out, args.recognizer, j)
-            outputs[j] = {p.name: p.read_bytes() for p in out.glob("*.track")}
-            rtf = audio / walls[j]
-            name = "batch_rtf_short_lines" + ("" if j == 1 else f"_j{j}")
-            print(
-                f"{name} {rtf:.1f}  (-j {j}: {walls[j]:.2f} s wall, {rtf / j:.1f} per core; "
-                f"load average {load:.2f} before)"
-            )
-        if 1 in walls:
-            for j in args.jobs:
-                if j != 1:
-                    print(f"batch_scaling_j{j}_vs_j1 {walls[1] / walls[j]:.2f}")
-        first = outputs[args.jobs[0]]
-        same = all(o == first for o in outputs.values()) and len(first) == args.lines
-        print(f"tracks byte-identical across -j {' '.join(map(str, args.jobs))}: {same}")
+        for recognizer in args.recognizer:
+            print(f"\n{recognizer}:")
+            measure(folder, recognizer, args.jobs, audio, args.lines)
+
+
+def measure(folder: Path, recognizer: str, jobs: list[int], audio: float, lines: int) -> None:
+    runs = [(j, ()) for j in jobs]
+    if 1 in jobs:
+        runs.insert(jobs.index(1) + 1, (1, ("--threads", "1")))
+    walls, outputs = {}, {}
+    for j, extra in runs:
+        key = f"j{j}" + ("_threads1" if extra else "")
+        load = os.getloadavg()[0]
+        out = folder / f"tracks-{recognizer}-{key}"
+        walls[key] = run(folder, out, recognizer, j, *extra)
+        outputs[key] = {p.name: p.read_bytes() for p in out.glob("*.track")}
+        rtf = audio / walls[key]
+        name = "batch_rtf_short_lines" + ("" if key == "j1" else f"_{key}")
+        print(
+            f"{name} {rtf:.1f}  (-j {j} {' '.join(extra)}: {walls[key]:.2f} s wall, "
+            f"{rtf / j:.1f} per process; load average {load:.2f} before)"
+        )
+    for j in jobs:
+        if j != 1 and "j1" in walls:
+            print(f"batch_scaling_j{j}_vs_j1 {walls['j1'] / walls[f'j{j}']:.2f}")
+            if "j1_threads1" in walls:
+                scaling = walls["j1_threads1"] / walls[f"j{j}"]
+                print(f"batch_scaling_j{j}_vs_j1_threads1 {scaling:.2f}")
+    first = next(iter(outputs.values()))
+    same = all(o == first for o in outputs.values()) and len(first) == lines
+    print(f"tracks byte-identical across the runs: {same}")
 
 
 if __name__ == "__main__":

@@ -81,6 +81,14 @@ def add_arguments(parser) -> None:
         metavar="N",
         help="sounds processed in parallel (default 1, in this process; 0 = one per core)",
     )
+    parser.add_argument(
+        "--threads",
+        type=int,
+        default=None,
+        metavar="N",
+        help="numeric threads per worker (default: the cores shared among the -j workers; "
+        "with -j 1, as the machine allows)",
+    )
     existing = parser.add_mutually_exclusive_group()
     existing.add_argument("--force", action="store_true", help="overwrite existing track files")
     existing.add_argument(
@@ -157,6 +165,8 @@ def run(args) -> int:
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     given = _parse_settings(args.settings)
+    if args.threads is not None and args.threads < 1:
+        raise UsageError("--threads must be 1 or more")
     jobs_n = args.jobs if args.jobs > 0 else (os.cpu_count() or 1)
 
     try:
@@ -246,9 +256,11 @@ def _run_batch(jobs, args, jobs_n: int) -> int:
     if args.executor == "dask":
         outcomes = batch.run_dask(todo, args.scheduler)
     elif jobs_n == 1 or len(todo) <= 1:
+        if args.threads is not None:
+            batch.limit_threads(args.threads)
         outcomes = batch.run_here(todo)
     else:
-        outcomes = batch.run_pool(todo, jobs_n)
+        outcomes = batch.run_pool(todo, jobs_n, threads=args.threads)
     with _Progress(len(todo)) as bar:
         try:
             for job, outcome in outcomes:

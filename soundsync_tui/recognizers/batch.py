@@ -232,11 +232,13 @@ def run_here(jobs: Sequence[BatchJob]) -> Iterator[tuple[BatchJob, Outcome]]:
         yield job, run_job(job)
 
 
-def run_pool(jobs: Sequence[BatchJob], workers: int) -> Iterator[tuple[BatchJob, Outcome]]:
-    """The jobs over ``workers`` spawned processes, each with its share of the cores'
-    numeric threads (:func:`threads_per_worker`) set before it imports numpy and
-    the recognizer loaded once by its initializer (the jobs share one recognizer and
-    settings: the first job's)."""
+def run_pool(
+    jobs: Sequence[BatchJob], workers: int, *, threads: int | None = None
+) -> Iterator[tuple[BatchJob, Outcome]]:
+    """The jobs over ``workers`` spawned processes, each with ``threads`` numeric
+    threads (default its share of the cores, :func:`threads_per_worker`) set before
+    it imports numpy, and the recognizer loaded once by its initializer (the jobs
+    share one recognizer and settings: the first job's)."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
@@ -248,7 +250,7 @@ def run_pool(jobs: Sequence[BatchJob], workers: int) -> Iterator[tuple[BatchJob,
         max_workers=workers,
         mp_context=multiprocessing.get_context("spawn"),
         initializer=init_worker,
-        initargs=(threads_per_worker(workers), first.name, dict(first.settings)),
+        initargs=(threads or threads_per_worker(workers), first.name, dict(first.settings)),
     )
     with pool:
         futures = {pool.submit(run_job, job): job for job in jobs}

@@ -181,3 +181,13 @@ def test_a_progress_bar_with_eta_when_stderr_is_a_terminal(lines, keyset, tmp_pa
     assert "ETA" in shown and "3/3" in shown
     # the report lines still go to stdout (not a terminal here), one per sound
     assert [line[:5] for line in out.getvalue().splitlines()] == ["[1/3]", "[2/3]", "[3/3]"]
+
+
+def test_threads_sets_the_numeric_threads_in_this_process(lines, keyset, tmp_path, monkeypatch):
+    calls = []
+    monkeypatch.setattr(batch, "limit_threads", calls.append)
+    assert recognize(lines, keyset, tmp_path / "out", "volume", "--threads", "1") == 0
+    assert calls == [1]
+    assert recognize(lines, keyset, tmp_path / "again", "volume") == 0
+    assert calls == [1]  # -j 1 without --threads leaves them as the machine allows
+    assert recognize(lines, keyset, tmp_path / "no", "volume", "--threads", "0") == 2
