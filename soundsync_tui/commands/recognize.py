@@ -15,7 +15,6 @@ are the same byte for byte wherever they are made.
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 
@@ -167,7 +166,7 @@ def run(args) -> int:
     given = _parse_settings(args.settings)
     if args.threads is not None and args.threads < 1:
         raise UsageError("--threads must be 1 or more")
-    jobs_n = args.jobs if args.jobs > 0 else (os.cpu_count() or 1)
+    jobs_n = args.jobs if args.jobs > 0 else _cores()
 
     try:
         keyset = load_keyset(args.keyset, nogeom=False)  # images are not needed here
@@ -350,3 +349,9 @@ def _list(registry) -> int:
             line = f"  {st.name} ({kind}, default {st.format(st.default)})"
             print(shown(line + (f": {st.help}" if st.help else "")))
     return 1 if failed else 0
+
+
+def _cores() -> int:
+    from soundsync_tui.recognizers.batch import cores
+
+    return cores()
