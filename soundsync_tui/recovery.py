@@ -129,12 +129,9 @@ class Recovery:
             if generation != self._generation or self._closed or number <= self._stored:
                 return None
             private_dir(path.parent)
-            fd = os.open(path, os.O_WRONLY | os.O_CREAT, 0o600)  # atomic_write keeps the mode
-            try:
-                os.fchmod(fd, 0o600)
-            finally:
-                os.close(fd)
-            atomic_write(path, data)
+            # private from its first byte: the temporary is made 0600 before the rename,
+            # so the copy never exists empty or readable by others
+            atomic_write(path, data, mode=0o600)
             self._stored = number
             self._written.add(path)
             return path

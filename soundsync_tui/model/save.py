@@ -58,7 +58,7 @@ def _refusal(target: Path, st: os.stat_result) -> str | None:
     return None
 
 
-def atomic_write(path, data: bytes, *, force: bool = False) -> None:
+def atomic_write(path, data: bytes, *, force: bool = False, mode: int | None = None) -> None:
     """Write ``data`` to ``path`` so that readers see the old or the new file.
 
     Parameters
@@ -68,6 +68,9 @@ def atomic_write(path, data: bytes, *, force: bool = False) -> None:
     data : bytes
     force : bool
         Replace the file even when it is read-only or not writable by you.
+    mode : int, optional
+        The new file's permission bits (e.g. ``0o600`` for a private file);
+        default: the old file's, or for a new file those the umask allows.
 
     Raises
     ------
@@ -107,7 +110,9 @@ def atomic_write(path, data: bytes, *, force: bool = False) -> None:
         else:
             _fsync_folder(folder)
             return
-    if st is None:
+    if mode is not None:
+        pass
+    elif st is None:
         umask = os.umask(0)
         os.umask(umask)
         mode = 0o666 & ~umask
