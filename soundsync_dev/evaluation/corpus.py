@@ -75,3 +75,42 @@ HARVARD_TUNING = (
 )
 
 TUNING_VOICES = ("en-us+m1", "en-us+f3", "en-us+m7")
+
+# Festival's voices (all three installed by the Debian packages): two diphone voices and
+# the HTS voice built from recordings.  Festival has no more English voices here, so its
+# tuning set keeps the voices and changes the sentences (Harvard lists 3-5).
+FESTIVAL_VOICES = ("kal_diphone", "ked_diphone", "cmu_us_slt_arctic_hts")
+
+# family -> corpus -> (sentences, voices); sentence i is spoken by voice i mod len(voices).
+FAMILIES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
+    "espeak": {"benchmark": (HARVARD, VOICES), "tuning": (HARVARD_TUNING, TUNING_VOICES)},
+    "festival": {
+        "benchmark": (HARVARD, FESTIVAL_VOICES),
+        "tuning": (HARVARD_TUNING, FESTIVAL_VOICES),
+    },
+}
+
+
+def speak(family: str, corpus: str = "benchmark", sentences: int | None = None) -> list:
+    """The ``Utterance`` of each sentence of ``family``'s ``corpus`` (the first
+    ``sentences`` of them), each with the voice the corpus gives it; in sentence order."""
+    texts, voices = FAMILIES[family][corpus]
+    texts = texts[:sentences] if sentences is not None else texts
+    if family == "espeak":
+        from .espeak import synthesize
+
+        return [synthesize(t, voice=voices[i % len(voices)]) for i, t in enumerate(texts)]
+    from .festival import synthesize_many
+
+    out: list = [None] * len(texts)
+    for k, voice in enumerate(voices):
+        index = list(range(k, len(texts), len(voices)))
+        for i, utt in zip(index, synthesize_many([texts[i] for i in index], voice), strict=True):
+            out[i] = utt
+    return out
+
+
+def voice_of(family: str, corpus: str, i: int) -> str:
+    """The voice that speaks sentence ``i`` of ``family``'s ``corpus``."""
+    voices = FAMILIES[family][corpus][1]
+    return voices[i % len(voices)]

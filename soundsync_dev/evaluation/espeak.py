@@ -63,12 +63,14 @@ class EspeakUnavailable(RuntimeError):
 
 @dataclass(frozen=True)
 class PhonemeSegment:
-    """One phoneme spoken by espeak-ng: ``name`` (espeak mnemonic, ``_`` for a
-    pause) from ``start`` to ``end`` seconds."""
+    """One phoneme from ``start`` to ``end`` seconds: ``name`` as the synthesiser
+    calls it (an espeak-ng mnemonic, ``_`` for a pause), ``arpabet`` its ARPAbet
+    when the synthesiser is not espeak-ng (Festival), else ``None``."""
 
     name: str
     start: float
     end: float
+    arpabet: str | None = None
 
 
 @dataclass(frozen=True)
@@ -215,6 +217,13 @@ ESPEAK_TO_ARPABET: dict[str, str] = {
     "?": "T", "t#": "T", "d#": "D", "n-": "N", "m-": "M", "l/": "L", "r-": "R", "x": "HH",
     "W": "W", "z#": "Z", "s#": "S",
 }  # fmt: skip
+
+
+def segment_arpabet(segment: PhonemeSegment) -> str:
+    """The ARPAbet of a segment from any synthesiser (``SIL`` for pauses)."""
+    if segment.arpabet is not None:
+        return segment.arpabet
+    return espeak_to_arpabet(segment.name)
 
 
 def espeak_to_arpabet(name: str) -> str:

@@ -5,19 +5,21 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from soundsync_tui.model.timing import frames_in
 from soundsync_tui.recognizers.base import Match
 from soundsync_tui.recognizers.shapes import REST, SHAPE_SETS, phone_shapes
 
-from .espeak import Utterance, espeak_to_arpabet
+from .espeak import Utterance, segment_arpabet
 
 
 def reference_frames(utt: Utterance, fps: float, shape_set: str = "rhubarb") -> list[str]:
     """The true shape of each frame: the shape of the phoneme under the frame's middle
-    (rest where espeak-ng reports nothing or a pause)."""
+    (rest where the synthesiser reports nothing or a pause)."""
     table, _ = SHAPE_SETS[shape_set]
     rest = REST[shape_set]
-    phones = [espeak_to_arpabet(p.name) for p in utt.phonemes]
+    phones = [segment_arpabet(p) for p in utt.phonemes]
     shapes = phone_shapes(phones, table, rest)
     n = frames_in(len(utt.samples), fps, utt.rate)
     out = [rest] * n
@@ -106,7 +108,7 @@ def change_rates(
 ) -> tuple[int, int, float]:
     """``(shape changes proposed, shape changes in the truth, seconds of speech)`` of
     ``utt``: how busy a recognizer's mouth is beside the truth's (changes from one
-    frame to the next, at ``fps``; speech: espeak-ng's phonemes that are not pauses).
+    frame to the next, at ``fps``; speech: the phonemes that are not pauses).
     Divide by the seconds for events per second of speech."""
     truth = reference_frames(utt, fps, shape_set)
     pred = matches_to_frames(matches, len(truth), REST[shape_set])
@@ -114,5 +116,27 @@ def change_rates(
     def changes(frames: list[str]) -> int:
         return sum(a != b for a, b in zip(frames, frames[1:], strict=False))
 
-    speech = sum(p.end - p.start for p in utt.phonemes if espeak_to_arpabet(p.name) != "SIL")
+    speech = sum(p.end - p.start for p in utt.phonemes if segment_arpabet(p) != "SIL")
     return changes(pred), changes(truth), speech
+
+
+BILABIALS = ("P", "B", "M")
+
+
+def bilabial_closures(
+    utt: Utterance, matches: list[Match], fps: float, shape_set="rhubarb"
+) -> tuple[int, int]:
+    """``(shown, total)``: of the truth's bilabials (P, B, M), how many have the closed
+    shape (the set's shape for ``M``: ``A``, ``MBP``) held at some frame from one
+    before the phone's first frame to one after its last."""
+    table, _ = SHAPE_SETS[shape_set]
+    closed = table["M"]
+    n = frames_in(len(utt.samples), fps, utt.rate)
+    held = matches_to_frames(matches, n, REST[shape_set])
+    shown = total = 0
+    for p in utt.phonemes:
+        if segment_arpabet(p) in BILABIALS:
+            total += 1
+            first, last = int(np.floor(p.start * fps)) - 1, int(np.ceil(p.end * fps))
+            shown += any(held[f] == closed for f in range(max(0, first), min(n, last + 1)))
+    return shown, total
