@@ -1,9 +1,15 @@
-"""Benchmark: recognizer speed and frame accuracy on espeak-ng speech.
+"""Benchmark: recognizer speed and frame accuracy on synthetic speech, per voice family.
 
-    python bench/recognize.py [--sentences N] [--fps 24]
+    python bench/recognize.py [--families espeak,festival] [--quick N] [--corpus tuning]
+                              [--sentences N] [--fps 24]
 
-Synthesises Harvard sentences with espeak-ng (phoneme timings known exactly),
-runs the recognizers on one core, and prints:
+Synthesises Harvard sentences in each voice family (espeak-ng through
+libespeak-ng, Festival's kal, ked and slt-HTS voices through ``festival
+--batch``; phone timings known exactly), runs the recognizers on one core, and
+prints, for every family: phoneme, dialog and the plain allphone baseline of the
+same run, tolerant (±1 frame) and exact accuracy, and the bilabial closures shown
+(each P, B, M of the truth with the closed shape within one frame); then a
+Markdown table of them, per family and per voice.  For the espeak family also:
 
 - ``phoneme_rtf``, ``dialog_rtf``, ``volume_rtf``: seconds of audio per second
   of processing on one core (the process's CPU time, so other load on the
@@ -31,14 +37,14 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # soundsync_dev is not installed
 
-from soundsync_dev.evaluation.corpus import (
-    HARVARD,
-    HARVARD_TUNING,
-    TUNING_VOICES,
-    VOICES,
-)
+from soundsync_dev.evaluation.corpus import FAMILIES, HARVARD, speak, voice_of
 from soundsync_dev.evaluation.espeak import synthesize
-from soundsync_dev.evaluation.scoring import Score, change_rates, score_matches
+from soundsync_dev.evaluation.scoring import (
+    Score,
+    bilabial_closures,
+    change_rates,
+    score_matches,
+)
 from soundsync_tui.recognizers import sphinx
 from soundsync_tui.recognizers.base import Match
 from soundsync_tui.recognizers.registry import Registry
@@ -64,9 +70,82 @@ def garbled(text: str) -> str:
     return " ".join(words)
 
 
+FAMILY_RUNS = ("phoneme", "dialog", "baseline_allphone")
+
+
+def measure(runs, names, utts, voices, fps):
+    """name -> dict of the run's figures over ``utts`` (``voices[i]`` speaks ``utts[i]``)."""
+    audio = sum(u.duration for u in utts)
+    out = {}
+    for name in names:
+        fn = runs[name]
+        fn(utts[0])  # warm-up: decoders are made once per process
+        score, per_voice = Score(), {v: Score() for v in dict.fromkeys(voices)}
+        spent = wall = 0.0
+        rates = [0, 0, 0.0]  # changes proposed, changes in the truth, seconds of speech
+        closed = [0, 0]  # bilabials shown, bilabials in the truth
+        for u, voice in zip(utts, voices, strict=True):
+            t, w = time.process_time(), time.perf_counter()
+            matches = fn(u)
+            spent += time.process_time() - t
+            wall += time.perf_counter() - w
+            s = score_matches(u, matches, fps)
+            score.add(s)
+            per_voice[voice].add(s)
+            rates = [a + b for a, b in zip(rates, change_rates(u, matches, fps), strict=True)]
+            closed = [
+                a + b for a, b in zip(closed, bilabial_closures(u, matches, fps), strict=True)
+            ]
+        out[name] = {
+            "score": score,
+            "rtf": audio / spent,
+            "wall_rtf": audio / wall,
+            "rates": rates,
+            "closures": closed,
+            "voices": per_voice,
+        }
+    return out
+
+
+def family_table(results, fps) -> str:
+    """The per-family figures as a Markdown table."""
+    f = int(fps)
+    lines = [
+        f"| family (voices) | phoneme {f} fps ±1 (exact) | dialog ±1 (exact) "
+        "| plain allphone ±1 (exact) | phoneme − allphone "
+        "| bilabials shown: phoneme / dialog / allphone |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for family, (m, voices, seconds) in results.items():
+        cells = []
+        for name in FAMILY_RUNS:
+            s = m[name]["score"]
+            cells.append(f"{s.accuracy:.1%} ({s.exact_accuracy:.1%})")
+        gain = m["phoneme"]["score"].accuracy - m["baseline_allphone"]["score"].accuracy
+        shown = " / ".join(
+            f"{m[n]['closures'][0]}/{m[n]['closures'][1]} "
+            f"({m[n]['closures'][0] / max(1, m[n]['closures'][1]):.0%})"
+            for n in FAMILY_RUNS
+        )
+        label = f"{family} ({', '.join(voices)}; {seconds:.0f} s)"
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {100 * gain:+.1f} | {shown} |")
+        for voice in voices:
+            cells = []
+            for name in FAMILY_RUNS:
+                s = m[name]["voices"][voice]
+                cells.append(f"{s.accuracy:.1%} ({s.exact_accuracy:.1%})")
+            gain = (
+                m["phoneme"]["voices"][voice].accuracy
+                - m["baseline_allphone"]["voices"][voice].accuracy
+            )
+            lines.append(f"| &nbsp; {voice} | " + " | ".join(cells) + f" | {100 * gain:+.1f} | |")
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sentences", type=int, default=len(HARVARD))
+    parser.add_argument("--quick", type=int, metavar="N", help="only the first N sentences")
     parser.add_argument("--fps", type=float, default=24.0)
     parser.add_argument(
         "--corpus",
@@ -74,21 +153,19 @@ def main() -> None:
         default="benchmark",
         help="tuning: the sentences and voices the settings were chosen on",
     )
+    parser.add_argument(
+        "--families",
+        default=",".join(FAMILIES),
+        help=f"comma-separated voice families to score ({', '.join(FAMILIES)}); the espeak "
+        "family also gets the speed, baseline, garbled-text, marks and long-sound figures",
+    )
     args = parser.parse_args()
     fps = args.fps
-    sentences, voices = (
-        (HARVARD, VOICES) if args.corpus == "benchmark" else (HARVARD_TUNING, TUNING_VOICES)
-    )
-    texts = sentences[: args.sentences]
-    t0 = time.perf_counter()
-    utts = [synthesize(t, voice=voices[i % len(voices)]) for i, t in enumerate(texts)]
-    synth = time.perf_counter() - t0
-    audio = sum(u.duration for u in utts)
-    print(
-        f"corpus: {len(utts)} sentences, {audio:.1f} s of espeak-ng speech "
-        f"(voices {', '.join(voices)}), synthesised in {synth:.2f} s; {fps:g} fps"
-    )
-
+    families = [x.strip() for x in args.families.split(",") if x.strip()]
+    for family in families:
+        if family not in FAMILIES:
+            parser.error(f"unknown family {family!r} (known: {', '.join(FAMILIES)})")
+    count = args.quick if args.quick is not None else args.sentences
     registry = Registry()
     runs = {
         "phoneme": lambda u: registry.load("phoneme").recognize(u.samples, u.rate, fps),
@@ -105,26 +182,43 @@ def main() -> None:
             u.samples, u.rate, fps, text=garbled(u.text)
         ),
     }
-    figures = {}
-    scores = {}
-    rates = {}  # name -> [changes proposed, changes in the truth, seconds of speech]
-    for name, fn in runs.items():
-        fn(utts[0])  # warm-up: decoders are made once per process
-        score = Score()
-        spent = wall = 0.0
-        rates[name] = [0, 0, 0.0]
-        for u in utts:
-            t, w = time.process_time(), time.perf_counter()
-            matches = fn(u)
-            spent += time.process_time() - t
-            wall += time.perf_counter() - w
-            score.add(score_matches(u, matches, fps))
-            rates[name] = [
-                a + b for a, b in zip(rates[name], change_rates(u, matches, fps), strict=True)
-            ]
-        figures[name] = (audio / spent, score, audio / wall)
-        scores[name] = score
+    results = {}
+    for family in families:
+        texts = FAMILIES[family][args.corpus][0][:count]
+        t0 = time.perf_counter()
+        utts = speak(family, args.corpus, len(texts))
+        synth = time.perf_counter() - t0
+        voices = [voice_of(family, args.corpus, i) for i in range(len(utts))]
+        audio = sum(u.duration for u in utts)
+        names = list(runs) if family == "espeak" else list(FAMILY_RUNS)
+        print(
+            f"corpus {family}/{args.corpus}: {len(utts)} sentences, {audio:.1f} s of speech "
+            f"(voices {', '.join(dict.fromkeys(voices))}), synthesised in {synth:.2f} s; "
+            f"{fps:g} fps; {time.strftime('%H:%M:%S')}",
+            flush=True,
+        )
+        m = measure(runs, names, utts, voices, fps)
+        results[family] = (m, list(dict.fromkeys(voices)), audio)
+        for name in FAMILY_RUNS:
+            s, (shown, total) = m[name]["score"], m[name]["closures"]
+            print(
+                f"  {family}_{name}_accuracy_{int(fps)}fps {s.accuracy:.3f} "
+                f"(exact {s.exact_accuracy:.3f}), bilabials shown {shown}/{total}, "
+                f"rtf {m[name]['rtf']:.1f}",
+                flush=True,
+            )
+        if family == "espeak":
+            espeak_report(registry, runs, m, utts, texts, fps, audio)
+    print()
+    print("per family (each with the plain allphone baseline of the same run):")
+    print(family_table(results, fps))
 
+
+def espeak_report(registry, runs, m, utts, texts, fps, audio) -> None:
+    """The espeak family's further figures (the benchmark's original report)."""
+    figures = {n: (m[n]["rtf"], m[n]["score"], m[n]["wall_rtf"]) for n in m}
+    scores = {n: m[n]["score"] for n in m}
+    rates = {n: m[n]["rates"] for n in m}
     f = int(fps)
     print()
     for name in ("phoneme", "dialog", "volume"):
