@@ -84,6 +84,7 @@ def measure(runs, names, utts, voices, fps):
         spent = wall = 0.0
         rates = [0, 0, 0.0]  # changes proposed, changes in the truth, seconds of speech
         closed = [0, 0]  # bilabials shown, bilabials in the truth
+        voice_closed = {v: [0, 0] for v in per_voice}
         for u, voice in zip(utts, voices, strict=True):
             t, w = time.process_time(), time.perf_counter()
             matches = fn(u)
@@ -93,9 +94,9 @@ def measure(runs, names, utts, voices, fps):
             score.add(s)
             per_voice[voice].add(s)
             rates = [a + b for a, b in zip(rates, change_rates(u, matches, fps), strict=True)]
-            closed = [
-                a + b for a, b in zip(closed, bilabial_closures(u, matches, fps), strict=True)
-            ]
+            shown, total = bilabial_closures(u, matches, fps)
+            closed = [closed[0] + shown, closed[1] + total]
+            voice_closed[voice] = [voice_closed[voice][0] + shown, voice_closed[voice][1] + total]
         out[name] = {
             "score": score,
             "rtf": audio / spent,
@@ -103,8 +104,14 @@ def measure(runs, names, utts, voices, fps):
             "rates": rates,
             "closures": closed,
             "voices": per_voice,
+            "voice_closures": voice_closed,
         }
     return out
+
+
+def closures_cell(counts) -> str:
+    """``shown/total (share)`` for each run, separated by slashes."""
+    return " / ".join(f"{a}/{b} ({a / max(1, b):.0%})" for a, b in counts)
 
 
 def family_table(results, fps) -> str:
@@ -122,11 +129,7 @@ def family_table(results, fps) -> str:
             s = m[name]["score"]
             cells.append(f"{s.accuracy:.1%} ({s.exact_accuracy:.1%})")
         gain = m["phoneme"]["score"].accuracy - m["baseline_allphone"]["score"].accuracy
-        shown = " / ".join(
-            f"{m[n]['closures'][0]}/{m[n]['closures'][1]} "
-            f"({m[n]['closures'][0] / max(1, m[n]['closures'][1]):.0%})"
-            for n in FAMILY_RUNS
-        )
+        shown = closures_cell([m[n]["closures"] for n in FAMILY_RUNS])
         label = f"{family} ({', '.join(voices)}; {seconds:.0f} s)"
         lines.append(f"| {label} | " + " | ".join(cells) + f" | {100 * gain:+.1f} | {shown} |")
         for voice in voices:
@@ -138,7 +141,10 @@ def family_table(results, fps) -> str:
                 m["phoneme"]["voices"][voice].accuracy
                 - m["baseline_allphone"]["voices"][voice].accuracy
             )
-            lines.append(f"| &nbsp; {voice} | " + " | ".join(cells) + f" | {100 * gain:+.1f} | |")
+            shown = closures_cell([m[n]["voice_closures"][voice] for n in FAMILY_RUNS])
+            lines.append(
+                f"| &nbsp; {voice} | " + " | ".join(cells) + f" | {100 * gain:+.1f} | {shown} |"
+            )
     return "\n".join(lines)
 
 
