@@ -1,1 +1,2 @@
-"""Measuring recognizers: espeak-ng speech with known phoneme timings, and frame scoring."""
+"""Measuring recognizers: synthetic speech with known phone timings (espeak-ng,
+Festival), and frame scoring."""
