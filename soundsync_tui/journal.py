@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .editlog import Hunk
-from .lockfile import alive
+from .model.save import process_alive
 
 SUFFIX = ".journal"
 
@@ -159,7 +159,7 @@ def journals_for(folder: Path, track_path: str) -> list[Found]:
     here = socket.gethostname()
     for path in sorted(folder.glob(f"{track_key(track_path)}.*{SUFFIX}")):
         found = read_journal(path)
-        if found is None or found.host != here or alive(found.pid):
+        if found is None or found.host != here or process_alive(found.pid):
             continue
         if not found.hunks:
             with contextlib.suppress(OSError):

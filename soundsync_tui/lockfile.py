@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from .model.save import atomic_write
+from .model.save import atomic_write, process_alive
 from .model.text import shown
 
 
@@ -23,18 +23,6 @@ def lock_path(track_path) -> Path:
     of the track finds the same lock)."""
     track = Path(os.path.realpath(track_path))
     return track.with_name(f".{track.name}.lock")
-
-
-def alive(pid: int) -> bool:
-    if pid == os.getpid():
-        return True
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except OSError:  # it exists, owned by someone else
-        return True
-    return True
 
 
 def process_start(pid: int) -> float | None:
@@ -70,7 +58,7 @@ class Holder:
         cannot be seen from here)."""
         if self.host != socket.gethostname():
             return False
-        if not alive(self.pid):
+        if not process_alive(self.pid):
             return True
         start = process_start(self.pid)
         return start is not None and start > self.started + 2.0  # the pid was reused

@@ -235,7 +235,9 @@ def _fsync_folder(folder: Path) -> None:
         os.close(dir_fd)
 
 
-def _alive(pid: int) -> bool:
+def process_alive(pid: int) -> bool:
+    """Whether process ``pid`` (on this host) still runs: the one rule for
+    stale temporaries here and stale locks and journals of the editor."""
     if pid == os.getpid():
         return True
     try:
@@ -280,7 +282,7 @@ def clean_stale_temporaries(path) -> list[Path]:
         try:
             m = ours.fullmatch(entry.name)
             if m:
-                if _alive(int(m.group(1))):
+                if process_alive(int(m.group(1))):
                     continue
                 if m.group(2) == "bak" and not _same_bytes(entry.path, target):
                     if not (_unfinished(entry) and _is_prefix(entry.path, target)):
