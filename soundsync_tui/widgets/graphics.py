@@ -5,8 +5,10 @@ detection (through textual-image) asks the terminal and reads its answer on
 standard input, which is impossible once Textual owns the terminal.
 
 Half-block cells are used everywhere the terminal has not been found to speak
-a graphics protocol, and over SSH by default (graphics over a remote link
-are slow and the terminal query may time out); ``SOUNDSYNC_TUI_GRAPHICS`` =
+a graphics protocol, over SSH by default (graphics over a remote link
+are slow and the terminal query may time out), and inside tmux or GNU screen
+(they do not pass the query through: tmux showed it as the pane's title);
+``SOUNDSYNC_TUI_GRAPHICS`` =
 ``cells``, ``sixel``, ``kitty`` or ``auto`` (the default) overrides.
 """
 
@@ -37,6 +39,8 @@ def choose_protocol(env: dict[str, str] | None = None, *, is_tty: bool | None = 
         return "cells"
     if env.get("SSH_CONNECTION") or env.get("SSH_TTY") or env.get("SSH_CLIENT"):
         return "cells"
+    if env.get("TMUX") or env.get("STY") or env.get("TERM", "").startswith(("screen", "tmux")):
+        return "cells"  # no probe: the multiplexer would show the query's bytes
     if is_tty is None:
         is_tty = bool(sys.__stdout__ and sys.__stdout__.isatty())
     if not is_tty or env.get("TERM", "") in ("", "dumb"):
