@@ -124,6 +124,7 @@ def load_session(argv, make_player=None):
         sound_problem = f"sound file {sound_path.name} not found"
         sound_path = None
     session = Session(track, keysets, project, bell=args.bell, track_is_new=track_is_new)
+    open_ended(session, sound=sound_path is not None)
     if args.verbose:
         session.message = (
             f"track {track.path} · keyset {keysets.path if keysets else 'none'} · "
@@ -156,6 +157,19 @@ def load_session(argv, make_player=None):
         opener=lambda other: load_session([*_interface_options(args), "--", other], make_player),
     )
     return services
+
+
+DEFAULT_SPAN_SECONDS = 10
+
+
+def open_ended(session, *, sound: bool) -> None:
+    """Without a sound the timeline has no length of its own: a new track (a
+    keyset opened alone) spans :data:`DEFAULT_SPAN_SECONDS`, and the playhead
+    may go past the end of any track, the span growing by as much again."""
+    session.grow_by = max(1, round(DEFAULT_SPAN_SECONDS * session.fps))
+    session.open_ended = not sound
+    if not sound and session.track_is_new:
+        session.min_frames = session.grow_by
 
 
 def _interface_options(args) -> list[str]:

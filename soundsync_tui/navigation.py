@@ -26,7 +26,15 @@ class Navigation:
 
     Mixed into :class:`~soundsync_tui.session.Session`, which holds ``track``,
     ``keysets``, ``sound_frames``, ``lane``, ``playhead``, ``selection`` and
-    ``selecting_from``."""
+    ``selecting_from``.
+
+    Without a sound (a keyset opened alone, a new track) the timeline spans
+    ``min_frames`` (set by the loader), and with ``open_ended`` the playhead may
+    go past the end: the span grows by ``grow_by`` frames each time it is reached."""
+
+    min_frames = 0
+    open_ended = False
+    grow_by = 0
 
     # -- lanes -------------------------------------------------------------
     def _ensure_lanes(self) -> None:
@@ -47,7 +55,7 @@ class Navigation:
     @property
     def length(self) -> int:
         """Frames the editor shows: the sound, or past the last event."""
-        return max(self.sound_frames, self.track.last_frame() + 1, 1)
+        return max(self.sound_frames, self.track.last_frame() + 1, self.min_frames, 1)
 
     def lane_name(self, lane: int | None = None) -> str | None:
         lane = self.lane if lane is None else lane
@@ -81,6 +89,10 @@ class Navigation:
 
     # -- playhead and selection ----------------------------------------------
     def move_to(self, frame: float) -> int:
+        if self.open_ended and not self.sound_frames:
+            frame = max(0, round(frame))
+            while frame >= self.length - 1 and self.grow_by > 0:
+                self.min_frames = self.length + self.grow_by
         self.playhead = int(min(max(0, round(frame)), max(self.length - 1, 0)))
         return self.playhead
 

@@ -139,10 +139,10 @@ class Services:
         return True
 
     # -- open --------------------------------------------------------------------
-    def open_path(self, path: str) -> Services | None:
+    def open_path(self, path: str, *, discard: bool = False) -> Services | None:
         """The services for editing ``path`` instead, with this run's options and
         recovery keeper; None when it cannot be opened or there are unsaved
-        changes (:attr:`Session.message` says which)."""
+        changes not to be discarded (:attr:`Session.message` says which)."""
         if self.opener is None:
             self.session.message = "cannot open another file here"
             return None
@@ -151,7 +151,7 @@ class Services:
         except LoadError as exc:
             self.session.message = str(exc)
             return None
-        if self.session.dirty:
+        if self.session.dirty and not discard:
             self.session.message = "save first: there are unsaved changes"
             return None
         services.graphics = self.graphics

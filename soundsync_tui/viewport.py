@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import math
 
-MIN_FPC = 0.25  # four columns per frame at the most
+MIN_FPC = 1 / 16  # sixteen columns per frame at the most
+FIT_MIN_FPC = 0.25  # fitting the whole shows at most four columns per frame
 
 
 class Viewport:
@@ -19,6 +20,11 @@ class Viewport:
         self.first = 0.0
         self.fpc = 1.0
         self.version = 0
+        # the whole is shown (fitted): a new width or length fits it again; any
+        # zoom, pan or fit to a part clears it.  A flag, not a comparison of
+        # fpc with the whole's, so the order of the first resize and the
+        # sound's length does not matter
+        self.whole = True
         self.fit_all()
 
     # -- geometry ----------------------------------------------------------
@@ -52,7 +58,7 @@ class Viewport:
         return int(math.floor(self.first)), int(math.ceil(self.last)) - 1
 
     def whole_fpc(self) -> float:
-        return max(self.length / self.width, MIN_FPC)
+        return max(self.length / self.width, FIT_MIN_FPC)
 
     def describe(self) -> str:
         if self.fpc >= 1:
@@ -64,7 +70,7 @@ class Viewport:
         self.version += 1
 
     def resize(self, width: int, length: int | None = None) -> None:
-        whole = abs(self.fpc - self.whole_fpc()) < 1e-9 and self.first == 0
+        whole = self.whole
         self.width = max(1, width)
         if length is not None:
             self.length = max(1, length)
@@ -77,13 +83,15 @@ class Viewport:
     def set_length(self, length: int) -> None:
         if max(1, length) == self.length:
             return
-        whole = abs(self.fpc - self.whole_fpc()) < 1e-9 and self.first == 0
         self.length = max(1, length)
-        if whole:
+        if self.whole:
             self.fit_all()
+        else:
+            self._clamp()
         self._changed()
 
     def fit_all(self) -> None:
+        self.whole = True
         self.fpc = self.whole_fpc()
         self.first = 0.0
         self._changed()
@@ -93,6 +101,7 @@ class Viewport:
         a, b = min(a, b), max(a, b) + 1
         self.fpc = max((b - a) / self.width, MIN_FPC)
         self.first = a
+        self.whole = False
         self._clamp()
         self._changed()
 
@@ -103,7 +112,10 @@ class Viewport:
         self._zoom(self.fpc / 1.5, around)
 
     def zoom_out(self, around: float) -> None:
-        self._zoom(min(self.fpc * 2, self.whole_fpc()), around)
+        if self.fpc * 2 >= self.whole_fpc() - 1e-9:
+            self.fit_all()
+            return
+        self._zoom(self.fpc * 2, around)
 
     def _zoom(self, fpc: float, around: float) -> None:
         col = (around - self.first) / self.fpc
@@ -111,10 +123,14 @@ class Viewport:
             col = self.width / 2
         self.fpc = max(MIN_FPC, fpc)
         self.first = around - col * self.fpc
+        self.whole = False
         self._clamp()
         self._changed()
 
     def pan(self, columns: float) -> None:
+        if self.fpc >= self.whole_fpc() - 1e-9:
+            return  # everything shows: nothing to pan to
+        self.whole = False
         self.first += columns * self.fpc
         self._clamp()
         self._changed()

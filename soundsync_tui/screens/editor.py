@@ -140,11 +140,11 @@ class EditorScreen(Screen):
     def changed(self, *, doc: bool = False, follow: bool = True) -> None:
         """Redraw after an action (``doc``: the document changed)."""
         s = self.session
+        self.view.set_length(s.length)  # a new event, the sound, a span grown
         if follow:
             self.view.follow(s.playhead)
         s.update_selection()
         if doc:
-            self.view.set_length(s.length)
             self.app.recovery_due(self.services.on_change())
         self.timeline.update()
         self.query_one(InfoBar).refresh()
@@ -454,14 +454,44 @@ class EditorScreen(Screen):
         def done(path):
             if not path:
                 return
-            services = self.services.open_path(path)
-            if services is None:
-                self.changed(follow=False)
+            if self.session.dirty:
+                self._ask_before_open(path)
                 return
-            self.app.recovery_due(None)
-            self.app.replace_editor(services)
+            self._open(path)
 
         self.app.push_screen(FilePicker.for_track(self.session.track.path), done)
+
+    def _ask_before_open(self, path: str) -> None:
+        """Unsaved changes and another file chosen: Save / Discard / Cancel."""
+        from pathlib import Path
+
+        from .dialogs import Choice
+
+        def done(choice):
+            if choice == "save":
+                if self._save():
+                    self._open(path)
+            elif choice == "discard":
+                self._open(path, discard=True)
+            else:
+                self.session.message = "not opened: save first, or discard the changes"
+                self.changed(follow=False)
+
+        self.app.push_screen(
+            Choice(
+                f"There are unsaved changes. Save them before opening {shown(Path(path).name)}?",
+                [("save", "Save"), ("discard", "Discard changes"), ("cancel", "Cancel")],
+            ),
+            done,
+        )
+
+    def _open(self, path: str, *, discard: bool = False) -> None:
+        services = self.services.open_path(path, discard=discard)
+        if services is None:
+            self.changed(follow=False)
+            return
+        self.app.recovery_due(None)
+        self.app.replace_editor(services)
 
     def action_help(self) -> None:
         from .help import HelpScreen
@@ -519,8 +549,12 @@ class EditorScreen(Screen):
 
     @on(Timeline.Resized)
     def _resized(self, msg: Timeline.Resized) -> None:
+        """The lanes changed width (the screen, the side panel): the view was
+        fitted again, so the zoom the information bar shows changed too."""
         self.playback.view_changed()
+        self.view.follow(self.session.playhead)
         self.timeline.refresh()
+        self.query_one(InfoBar).refresh()
 
     @on(Timeline.Wheel)
     def _wheel(self, msg: Timeline.Wheel) -> None:

@@ -144,6 +144,9 @@ class Playback:
         tl.refresh()
 
     def _failed(self, reason: str) -> None:
+        from ..loading import open_ended
+
+        open_ended(self.session, sound=False)  # edited as without a sound
         tl = self.status
         tl.wave_status = shown(reason)  # it names the file: text from the track
         tl.wave_version += 1

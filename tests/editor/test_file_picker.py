@@ -196,6 +196,10 @@ async def test_unsaved_changes_are_not_given_up(demo):
         picker.entries.cursor = _names(picker).index("other.track")
         await pilot.press("enter")
         await _ready(pilot)
+        # not opened: a Save / Discard / Cancel question first (test_open_alone.py)
+        assert app.screen.__class__.__name__ == "Choice"
+        await pilot.press("escape")
+        await _ready(pilot)
         assert app.services.session is s and s.track.path == str(demo)
         assert "save first" in s.message
 
