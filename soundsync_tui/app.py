@@ -9,6 +9,7 @@ import asyncio
 from collections.abc import Iterable
 
 from textual.app import App, SystemCommand
+from textual.binding import Binding
 from textual.screen import Screen
 
 from .screens.editor import EditorScreen
@@ -157,8 +158,9 @@ class SoundSyncApp(App):
         if not isinstance(screen, EditorScreen):
             return
         for keys, action, desc, _, _ident in KEYMAP:
-            shown = keys.split(",")[0]
-            yield SystemCommand(desc, f"{shown}", _runner(screen, action))
+            # the keys as the footer spells them ("=", "^s"), not Textual's names
+            shown = " ".join(self.get_key_display(Binding(k, action)) for k in keys.split(","))
+            yield SystemCommand(desc, shown, _runner(screen, action))
 
 
 def _runner(screen, action: str):

@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from .model import edits as E
+from .model.timing import format_frame
 from .model.track import SMOOTH_TYPES
 from .navigation import MARK_LANE, Selection
 
@@ -90,49 +91,72 @@ class Editing:
         return self.apply(E.DeleteEvents(self.track, kt.name, evs), bell=True)
 
     def move_events(self, delta: int) -> bool:
+        """Move the events (marks) at the playhead or in the selection; the
+        playhead and the selection follow by as far as they really went (a
+        move may stop at a neighbour: the edit's label says so), and the
+        message names the new frame."""
         if self.lane == MARK_LANE:
             a, b = self.range()
-            marks = self.track.marks_between(a, b)
-            if not marks:
+            items = self.track.marks_between(a, b)
+            if not items:
                 self.message = "no mark here"
                 return False
-            ok = self.apply(E.MoveMarks(self.track, marks, delta))
+            index, was = self.track.marks.index(items[0]), items[0].frame
+            edit = E.MoveMarks(self.track, items, delta)
+            what = "mark" if len(items) == 1 else f"{len(items)} marks"
         else:
-            kt, evs = self._targets()
-            if not evs:
+            kt, items = self._targets()
+            if not items:
                 self.message = "no event here"
                 return False
-            ok = self.apply(E.MoveEvents(self.track, kt.name, evs, delta))
-        if ok:
-            if self.selection is not None:
-                self.selection = Selection(
-                    self.selection.start + delta,
-                    self.selection.end + delta,
-                    self.selection.all_lanes,
-                )
-            self.move_by(delta)
-        return ok
+            index, was = kt.events.index(items[0]), items[0].frame
+            edit = E.MoveEvents(self.track, kt.name, items, delta)
+            what = items[0].key if len(items) == 1 else f"{len(items)} events"
+        if not self.apply(edit):
+            return False
+        # the order of a lane's events never changes: the first moved one is
+        # where it was in the list
+        frames = self.track.mark_frames if self.lane == MARK_LANE else self.keytrack().frames
+        landed = frames[index] if index < len(frames) else was + delta
+        moved = landed - was
+        if self.selection is not None:
+            self.selection = Selection(
+                self.selection.start + moved, self.selection.end + moved, self.selection.all_lanes
+            )
+        self.move_to(self.playhead + moved)
+        note = "" if moved == delta else f": {edit.label}"
+        self.message = f"moved {what} to frame {format_frame(landed)}{note}"
+        return True
 
     def cycle_smooth(self) -> bool:
         kt, evs = self._targets()
         if not evs:
             self.message = "no event here"
             return False
-        nxt = (
-            SMOOTH_TYPES[(SMOOTH_TYPES.index(evs[0].smooth) + 1) % 3]
-            if evs[0].smooth in SMOOTH_TYPES
-            else "flat"
-        )
-        return self.apply(E.SetEvents(self.track, kt.name, evs, smooth=nxt))
+        old = evs[0].smooth
+        nxt = SMOOTH_TYPES[(SMOOTH_TYPES.index(old) + 1) % 3] if old in SMOOTH_TYPES else "flat"
+        if not self.apply(E.SetEvents(self.track, kt.name, evs, smooth=nxt)):
+            return False
+        many = f" ({len(evs)} events)" if len(evs) > 1 else ""
+        self.message = f"smooth {old} \u2192 {nxt}{many}"
+        return True
 
     def nudge_value(self, delta: float) -> bool:
         kt, evs = self._targets()
         if not evs:
             self.message = "no event here"
             return False
-        return self.apply(
+        a, b = self.range()
+        if not self.apply(
             E.SetEvents(self.track, kt.name, evs, value=lambda v: round(v + delta, 4))
-        )
+        ):
+            return False
+        values = [e.value for e in self.keytrack().events_between(a, b)]
+        if len(set(values)) == 1:
+            self.message = f"value {values[0]:g}"
+        else:
+            self.message = f"values {min(values):g} to {max(values):g} ({len(values)} events)"
+        return True
 
     def set_event(self, frame: float, key: str, smooth: str, value: float) -> bool:
         """The exact edit of the event at the playhead (the 'e' dialog)."""

@@ -127,7 +127,7 @@ class EditorScreen(Screen):
         (the information bar shows it at its next refresh, by ``changed``)."""
         st = self.playback.status
         info = self.query_one(InfoBar)
-        info.audio, info.playing = st.audio, st.playing
+        info.audio, info.playing, info.modes = st.audio, st.playing, st.modes
         tl = self.timeline
         tl.wave_status, tl.wave_columns, tl.wave_version = (
             st.wave_status,
@@ -137,9 +137,30 @@ class EditorScreen(Screen):
         tl.refresh()
 
     # -- redraw ------------------------------------------------------------------
+    _before: tuple | None = None
+
+    def _before_action(self) -> None:
+        """A key or a click: what the message, playhead and document were, so
+        that ``changed`` clears a message the action left behind."""
+        s = self.session
+        self._before = (s.message, s.playhead, s.version)
+
+    def _clear_old_message(self) -> None:
+        """The last action's message goes when the next one moves the playhead
+        or edits without saying anything of its own (a zoom or a lane change
+        leaves it)."""
+        if self._before is None:
+            return
+        s = self.session
+        message, playhead, version = self._before
+        self._before = None
+        if s.message is message and (s.playhead != playhead or s.version != version):
+            s.message = ""
+
     def changed(self, *, doc: bool = False, follow: bool = True) -> None:
         """Redraw after an action (``doc``: the document changed)."""
         s = self.session
+        self._clear_old_message()
         self.view.set_length(s.length)  # a new event, the sound, a span grown
         if follow:
             self.view.follow(s.playhead)
@@ -339,6 +360,7 @@ class EditorScreen(Screen):
 
     def on_key(self, event: events.Key) -> None:
         if not self.pending_mark:
+            self._before_action()
             return
         if event.key == "escape":
             return
@@ -444,7 +466,13 @@ class EditorScreen(Screen):
         self._save()
 
     def _save(self) -> bool:
+        s = self.session
+        keyset = s.keysets if s.keysets is not None and s.keysets_dirty else None
         ok = self.services.save()
+        if ok and keyset is not None and s.message.startswith("saved "):
+            from pathlib import Path
+
+            s.message += f" and {shown(Path(keyset.path).name)}"  # every file written
         self.changed(follow=False)
         return ok
 
@@ -529,6 +557,7 @@ class EditorScreen(Screen):
     @on(Timeline.Clicked)
     def _clicked(self, msg: Timeline.Clicked) -> None:
         s = self.session
+        self._before_action()
         s.move_to(msg.frame)
         if msg.lane is not None:
             s.set_lane(msg.lane)

@@ -23,6 +23,7 @@ class PlaybackStatus:
 
     audio: str = "audio off"
     playing: str = ""
+    modes: str = ""  # loop, rev, x1.25, scrub: the ones on
     wave_status: str | None = "no sound"
     wave_columns: object = None
     wave_version: int = 0
@@ -91,11 +92,8 @@ class Playback:
         self.status.refresh()
         self.screen.changed(follow=False)
 
-    def _audio_text(self) -> str:
-        p = self.player
-        if p is None or not p.available:
-            return f"audio off: {getattr(p, 'reason', 'no player')}"
-        flags = [
+    def _flags(self) -> list[str]:
+        return [
             n
             for n, on in (
                 ("loop", self.loop),
@@ -105,6 +103,14 @@ class Playback:
             )
             if on
         ]
+
+    def _audio_text(self) -> str:
+        """The audio state; with audio on, the modes that are on."""
+        self.status.modes = " ".join(self._flags())  # shown with the audio off too
+        p = self.player
+        if p is None or not p.available:
+            return f"audio off: {getattr(p, 'reason', 'no player')}"
+        flags = self._flags()
         return "audio on" + (f" ({', '.join(flags)})" if flags else "")
 
     def _load(self) -> None:

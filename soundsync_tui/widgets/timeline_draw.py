@@ -248,12 +248,18 @@ def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tupl
         nxt = occupied[k + 1][0] if k + 1 < len(occupied) else w
         room = nxt - col - 1
         if room > 0:
-            label = cells(e.key[: room + 1], ascii_only)
+            # a label never shows a number cut short ("×0" for ×0.9, "1" for 12):
+            # the value goes first, then the count is left out
             if count > 1:
-                label = f"{count}"
-            elif e.value != 1.0:
-                label += ("x" if ascii_only else "\u00d7") + format_frame(round(e.value, 3))
-            events_row.put(col + 1, label[:room], style)
+                label = f"{count}" if len(str(count)) <= room else ""
+            else:
+                label = cells(e.key[: room + 1], ascii_only)[:room]
+                if e.value != 1.0:
+                    value = ("x" if ascii_only else "\u00d7") + format_frame(round(e.value, 3))
+                    if len(label) + len(value) <= room:
+                        label += value
+            if label:
+                events_row.put(col + 1, label, style)
     # the curve: weight of the key of the next event (its incoming transition)
     levels = g["levels"]
     top = len(levels) - 1
