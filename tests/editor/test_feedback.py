@@ -5,9 +5,9 @@ number; the command palette's key names as the footer's."""
 
 from __future__ import annotations
 
+from soundsync_tui.viewport import Viewport
 from soundsync_tui.widgets import timeline_draw as D
 from soundsync_tui.widgets.infobar import InfoBar
-from soundsync_tui.viewport import Viewport
 from tests.editor.conftest import make
 
 
