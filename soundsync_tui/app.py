@@ -21,9 +21,33 @@ class SoundSyncApp(App):
     TITLE = "soundsync-tui"
     ENABLE_COMMAND_PALETTE = True
 
+    # --ascii: plain borders where Textual would draw blocks; the AsciiOnly
+    # filter (widgets/ascii.py) turns whatever else is not ASCII into ASCII
+    CSS = """
+    SoundSyncApp.-ascii ModalScreen > Vertical,
+    SoundSyncApp.-ascii ModalScreen > VerticalScroll,
+    SoundSyncApp.-ascii ModalScreen > Horizontal { border: ascii $accent; }
+    SoundSyncApp.-ascii Input { border: ascii $panel-lighten-2; }
+    SoundSyncApp.-ascii Input:focus { border: ascii $accent; }
+    SoundSyncApp.-ascii Button { border: none; height: 1; min-width: 8; }
+    SoundSyncApp.-ascii * { scrollbar-size-vertical: 1; }
+    """
+
     def __init__(self, services: Services):
         super().__init__()
         self.services = services
+        self._ascii_filter = None
+        if services.ascii_only:
+            from .widgets.ascii import AsciiOnly
+
+            self._ascii_filter = AsciiOnly()
+            self.add_class("-ascii")
+
+    def get_line_filters(self):
+        filters = list(super().get_line_filters())
+        if self._ascii_filter is not None:
+            filters.append(self._ascii_filter)
+        return filters
 
     def get_default_screen(self) -> Screen:
         return EditorScreen(self.services)

@@ -22,6 +22,7 @@ DIALOG_CSS = """
     width: auto; max-width: 70; min-width: 30; height: auto;
     border: thick $accent; background: $surface; padding: 0 1;
 }}
+{name} > Vertical > Label {{ width: auto; max-width: 66; }}
 {name} Horizontal {{ height: auto; width: auto; }}
 {name} Button {{ margin: 0 1; min-width: 8; }}
 {name} Input {{ width: 40; }}

@@ -18,7 +18,7 @@ from ..widgets.infobar import InfoBar
 from ..widgets.timeline import Timeline
 from .keymap import bindings
 from .playback import Playback
-from .side import lane_changed, show_pose, side_widgets
+from .side import key_strip, lane_changed, show_pose, side_widgets
 
 
 class EditorScreen(Screen):
@@ -32,7 +32,10 @@ class EditorScreen(Screen):
     #side.-images { width: 54; }
     #side.-hidden { display: none; }
     #keys { height: auto; }
+    #keystrip { height: 1; background: $panel; }
+    #keystrip.-hidden { display: none; }
     DiagnosticsPanel.-hidden { display: none; }
+    DiagnosticsPanel.-empty { display: none; }
     """
 
     def __init__(self, services):
@@ -54,6 +57,7 @@ class EditorScreen(Screen):
             with Vertical(id="side"):
                 if not self._shows_images:
                     yield Static(self._key_list(), id="keys")
+        yield Static("", id="keystrip", classes="-hidden")
         yield DiagnosticsPanel(id="diagnostics")
         yield Footer()
 
@@ -112,11 +116,30 @@ class EditorScreen(Screen):
         # the threshold of the panel it will hold (the images arrive after the first
         # frame): deciding by what it holds now made it show, then hide, at 70-109
         images = side.has_class("-images") or self._shows_images
-        side.set_class(width < (110 if images else 70), "-hidden")
-        self.query_one(DiagnosticsPanel).set_class(height < 20, "-hidden")
-        self.timeline.wave_height = 6 if height >= 30 else 4 if height >= 20 else 2
+        narrow = width < (110 if images else 70)
+        side.set_class(narrow, "-hidden")
+        # no room for the palette or the key list: the keys on one line
+        self.query_one("#keystrip").set_class(not narrow, "-hidden")
+        panel = self.query_one(DiagnosticsPanel)
+        panel.set_class(height < 20, "-hidden")
+        # the waveform takes the rows the lanes leave (up to half the screen)
+        used = 2 + (1 if narrow else 0)  # the information bar, the footer, the key strip
+        if height >= 20 and panel.items:
+            used += 5
+        lanes = 3 + 2 * len(self.session.lane_names)  # ruler, marks, two rows a lane
+        free = height - used - lanes
+        wave = max(2, min(free, max(6, height // 2)))
+        if height < 20:
+            wave = min(wave, 4 if height >= 12 else 2)
+        self.timeline.wave_height = wave
         self.timeline.refresh_all()
         self.timeline.refresh(layout=True)
+        self._show_key_strip()
+
+    def _show_key_strip(self) -> None:
+        strip = self.query_one("#keystrip", Static)
+        if not strip.has_class("-hidden"):
+            strip.update(key_strip(self.session, self.size.width, self.services.ascii_only))
 
     @property
     def timeline(self) -> Timeline:
@@ -170,6 +193,7 @@ class EditorScreen(Screen):
         self.timeline.update()
         self.query_one(InfoBar).refresh()
         show_pose(self, s, s.playhead)
+        self._show_key_strip()
         if doc:
             self._schedule_diagnostics()
 
@@ -191,9 +215,16 @@ class EditorScreen(Screen):
             from ..session import diagnostics_of
 
             found = diagnostics_of(snapshot, project)
-            app.call_from_thread(self.query_one(DiagnosticsPanel).show, found)
+            app.call_from_thread(self._show_diagnostics, found)
 
         self.run_worker(work, thread=True, exclusive=True, group="diagnostics")
+
+    def _show_diagnostics(self, found) -> None:
+        panel = self.query_one(DiagnosticsPanel)
+        had = bool(panel.items)
+        panel.show(found)
+        if bool(panel.items) != had:  # the panel takes rows, or gives them back
+            self._fit_layout(self.size.width, self.size.height)
 
     def _ring(self, before: int) -> None:
         if self.session.bells > before:

@@ -54,3 +54,27 @@ def lane_changed(screen, session) -> None:
     name = session.lane_name()
     if name is not None and name != palette.current_keyset:
         palette.current_keyset = name
+
+
+def key_strip(session, width: int, ascii_only: bool):
+    """The one-line key strip shown when the side panel does not fit: the
+    current lane's keys by number and name, the key in effect at the playhead
+    highlighted; cut to ``width`` cells."""
+    from rich.text import Text
+
+    from ..model.text import cells, shown
+
+    text = Text(no_wrap=True, overflow="crop")
+    ks = session.keyset_of()
+    name = session.lane_name()
+    if ks is None:
+        text.append(" no keyset for this lane" if name else " marks: m then a character", "dim")
+        return text
+    active = session.active_keys().get(name)
+    text.append(f" {cells(shown(ks.name), ascii_only)}:", style="bold")
+    for i, key in enumerate(ks.keys[:9]):
+        label = f" {i + 1} {cells(shown(key.name), ascii_only)} "
+        text.append(" ")
+        text.append(label, style="reverse bold" if key.name == active else "")
+    text.truncate(max(0, width), overflow="crop")
+    return text
