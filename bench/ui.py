@@ -269,7 +269,9 @@ def main() -> int:
         insert = insert_latency(cmd, tmp, 5 if quick else 15, env=env)
         print(f"floor_key_ms {floor * 1000:.1f}")
         print(f"editor_right_ms {right * 1000:.1f} (whole file in view)")
-        print(f"editor_right_zoomed_ms {right_zoomed * 1000:.1f} (the closest zoom, 16 columns a frame)")
+        print(
+            f"editor_right_zoomed_ms {right_zoomed * 1000:.1f} (the closest zoom, 16 columns a frame)"
+        )
         print(f"editor_insert_ms {insert * 1000:.1f}")
         print(
             f"key_latency_vs_floor_ratio {right / floor:.2f} (right), "

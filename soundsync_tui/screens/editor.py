@@ -386,7 +386,7 @@ class EditorScreen(Screen):
 
     def action_mark(self) -> None:
         self.pending_mark = True
-        self.session.message = "mark: type one character (escape cancels)"
+        self.session.message = "mark: type one character"  # never cut: MESSAGE_ROOM cells
         self.changed(follow=False)
 
     def on_key(self, event: events.Key) -> None:
@@ -394,6 +394,7 @@ class EditorScreen(Screen):
             self._before_action()
             return
         if event.key == "escape":
+            self.session.message = "no mark"  # the prompt goes; escape's binding ends it
             return
         event.stop()
         event.prevent_default()

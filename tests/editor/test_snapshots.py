@@ -43,10 +43,24 @@ class TestOpenDemo:
         )
 
     def test_200x50(self, shipped, snap_compare):
-        """At 200x50 the palette and the pose preview show beside the lanes and the
-        diagnostics panel says there are no problems."""
+        """At 200x50 the palette and the pose preview show beside the lanes; the
+        problems panel, empty, takes no rows (the waveform has them)."""
         assert snap_compare(
             app_for(shipped / "frog.track"), terminal_size=(200, 50), run_before=settle
+        )
+
+    def test_120x40(self, shipped, snap_compare):
+        """At 120x40 the palette does not fit: the one-line key strip of the
+        current lane above the footer, the waveform grown into the free rows."""
+        assert snap_compare(
+            app_for(shipped / "frog.track"), terminal_size=(120, 40), run_before=settle
+        )
+
+    @pytest.mark.parametrize("size", [(80, 24), (120, 40), (200, 50)])
+    def test_ascii_at(self, shipped, snap_compare, size):
+        """--ascii at each size, images included: no cell outside ASCII."""
+        assert snap_compare(
+            app_for(shipped / "frog.track", "--ascii"), terminal_size=size, run_before=settle
         )
 
     def test_ascii(self, shipped, snap_compare):
