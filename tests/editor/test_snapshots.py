@@ -88,7 +88,7 @@ class TestZoomAndSelection:
 
 
 class TestZoomOut:
-    """Zoomed in three times then out once: the visible span doubled from the
+    """Zoomed in three times then out once (past the old 4 columns a frame now): the visible span doubled from the
     closest zoom, the playhead (frame 30) still in view."""
 
     def test_zoom_out(self, project, snap_compare):
@@ -122,7 +122,7 @@ class TestEditing:
     """After inserting 'wide' at frame 2, moving the event of frame 4 to 6,
     cycling its smoothing to linear and lowering its value to 0.9: the head lane
     shows 'wide' at frame 2 and the moved event's ╱ glyph at frame 6 (its label
-    cut to the room before the next event), the message 'set value' and the [+]
+    cut to the room before the next event), the message 'value 0.9' and the [+]
     unsaved marker."""
 
     def test_insert_move_smooth_value(self, project, snap_compare):
