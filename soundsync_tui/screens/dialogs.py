@@ -74,6 +74,16 @@ class Choice(_Dialog):
         self.dismiss(event.button.id)
 
 
+class Unsaved(Choice):
+    """Unsaved changes and something that would drop them: Save / Discard / Cancel."""
+
+    def __init__(self, before: str):
+        super().__init__(
+            f"There are unsaved changes. Save them before {before}?",
+            [("save", "Save"), ("discard", "Discard changes"), ("cancel", "Cancel")],
+        )
+
+
 class KeyChooser(_Dialog):
     """Pick a key of a keyset (``i``/``enter`` in a keytrack lane)."""
 

@@ -18,7 +18,7 @@ from ..widgets.infobar import InfoBar
 from ..widgets.timeline import Timeline
 from .keymap import bindings
 from .playback import Playback
-from .side import key_strip, lane_changed, show_pose, side_widgets
+from .side import fit_layout, key_list, lane_changed, show_key_strip, show_pose, side_widgets
 
 
 class EditorScreen(Screen):
@@ -56,7 +56,7 @@ class EditorScreen(Screen):
                 yield Timeline(self.session, self.view, ascii_only=s.ascii_only, id="timeline")
             with Vertical(id="side"):
                 if not self._shows_images:
-                    yield Static(self._key_list(), id="keys")
+                    yield Static(key_list(self.session), id="keys")
         yield Static("", id="keystrip", classes="-hidden")
         yield DiagnosticsPanel(id="diagnostics")
         yield Footer()
@@ -77,19 +77,6 @@ class EditorScreen(Screen):
     def _shows_images(self) -> bool:
         """The side panel shows the palette and the preview (else a key list)."""
         return self.services.images and self.session.keysets is not None
-
-    def _key_list(self):
-        from rich.text import Text
-
-        text = Text()
-        ks = self.session.keyset_of()
-        if ks is None:
-            text.append("no keyset", style="dim")
-            return text
-        for i, key in enumerate(ks.keys[:9]):
-            text.append(f"{i + 1} ", style="bold")
-            text.append(shown(key.name) + "\n")
-        return text
 
     async def reload(self, services) -> None:
         """Edit another session (an opened file, a restored copy) in this screen."""
@@ -112,34 +99,7 @@ class EditorScreen(Screen):
         self._fit_layout(event.size.width, event.size.height)
 
     def _fit_layout(self, width: int, height: int) -> None:
-        side = self.query_one("#side")
-        # the threshold of the panel it will hold (the images arrive after the first
-        # frame): deciding by what it holds now made it show, then hide, at 70-109
-        images = side.has_class("-images") or self._shows_images
-        narrow = width < (110 if images else 70)
-        side.set_class(narrow, "-hidden")
-        # no room for the palette or the key list: the keys on one line
-        self.query_one("#keystrip").set_class(not narrow, "-hidden")
-        panel = self.query_one(DiagnosticsPanel)
-        panel.set_class(height < 20, "-hidden")
-        # the waveform takes the rows the lanes leave (up to half the screen)
-        used = 2 + (1 if narrow else 0)  # the information bar, the footer, the key strip
-        if height >= 20 and panel.items:
-            used += 5
-        lanes = 3 + 2 * len(self.session.lane_names)  # ruler, marks, two rows a lane
-        free = height - used - lanes
-        wave = max(2, min(free, max(6, height // 2)))
-        if height < 20:
-            wave = min(wave, 4 if height >= 12 else 2)
-        self.timeline.wave_height = wave
-        self.timeline.refresh_all()
-        self.timeline.refresh(layout=True)
-        self._show_key_strip()
-
-    def _show_key_strip(self) -> None:
-        strip = self.query_one("#keystrip", Static)
-        if not strip.has_class("-hidden"):
-            strip.update(key_strip(self.session, self.size.width, self.services.ascii_only))
+        fit_layout(self, width, height)
 
     @property
     def timeline(self) -> Timeline:
@@ -163,27 +123,19 @@ class EditorScreen(Screen):
     _before: tuple | None = None
 
     def _before_action(self) -> None:
-        """A key or a click: what the message, playhead and document were, so
-        that ``changed`` clears a message the action left behind."""
+        """A key or a click: the last message goes if this action moves the
+        playhead or edits without a message of its own (``changed``)."""
         s = self.session
         self._before = (s.message, s.playhead, s.version)
-
-    def _clear_old_message(self) -> None:
-        """The last action's message goes when the next one moves the playhead
-        or edits without saying anything of its own (a zoom or a lane change
-        leaves it)."""
-        if self._before is None:
-            return
-        s = self.session
-        message, playhead, version = self._before
-        self._before = None
-        if s.message is message and (s.playhead != playhead or s.version != version):
-            s.message = ""
 
     def changed(self, *, doc: bool = False, follow: bool = True) -> None:
         """Redraw after an action (``doc``: the document changed)."""
         s = self.session
-        self._clear_old_message()
+        if self._before is not None:
+            message, playhead, version = self._before
+            self._before = None
+            if s.message is message and (s.playhead != playhead or s.version != version):
+                s.message = ""
         self.view.set_length(s.length)  # a new event, the sound, a span grown
         if follow:
             self.view.follow(s.playhead)
@@ -193,7 +145,7 @@ class EditorScreen(Screen):
         self.timeline.update()
         self.query_one(InfoBar).refresh()
         show_pose(self, s, s.playhead)
-        self._show_key_strip()
+        show_key_strip(self)
         if doc:
             self._schedule_diagnostics()
 
@@ -525,7 +477,7 @@ class EditorScreen(Screen):
         """Unsaved changes and another file chosen: Save / Discard / Cancel."""
         from pathlib import Path
 
-        from .dialogs import Choice
+        from .dialogs import Unsaved
 
         def done(choice):
             if choice == "save":
@@ -537,13 +489,7 @@ class EditorScreen(Screen):
                 self.session.message = "not opened: save first, or discard the changes"
                 self.changed(follow=False)
 
-        self.app.push_screen(
-            Choice(
-                f"There are unsaved changes. Save them before opening {shown(Path(path).name)}?",
-                [("save", "Save"), ("discard", "Discard changes"), ("cancel", "Cancel")],
-            ),
-            done,
-        )
+        self.app.push_screen(Unsaved(f"opening {shown(Path(path).name)}"), done)
 
     def _open(self, path: str, *, discard: bool = False) -> None:
         services = self.services.open_path(path, discard=discard)

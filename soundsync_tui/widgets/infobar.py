@@ -109,7 +109,8 @@ class InfoBar(Widget):
         rest.append((0, time))
         current = self.current()
         if current:
-            rest.append((1, Text(self._text(f"  {current}"), style="bold #e0c080")))
+            # the spaces unstyled: "frame N " stays one run of text on the terminal
+            rest.append((1, Text.assemble("  ", (self._text(current), "bold #e0c080"))))
         if s.selection is not None:
             a, b = s.selection.normalized()
             scope = "all" if s.selection.all_lanes else "lane"

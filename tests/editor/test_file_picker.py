@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 
 from soundsync_tui.model.blockfile import dump_bytes
+from soundsync_tui.screens.dialogs import Choice
 from soundsync_tui.screens.file_picker import FilePicker, read_folder
 from tests.editor.conftest import make
 
@@ -197,7 +198,7 @@ async def test_unsaved_changes_are_not_given_up(demo):
         await pilot.press("enter")
         await _ready(pilot)
         # not opened: a Save / Discard / Cancel question first (test_open_alone.py)
-        assert app.screen.__class__.__name__ == "Choice"
+        assert isinstance(app.screen, Choice)
         await pilot.press("escape")
         await _ready(pilot)
         assert app.services.session is s and s.track.path == str(demo)

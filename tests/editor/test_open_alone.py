@@ -10,6 +10,7 @@ import shutil
 from soundsync_tui.app import make_app
 from soundsync_tui.loading import DEFAULT_SPAN_SECONDS, load_session
 from soundsync_tui.model.blockfile import dump_bytes
+from soundsync_tui.screens.dialogs import Choice
 from soundsync_tui.screens.file_picker import FilePicker
 from soundsync_tui.widgets.infobar import InfoBar
 from soundsync_tui.widgets.timeline import Timeline
@@ -127,7 +128,7 @@ async def test_ctrl_o_with_unsaved_changes_asks_save_discard_cancel(demo):
         await pilot.press("l", "2")
         before = dump_bytes(s.track.doc)
         await _pick_other(pilot, demo)
-        assert app.screen.__class__.__name__ == "Choice"
+        assert isinstance(app.screen, Choice)
         assert "unsaved changes" in _screen_text(app)
         await pilot.click("#cancel")
         await _ready(pilot)
