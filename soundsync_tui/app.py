@@ -9,6 +9,7 @@ import asyncio
 from collections.abc import Iterable
 
 from textual.app import App, SystemCommand
+from textual.binding import Binding
 from textual.screen import Screen
 
 from .screens.editor import EditorScreen
@@ -20,9 +21,33 @@ class SoundSyncApp(App):
     TITLE = "soundsync-tui"
     ENABLE_COMMAND_PALETTE = True
 
+    # --ascii: plain borders where Textual would draw blocks; the AsciiOnly
+    # filter (widgets/ascii.py) turns whatever else is not ASCII into ASCII
+    CSS = """
+    SoundSyncApp.-ascii ModalScreen > Vertical,
+    SoundSyncApp.-ascii ModalScreen > VerticalScroll,
+    SoundSyncApp.-ascii ModalScreen > Horizontal { border: ascii $accent; }
+    SoundSyncApp.-ascii Input { border: ascii $panel-lighten-2; }
+    SoundSyncApp.-ascii Input:focus { border: ascii $accent; }
+    SoundSyncApp.-ascii Button { border: none; height: 1; min-width: 8; }
+    SoundSyncApp.-ascii * { scrollbar-size-vertical: 1; }
+    """
+
     def __init__(self, services: Services):
         super().__init__()
         self.services = services
+        self._ascii_filter = None
+        if services.ascii_only:
+            from .widgets.ascii import AsciiOnly
+
+            self._ascii_filter = AsciiOnly()
+            self.add_class("-ascii")
+
+    def get_line_filters(self):
+        filters = list(super().get_line_filters())
+        if self._ascii_filter is not None:
+            filters.append(self._ascii_filter)
+        return filters
 
     def get_default_screen(self) -> Screen:
         return EditorScreen(self.services)
@@ -157,8 +182,9 @@ class SoundSyncApp(App):
         if not isinstance(screen, EditorScreen):
             return
         for keys, action, desc, _, _ident in KEYMAP:
-            shown = keys.split(",")[0]
-            yield SystemCommand(desc, f"{shown}", _runner(screen, action))
+            # the keys as the footer spells them ("=", "^s"), not Textual's names
+            shown = " ".join(self.get_key_display(Binding(k, action)) for k in keys.split(","))
+            yield SystemCommand(desc, shown, _runner(screen, action))
 
 
 def _runner(screen, action: str):

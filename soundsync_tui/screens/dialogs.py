@@ -22,6 +22,7 @@ DIALOG_CSS = """
     width: auto; max-width: 70; min-width: 30; height: auto;
     border: thick $accent; background: $surface; padding: 0 1;
 }}
+{name} > Vertical > Label {{ width: auto; max-width: 66; }}
 {name} Horizontal {{ height: auto; width: auto; }}
 {name} Button {{ margin: 0 1; min-width: 8; }}
 {name} Input {{ width: 40; }}
@@ -71,6 +72,16 @@ class Choice(_Dialog):
 
     def on_button_pressed(self, event: Button.Pressed) -> None:
         self.dismiss(event.button.id)
+
+
+class Unsaved(Choice):
+    """Unsaved changes and something that would drop them: Save / Discard / Cancel."""
+
+    def __init__(self, before: str):
+        super().__init__(
+            f"There are unsaved changes. Save them before {before}?",
+            [("save", "Save"), ("discard", "Discard changes"), ("cancel", "Cancel")],
+        )
 
 
 class KeyChooser(_Dialog):

@@ -16,9 +16,10 @@ from ..session import MARK_LANE
 from ..widgets.diagnostics_panel import DiagnosticsPanel
 from ..widgets.infobar import InfoBar
 from ..widgets.timeline import Timeline
+from .interop_dialog import open_export, open_import
 from .keymap import bindings
 from .playback import Playback
-from .side import lane_changed, show_pose, side_widgets
+from .side import fit_layout, key_list, lane_changed, show_key_strip, show_pose, side_widgets
 
 
 class EditorScreen(Screen):
@@ -32,7 +33,10 @@ class EditorScreen(Screen):
     #side.-images { width: 54; }
     #side.-hidden { display: none; }
     #keys { height: auto; }
+    #keystrip { height: 1; background: $panel; }
+    #keystrip.-hidden { display: none; }
     DiagnosticsPanel.-hidden { display: none; }
+    DiagnosticsPanel.-empty { display: none; }
     """
 
     def __init__(self, services):
@@ -53,7 +57,8 @@ class EditorScreen(Screen):
                 yield Timeline(self.session, self.view, ascii_only=s.ascii_only, id="timeline")
             with Vertical(id="side"):
                 if not self._shows_images:
-                    yield Static(self._key_list(), id="keys")
+                    yield Static(key_list(self.session), id="keys")
+        yield Static("", id="keystrip", classes="-hidden")
         yield DiagnosticsPanel(id="diagnostics")
         yield Footer()
 
@@ -73,19 +78,6 @@ class EditorScreen(Screen):
     def _shows_images(self) -> bool:
         """The side panel shows the palette and the preview (else a key list)."""
         return self.services.images and self.session.keysets is not None
-
-    def _key_list(self):
-        from rich.text import Text
-
-        text = Text()
-        ks = self.session.keyset_of()
-        if ks is None:
-            text.append("no keyset", style="dim")
-            return text
-        for i, key in enumerate(ks.keys[:9]):
-            text.append(f"{i + 1} ", style="bold")
-            text.append(shown(key.name) + "\n")
-        return text
 
     async def reload(self, services) -> None:
         """Edit another session (an opened file, a restored copy) in this screen."""
@@ -112,15 +104,7 @@ class EditorScreen(Screen):
         self._fit_layout(event.size.width, event.size.height)
 
     def _fit_layout(self, width: int, height: int) -> None:
-        side = self.query_one("#side")
-        # the threshold of the panel it will hold (the images arrive after the first
-        # frame): deciding by what it holds now made it show, then hide, at 70-109
-        images = side.has_class("-images") or self._shows_images
-        side.set_class(width < (110 if images else 70), "-hidden")
-        self.query_one(DiagnosticsPanel).set_class(height < 20, "-hidden")
-        self.timeline.wave_height = 6 if height >= 30 else 4 if height >= 20 else 2
-        self.timeline.refresh_all()
-        self.timeline.refresh(layout=True)
+        fit_layout(self, width, height)
 
     @property
     def timeline(self) -> Timeline:
@@ -131,7 +115,7 @@ class EditorScreen(Screen):
         (the information bar shows it at its next refresh, by ``changed``)."""
         st = self.playback.status
         info = self.query_one(InfoBar)
-        info.audio, info.playing = st.audio, st.playing
+        info.audio, info.playing, info.modes = st.audio, st.playing, st.modes
         tl = self.timeline
         tl.wave_status, tl.wave_columns, tl.wave_version = (
             st.wave_status,
@@ -141,18 +125,32 @@ class EditorScreen(Screen):
         tl.refresh()
 
     # -- redraw ------------------------------------------------------------------
+    _before: tuple | None = None
+
+    def _before_action(self) -> None:
+        """A key or a click: the last message goes if this action moves the
+        playhead or edits without a message of its own (``changed``)."""
+        s = self.session
+        self._before = (s.message, s.playhead, s.version)
+
     def changed(self, *, doc: bool = False, follow: bool = True) -> None:
         """Redraw after an action (``doc``: the document changed)."""
         s = self.session
+        if self._before is not None:
+            message, playhead, version = self._before
+            self._before = None
+            if s.message is message and (s.playhead != playhead or s.version != version):
+                s.message = ""
+        self.view.set_length(s.length)  # a new event, the sound, a span grown
         if follow:
             self.view.follow(s.playhead)
         s.update_selection()
         if doc:
-            self.view.set_length(s.length)
             self.app.recovery_due(self.services.on_change())
         self.timeline.update()
         self.query_one(InfoBar).refresh()
         show_pose(self, s, s.playhead)
+        show_key_strip(self)
         if doc:
             self._schedule_diagnostics()
 
@@ -174,9 +172,16 @@ class EditorScreen(Screen):
             from ..session import diagnostics_of
 
             found = diagnostics_of(snapshot, project)
-            app.call_from_thread(self.query_one(DiagnosticsPanel).show, found)
+            app.call_from_thread(self._show_diagnostics, found)
 
         self.run_worker(work, thread=True, exclusive=True, group="diagnostics")
+
+    def _show_diagnostics(self, found) -> None:
+        panel = self.query_one(DiagnosticsPanel)
+        had = bool(panel.items)
+        panel.show(found)
+        if bool(panel.items) != had:  # the panel takes rows, or gives them back
+            self._fit_layout(self.size.width, self.size.height)
 
     def _ring(self, before: int) -> None:
         if self.session.bells > before:
@@ -338,13 +343,15 @@ class EditorScreen(Screen):
 
     def action_mark(self) -> None:
         self.pending_mark = True
-        self.session.message = "mark: type one character (escape cancels)"
+        self.session.message = "mark: type one character"  # never cut: MESSAGE_ROOM cells
         self.changed(follow=False)
 
     def on_key(self, event: events.Key) -> None:
         if not self.pending_mark:
+            self._before_action()
             return
         if event.key == "escape":
+            self.session.message = "no mark"  # the prompt goes; escape's binding ends it
             return
         event.stop()
         event.prevent_default()
@@ -450,7 +457,13 @@ class EditorScreen(Screen):
     def _save(self, then=None) -> bool:
         """Save; a file changed on disk or read-only asks first (conflict.py),
         and ``then`` runs once that save is done."""
+        s = self.session
+        keyset = s.keysets if s.keysets is not None and s.keysets_dirty else None
         ok = self.services.save()
+        if ok and keyset is not None and s.message.startswith("saved "):
+            from pathlib import Path
+
+            s.message += f" and {shown(Path(keyset.path).name)}"  # every file written
         self.changed(follow=False)
         if ok:
             self.services.claim_lock()  # a new track has a file now
@@ -466,24 +479,44 @@ class EditorScreen(Screen):
         def done(path):
             if not path:
                 return
-            services = self.services.open_path(path)
-            if services is None:
-                self.changed(follow=False)
+            if self.session.dirty:
+                self._ask_before_open(path)
                 return
-            self.app.recovery_due(None)
-            self.app.replace_editor(services)
+            self._open(path)
 
         self.app.push_screen(FilePicker.for_track(self.session.track.path), done)
 
     def action_import_cues(self) -> None:
-        from .interop_dialog import open_import
-
         open_import(self)
 
     def action_export_track(self) -> None:
-        from .interop_dialog import open_export
-
         open_export(self)
+
+    def _ask_before_open(self, path: str) -> None:
+        """Unsaved changes and another file chosen: Save / Discard / Cancel."""
+        from pathlib import Path
+
+        from .dialogs import Unsaved
+
+        def done(choice):
+            if choice == "save":
+                if self._save():
+                    self._open(path)
+            elif choice == "discard":
+                self._open(path, discard=True)
+            else:
+                self.session.message = "not opened: save first, or discard the changes"
+                self.changed(follow=False)
+
+        self.app.push_screen(Unsaved(f"opening {shown(Path(path).name)}"), done)
+
+    def _open(self, path: str, *, discard: bool = False) -> None:
+        services = self.services.open_path(path, discard=discard)
+        if services is None:
+            self.changed(follow=False)
+            return
+        self.app.recovery_due(None)
+        self.app.replace_editor(services)
 
     def action_help(self) -> None:
         from .help import HelpScreen
@@ -521,6 +554,7 @@ class EditorScreen(Screen):
     @on(Timeline.Clicked)
     def _clicked(self, msg: Timeline.Clicked) -> None:
         s = self.session
+        self._before_action()
         s.move_to(msg.frame)
         if msg.lane is not None:
             s.set_lane(msg.lane)
@@ -541,8 +575,12 @@ class EditorScreen(Screen):
 
     @on(Timeline.Resized)
     def _resized(self, msg: Timeline.Resized) -> None:
+        """The lanes changed width (the screen, the side panel): the view was
+        fitted again, so the zoom the information bar shows changed too."""
         self.playback.view_changed()
+        self.view.follow(self.session.playhead)
         self.timeline.refresh()
+        self.query_one(InfoBar).refresh()
 
     @on(Timeline.Wheel)
     def _wheel(self, msg: Timeline.Wheel) -> None:

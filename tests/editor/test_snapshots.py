@@ -43,10 +43,24 @@ class TestOpenDemo:
         )
 
     def test_200x50(self, shipped, snap_compare):
-        """At 200x50 the palette and the pose preview show beside the lanes and the
-        diagnostics panel says there are no problems."""
+        """At 200x50 the palette and the pose preview show beside the lanes; the
+        problems panel, empty, takes no rows (the waveform has them)."""
         assert snap_compare(
             app_for(shipped / "frog.track"), terminal_size=(200, 50), run_before=settle
+        )
+
+    def test_120x40(self, shipped, snap_compare):
+        """At 120x40 the palette does not fit: the one-line key strip of the
+        current lane above the footer, the waveform grown into the free rows."""
+        assert snap_compare(
+            app_for(shipped / "frog.track"), terminal_size=(120, 40), run_before=settle
+        )
+
+    @pytest.mark.parametrize("size", [(80, 24), (120, 40), (200, 50)])
+    def test_ascii_at(self, shipped, snap_compare, size):
+        """--ascii at each size, images included: no cell outside ASCII."""
+        assert snap_compare(
+            app_for(shipped / "frog.track", "--ascii"), terminal_size=size, run_before=settle
         )
 
     def test_ascii(self, shipped, snap_compare):
@@ -74,7 +88,7 @@ class TestZoomAndSelection:
 
 
 class TestZoomOut:
-    """Zoomed in three times then out once: the visible span doubled from the
+    """Zoomed in three times then out once (past the old 4 columns a frame now): the visible span doubled from the
     closest zoom, the playhead (frame 30) still in view."""
 
     def test_zoom_out(self, project, snap_compare):
@@ -108,7 +122,7 @@ class TestEditing:
     """After inserting 'wide' at frame 2, moving the event of frame 4 to 6,
     cycling its smoothing to linear and lowering its value to 0.9: the head lane
     shows 'wide' at frame 2 and the moved event's ╱ glyph at frame 6 (its label
-    cut to the room before the next event), the message 'set value' and the [+]
+    cut to the room before the next event), the message 'value 0.9' and the [+]
     unsaved marker."""
 
     def test_insert_move_smooth_value(self, project, snap_compare):
