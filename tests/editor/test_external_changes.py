@@ -109,7 +109,7 @@ async def test_reload_names_the_edits_that_no_longer_apply(demo):
         assert await _until(pilot, lambda: "conflict" in services.session.message)
         message = services.session.message
         assert "1 of your edits re-applied" in message
-        assert "conflict): set value" in message  # the nudge, by its label
+        assert "conflict): value 0.9" in message  # the nudge, by its label
         await pilot.pause(0.2)
         await pilot.press("ctrl+s")
         await pilot.pause(0.2)

@@ -83,7 +83,7 @@ async def test_the_journal_has_every_edit_at_once_and_is_private(demo):
         assert [h.label for h in found.hunks] == [
             "insert closed at 2",
             "insert wide at 4",
-            "set value",
+            "value 0.9",  # the nudge says the value it set (#12)
         ]
         assert _mode(journal.path) == 0o600 and _mode(journal.path.parent) == 0o700
         assert str(services.started * 1000).split(".")[0] in journal.path.name
