@@ -58,6 +58,29 @@ def _refusal(target: Path, st: os.stat_result) -> str | None:
     return None
 
 
+def _umask() -> int:
+    """The process's umask, read without changing it (Linux reports it in
+    /proc); elsewhere by setting and restoring it, which is safe only before
+    threads start, hence read once."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    return _UMASK_AT_IMPORT
+
+
+def _read_umask_once() -> int:
+    value = os.umask(0o022)
+    os.umask(value)
+    return value
+
+
+_UMASK_AT_IMPORT = _read_umask_once()  # the main thread, at import: no other thread yet
+
+
 def atomic_write(path, data: bytes, *, force: bool = False, mode: int | None = None) -> None:
     """Write ``data`` to ``path`` so that readers see the old or the new file.
 
@@ -110,14 +133,8 @@ def atomic_write(path, data: bytes, *, force: bool = False, mode: int | None = N
         else:
             _fsync_folder(folder)
             return
-    if mode is not None:
-        pass
-    elif st is None:
-        umask = os.umask(0)
-        os.umask(umask)
-        mode = 0o666 & ~umask
-    else:
-        mode = stat.S_IMODE(st.st_mode)
+    if mode is None:
+        mode = 0o666 & ~_umask() if st is None else stat.S_IMODE(st.st_mode)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "wb") as fh:

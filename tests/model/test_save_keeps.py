@@ -315,3 +315,25 @@ def test_a_failing_in_place_save_restores_the_old_bytes(tmp_path, monkeypatch):
     with pytest.raises(OSError, match="No space"):
         atomic_write(a, b"fps 30 and much more\n")
     assert a.read_bytes() == b"fps 24\n" and temporaries(tmp_path) == []
+
+
+def test_a_new_file_follows_the_umask_without_changing_it(tmp_path, monkeypatch):
+    """The umask is read, never set to 0 and back: workers (the waveform cache,
+    recovery copies) write through atomic_write while other threads create files."""
+    import importlib
+    import stat as _stat
+
+    save_module = importlib.import_module("soundsync_tui.model.save")
+    old = os.umask(0o027)
+    try:
+
+        def no_umask(_value):
+            raise AssertionError("atomic_write changed the process umask")
+
+        monkeypatch.setattr(save_module.os, "umask", no_umask)
+        target = tmp_path / "new.track"
+        save_module.atomic_write(target, b"fps 24\n")
+        monkeypatch.undo()
+        assert _stat.S_IMODE(target.stat().st_mode) == 0o640
+    finally:
+        os.umask(old)
