@@ -1,15 +1,18 @@
 """Benchmark: recognizer speed and frame accuracy on synthetic speech, per voice family.
 
-    python bench/recognize.py [--families espeak,festival] [--quick N] [--corpus tuning]
-                              [--sentences N] [--fps 24]
+    python bench/recognize.py [--families espeak,festival,flite] [--quick N]
+                              [--corpus tuning] [--sentences N] [--fps 24]
 
 Synthesises Harvard sentences in each voice family (espeak-ng through
 libespeak-ng, Festival's kal, ked and slt-HTS voices through ``festival
---batch``; phone timings known exactly), runs the recognizers on one core, and
+--batch``, CMU Flite's kal16, awb, rms and slt voices through libflite; phone
+timings known exactly), runs the recognizers on one core, and
 prints, for every family: phoneme, dialog and the plain allphone baseline of the
 same run, tolerant (±1 frame) and exact accuracy, and the bilabial closures shown
 (each P, B, M of the truth with the closed shape within one frame); then a
-Markdown table of them, per family and per voice.  For the espeak family also:
+Markdown table of them, per family and per voice.  The flite family is held out:
+it has no tuning corpus, so ``--corpus tuning`` leaves it out (and refuses it when
+named).  For the espeak family also:
 
 - ``phoneme_rtf``, ``dialog_rtf``, ``volume_rtf``: seconds of audio per second
   of processing on one core (the process's CPU time, so other load on the
@@ -37,7 +40,14 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # soundsync_dev is not installed
 
-from soundsync_dev.evaluation.corpus import FAMILIES, HARVARD, speak, voice_of
+from soundsync_dev.evaluation.corpus import (
+    FAMILIES,
+    HARVARD,
+    HELD_OUT,
+    corpus_of,
+    speak,
+    voice_of,
+)
 from soundsync_dev.evaluation.espeak import synthesize
 from soundsync_dev.evaluation.scoring import (
     Score,
@@ -161,16 +171,24 @@ def main() -> None:
     )
     parser.add_argument(
         "--families",
-        default=",".join(FAMILIES),
-        help=f"comma-separated voice families to score ({', '.join(FAMILIES)}); the espeak "
+        help=f"comma-separated voice families to score (default: all, {', '.join(FAMILIES)}; "
+        f"held out, with no tuning corpus: {', '.join(HELD_OUT)}); the espeak "
         "family also gets the speed, baseline, garbled-text, marks and long-sound figures",
     )
     args = parser.parse_args()
     fps = args.fps
-    families = [x.strip() for x in args.families.split(",") if x.strip()]
+    if args.families is None:
+        families = [f for f in FAMILIES if args.corpus in FAMILIES[f]]
+        for family in FAMILIES:
+            if family not in families:
+                print(f"(the {family} family is held out: it has no {args.corpus} corpus)")
+    else:
+        families = [x.strip() for x in args.families.split(",") if x.strip()]
     for family in families:
-        if family not in FAMILIES:
-            parser.error(f"unknown family {family!r} (known: {', '.join(FAMILIES)})")
+        try:
+            corpus_of(family, args.corpus)
+        except ValueError as exc:
+            parser.error(str(exc))
     count = args.quick if args.quick is not None else args.sentences
     registry = Registry()
     runs = {
@@ -190,7 +208,7 @@ def main() -> None:
     }
     results = {}
     for family in families:
-        texts = FAMILIES[family][args.corpus][0][:count]
+        texts = corpus_of(family, args.corpus)[0][:count]
         t0 = time.perf_counter()
         utts = speak(family, args.corpus, len(texts))
         synth = time.perf_counter() - t0

@@ -1,2 +1,2 @@
 """Measuring recognizers: synthetic speech with known phone timings (espeak-ng,
-Festival), and frame scoring."""
+Festival, Flite), and frame scoring."""

@@ -81,6 +81,12 @@ TUNING_VOICES = ("en-us+m1", "en-us+f3", "en-us+m7")
 # tuning set keeps the voices and changes the sentences (Harvard lists 3-5).
 FESTIVAL_VOICES = ("kal_diphone", "ked_diphone", "cmu_us_slt_arctic_hts")
 
+# CMU Flite's voices (Debian's libflite1 2.2): the third family, in neither espeak-ng nor
+# Festival, and HELD OUT: it has a benchmark corpus and no tuning corpus, so nothing can be
+# tuned on it.  kal16 is a diphone voice; awb, rms and slt are clustergen (statistical
+# parametric) voices of three ARCTIC speakers.
+FLITE_VOICES = ("kal16", "awb", "rms", "slt")
+
 # family -> corpus -> (sentences, voices); sentence i is spoken by voice i mod len(voices).
 FAMILIES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
     "espeak": {"benchmark": (HARVARD, VOICES), "tuning": (HARVARD_TUNING, TUNING_VOICES)},
@@ -88,19 +94,37 @@ FAMILIES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
         "benchmark": (HARVARD, FESTIVAL_VOICES),
         "tuning": (HARVARD_TUNING, FESTIVAL_VOICES),
     },
+    "flite": {"benchmark": (HARVARD, FLITE_VOICES)},
 }
+
+# Families no tuning corpus may use (they have none).
+HELD_OUT = ("flite",)
+
+
+def corpus_of(family: str, corpus: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """``(sentences, voices)`` of ``family``'s ``corpus``; ``ValueError`` for a family
+    that has no such corpus (a held-out family has no tuning corpus)."""
+    if family not in FAMILIES:
+        raise ValueError(f"unknown voice family {family!r} (known: {', '.join(FAMILIES)})")
+    if corpus not in FAMILIES[family]:
+        held = " (it is held out: nothing is tuned on it)" if family in HELD_OUT else ""
+        raise ValueError(f"the {family} family has no {corpus} corpus{held}")
+    return FAMILIES[family][corpus]
 
 
 def speak(family: str, corpus: str = "benchmark", sentences: int | None = None) -> list:
     """The ``Utterance`` of each sentence of ``family``'s ``corpus`` (the first
     ``sentences`` of them), each with the voice the corpus gives it; in sentence order."""
-    texts, voices = FAMILIES[family][corpus]
+    texts, voices = corpus_of(family, corpus)
     texts = texts[:sentences] if sentences is not None else texts
     if family == "espeak":
         from .espeak import synthesize
 
         return [synthesize(t, voice=voices[i % len(voices)]) for i, t in enumerate(texts)]
-    from .festival import synthesize_many
+    if family == "flite":
+        from .flite import synthesize_many
+    else:
+        from .festival import synthesize_many
 
     out: list = [None] * len(texts)
     for k, voice in enumerate(voices):
@@ -112,5 +136,5 @@ def speak(family: str, corpus: str = "benchmark", sentences: int | None = None) 
 
 def voice_of(family: str, corpus: str, i: int) -> str:
     """The voice that speaks sentence ``i`` of ``family``'s ``corpus``."""
-    voices = FAMILIES[family][corpus][1]
+    voices = corpus_of(family, corpus)[1]
     return voices[i % len(voices)]
