@@ -194,7 +194,7 @@ def run(name, utts):
 
 # Regression floors on held-out Flite speech, a few points below what the code
 # reaches (bench/RESULTS.md, "Third voice family": on these four sentences phoneme
-# 88.2% (exact 76.8%), dialog 99.2% (88.2%), the plain allphone pass 79.7%).
+# 88.2% (exact 78.1%), dialog 99.2% (87.3%), the plain allphone pass 79.7%).
 
 
 def test_phoneme_accuracy_floor_on_flite_speech(corpus):
