@@ -12,7 +12,8 @@ A copy is written
   from the signal handler (:meth:`Recovery.guard`).
 
 It is removed when the track is saved (this run's copy only), when the edits
-are undone back to the saved state, and on a clean quit.  kill -9 leaves the
+are undone back to the saved state, when another file is opened, and on a
+clean quit.  kill -9 leaves the
 last periodic copy, and the edit journal (journal.py), which has every edit.
 Copies are private: mode 0600 in a 0700 folder."""
 
@@ -166,6 +167,11 @@ class Recovery:
         """Saved: this run's copies go (another editor's copy of the file stays:
         its edits are not in this save)."""
         self.session = session
+        self.left()
+
+    def left(self) -> None:
+        """This run's copies go and a write taken before is dropped: saved, or
+        another file opened (the edits saved, or discarded)."""
         with self._lock:
             self._generation += 1
             self._first_unwritten = None

@@ -251,8 +251,9 @@ class Services:
         services.graphics = self.graphics
         services.keymap_file = self.keymap_file
         services.started = services.keeper.started = self.started  # the same editor
-        self.keeper.close()  # its lock and (empty) journal: the new file gets its own
+        self.keeper.close()  # its lock and journal: the new file gets its own
         if self.recovery is not None:  # the same copy keeper follows the opened track
+            self.recovery.left()  # the old track's copies: saved or discarded edits
             self.recovery.session = services.session
             services.recovery = self.recovery
         return services
