@@ -24,6 +24,7 @@ from soundsync_tui.model.timing import check_fps
 from ..model.text import mark_problem
 from .errors import Cancelled as Cancelled  # re-exported: the contract's errors
 from .errors import RecognizerError
+from .errors import TextNeeded as TextNeeded  # re-exported: the contract's errors
 from .signal import as_mono
 
 Progress = Callable[[float], None]

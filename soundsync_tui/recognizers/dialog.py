@@ -21,7 +21,7 @@ from soundsync_tui.model.text import mark_problem
 from soundsync_tui.model.timing import seconds_to_frame
 
 from . import sphinx
-from .base import MarkMatch, RecognizerError, Result
+from .base import MarkMatch, Result, TextNeeded
 from .phoneme import PhonemeRecognizer, free_phones
 from .pieces import cut_points
 from .speech import loudness_db, shapes_from_phones
@@ -162,7 +162,7 @@ class DialogRecognizer(PhonemeRecognizer):
 
     def run(self, mono, rate, fps, settings, job, *, text=None) -> Result:
         if text is None or not text.strip():
-            raise RecognizerError("the dialog recognizer needs the spoken text (--text FILE)")
+            raise TextNeeded("the dialog recognizer needs the spoken text (--text FILE)")
         job.step(0.0)
         known, notes = dictionary_words(words_of(text))
         free = free_phones(mono, rate, settings, job, 0.02, 0.38)

@@ -8,3 +8,8 @@ class RecognizerError(Exception):
 
 class Cancelled(RecognizerError):
     """The caller asked the recognizer to stop."""
+
+
+class TextNeeded(RecognizerError):
+    """The recognizer aligns the spoken text and was given none (the editor then
+    asks for it)."""

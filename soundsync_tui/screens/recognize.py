@@ -8,13 +8,16 @@ It dismisses with ``(edit, True)``: one Compound of the ``SetRecognizerConfig``
 that stores settings and links in the keyset file and the events the run
 proposes over the range, which the editor applies as one undoable edit; or with
 None.  Recognizer names are listed without importing plug-ins; a plug-in that
-fails to read or load is reported on the screen.  Text from files and plug-ins
+fails to read or load is reported on the screen.  A recognizer that needs the
+spoken text (it raises ``TextNeeded``: dialog) run without it asks for it
+(:class:`~.transcript.TranscriptPrompt`: type it or pick a file), then runs.  Text from files and plug-ins
 is shown as Rich ``Text`` with control characters replaced.
 """
 
 from __future__ import annotations
 
 import math
+import os
 import threading
 
 from rich.text import Text
@@ -29,12 +32,14 @@ from textual.worker import Worker, WorkerState
 from ..audio.source import SoundError, open_sound
 from ..model.edits import Compound, SetRecognizerConfig
 from ..model.text import shown
-from ..recognizers.base import RecognizerError
+from ..recognizers.base import RecognizerError, TextNeeded
 from ..recognizers.links import uninstalled
 from ..recognizers.registry import default_registry
 from ..recognizers.request import Request, RequestError
+from . import transcript
 from .links import LinkDialog, target_image
 from .recognize_settings import RecognizerState, SettingsPane, load_state
+from .transcript import NotText, TranscriptPrompt, read_transcript
 
 MODES = ("replace", "merge")
 
@@ -68,6 +73,9 @@ class RecognizeScreen(ModalScreen):
     RecognizeScreen #buttons { height: 1; width: auto; margin: 1 0 0 0; }
     RecognizeScreen Button { margin: 0 2 0 0; min-width: 8; }
     """
+    # not DEFAULT_CSS: --ascii gives inputs a border in the app's CSS, which wins
+    # over any DEFAULT_CSS; these one-line fields keep none (their text was hidden)
+    CSS = "RecognizeScreen #options > Input, #settings .setting > NumberInput { border: none; }"
 
     def __init__(self, services, registry=None):
         super().__init__()
@@ -83,6 +91,7 @@ class RecognizeScreen(ModalScreen):
         self.cancel_event = threading.Event()
         self.fraction = 0.0
         self.message_text = Text()
+        self.text_needed: set[str] = set()  # recognizers that said they need the text
         keysets = self.session.keysets
         configs = keysets.recognizers if keysets is not None else []
         path = keysets.path if keysets is not None else ""
@@ -163,15 +172,16 @@ class RecognizeScreen(ModalScreen):
         return 0, max(self.sound_frames - 1, 0)
 
     def _default_text(self) -> str:
-        """The transcript beside the sound (SOUND-STEM.txt), when there is one."""
+        """The text last given for the sound in this editor, else the transcript
+        beside it (SOUND-STEM.txt), when there is one."""
         path = self.services.sound_path
         if path is None:
             return ""
-        candidate = path.with_suffix(".txt")
+        if os.path.abspath(path) in transcript.given:
+            return transcript.given[os.path.abspath(path)]
         try:
-            with open(candidate, encoding="utf-8", errors="replace") as f:
-                return shown(" ".join(f.read(65536).split()))  # a transcript, not a book
-        except OSError:
+            return read_transcript(path.with_suffix(".txt"))
+        except NotText:
             return ""
 
     def _notes_text(self) -> Text:
@@ -380,6 +390,12 @@ class RecognizeScreen(ModalScreen):
         if problems:
             self.say(*problems)
             return
+        if (
+            self.name_chosen in self.text_needed
+            and not self.query_one("#text", Input).value.strip()
+        ):
+            self.ask_text()
+            return
         _, self.texts, _ = self.settings()  # what the keyset file keeps of the run
         request = self.job = self.request()
         start, end = request.span
@@ -429,6 +445,10 @@ class RecognizeScreen(ModalScreen):
             return
         if event.state == WorkerState.ERROR:
             error = event.worker.error
+            if isinstance(error, TextNeeded) and self.job is not None:
+                self.text_needed.add(self.job.name)
+                self.ask_text()
+                return
             self.say(
                 str(error)
                 if isinstance(error, RecognizerError | SoundError | OSError)
@@ -453,6 +473,28 @@ class RecognizeScreen(ModalScreen):
             self.say(str(exc))
             return
         self.dismiss((Compound([config, events], label=label), True))
+
+    def ask_text(self) -> None:
+        """The chosen recognizer needs the spoken text: ask for it (typed or a
+        file), put it in the spoken-text field and run; Escape runs nothing."""
+
+        def done(text: str | None) -> None:
+            field = self.query_one("#text", Input)
+            if text is None:
+                self.say("no spoken text: nothing was run")
+                self.query_one("#run", Button).focus()
+                return
+            field.value = text
+            field.cursor_position = 0
+            self.action_run()
+
+        self.say(f"{self.name_chosen} needs the spoken text")
+        self.app.push_screen(
+            TranscriptPrompt(
+                self.name_chosen or "", self.services.sound_path, ascii_only=self.ascii
+            ),
+            done,
+        )
 
     def action_cancel_run(self) -> None:
         """Ask the running recognizer to stop (it sees the flag at its next check)."""
