@@ -81,7 +81,8 @@ class TranscriptPrompt(ModalScreen):
     def __init__(self, recognizer: str, sound: Path | None, *, ascii_only: bool = False):
         super().__init__()
         self.recognizer, self.sound, self.ascii = recognizer, sound, ascii_only
-        self.value, self.why = "", self._why()
+        self.value = ""  # the field's first text: the transcript beside the sound
+        self.why = self._why()
 
     def _why(self) -> str:
         """What was looked for beside the sound (and what was found there)."""

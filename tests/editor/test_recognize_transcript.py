@@ -153,6 +153,31 @@ async def test_escape_runs_nothing_and_a_sound_picked_is_refused(shipped):
         assert type(app.screen).__name__ == "EditorScreen" and not s.dirty
 
 
+async def test_the_transcript_beside_the_sound_is_offered_in_the_prompt(shipped):
+    """The spoken-text field cleared: the prompt holds frog.txt's words to edit;
+    an empty frog.txt is said to be empty."""
+    beside = shipped / "sound" / "frog.txt"
+    for content, field, why in [
+        (LINE + "\n", LINE, "The words of frog.txt beside the sound: edit them"),
+        ("\n", "", "frog.txt beside frog.wav is empty"),
+    ]:
+        beside.write_text(content)
+        app, services = make(shipped / "frog.track", "--no-images")
+        async with app.run_test(size=(120, 40)) as pilot:
+            await _settle(pilot)
+            screen = await open_screen(pilot, "dialog")
+            screen.query_one("#text", Input).value = ""
+            await pilot.press("ctrl+r")
+            await _settle(pilot)
+            prompt = app.screen
+            assert isinstance(prompt, TranscriptPrompt)
+            assert prompt.query_one("#transcript", Input).value == field
+            assert why in _screen_text(app)
+            await pilot.press("escape")
+            await _settle(pilot)
+            assert app.screen is screen and not services.session.dirty
+
+
 def test_read_transcript_is_one_escaped_line(tmp_path):
     p = tmp_path / "t.txt"
     p.write_bytes(b"  Ribbit.\r\n I am\tthe \x1b]2;frog\x07\xff\n")
