@@ -10,8 +10,9 @@ proposes over the range, which the editor applies as one undoable edit; or with
 None.  Recognizer names are listed without importing plug-ins; a plug-in that
 fails to read or load is reported on the screen.  A recognizer that needs the
 spoken text (it raises ``TextNeeded``: dialog) run without it asks for it
-(:class:`~.transcript.TranscriptPrompt`: type it or pick a file), then runs.  Text from files and plug-ins
-is shown as Rich ``Text`` with control characters replaced.
+(:class:`~.transcript.TranscriptPrompt`: type it or pick a file), then runs.
+Text from files and plug-ins is shown as Rich ``Text`` with control characters
+replaced.
 """
 
 from __future__ import annotations
