@@ -16,28 +16,18 @@ from ..session import MARK_LANE
 from ..widgets.diagnostics_panel import DiagnosticsPanel
 from ..widgets.infobar import InfoBar
 from ..widgets.timeline import Timeline
+from . import layout
 from .interop_dialog import open_export, open_import
 from .keymap import bindings
+from .layout import fit_layout, show_key_strip, shows_images
 from .playback import Playback
-from .side import fit_layout, key_list, lane_changed, show_key_strip, show_pose, side_widgets
+from .side import key_list, lane_changed, show_pose
 
 
 class EditorScreen(Screen):
     BINDINGS = bindings()
 
-    DEFAULT_CSS = """
-    EditorScreen { layout: vertical; }
-    #main { height: 1fr; }
-    #lanes { width: 1fr; height: 1fr; overflow-y: auto; }
-    #side { width: 24; height: 1fr; border-left: solid $panel-lighten-2; }
-    #side.-images { width: 54; }
-    #side.-hidden { display: none; }
-    #keys { height: auto; }
-    #keystrip { height: 1; background: $panel; }
-    #keystrip.-hidden { display: none; }
-    DiagnosticsPanel.-hidden { display: none; }
-    DiagnosticsPanel.-empty { display: none; }
-    """
+    DEFAULT_CSS = layout.CSS
 
     def __init__(self, services):
         super().__init__()
@@ -47,6 +37,7 @@ class EditorScreen(Screen):
         self.playback = Playback(services, self)
         self.pending_mark = False
         self._diag_timer = None
+        self.images_mounted = False  # the palette and previews (layout.mount_images)
 
     # -- layout ------------------------------------------------------------------
     def compose(self) -> ComposeResult:
@@ -56,28 +47,11 @@ class EditorScreen(Screen):
             with Vertical(id="lanes"):
                 yield Timeline(self.session, self.view, ascii_only=s.ascii_only, id="timeline")
             with Vertical(id="side"):
-                if not self._shows_images:
+                if not shows_images(self):
                     yield Static(key_list(self.session), id="keys")
-        yield Static("", id="keystrip", classes="-hidden")
+        yield from layout.band()
         yield DiagnosticsPanel(id="diagnostics")
         yield Footer()
-
-    def _mount_side(self) -> None:
-        """The palette and the preview decode images: they are mounted after the
-        first frame, so the lanes show at once."""
-        if not self._shows_images:
-            return
-        side = self.query_one("#side")
-        side.remove_children()
-        side.add_class("-images")
-        side.mount_all(list(side_widgets(self.services, self.session)))
-        self._fit_layout(self.size.width, self.size.height)
-        self.call_after_refresh(show_pose, self, self.session, self.session.playhead)
-
-    @property
-    def _shows_images(self) -> bool:
-        """The side panel shows the palette and the preview (else a key list)."""
-        return self.services.images and self.session.keysets is not None
 
     async def reload(self, services) -> None:
         """Edit another session (an opened file, a restored copy) in this screen."""
@@ -86,6 +60,7 @@ class EditorScreen(Screen):
         self.session = services.session
         self.view = services.viewport
         self.playback = Playback(services, self)
+        self.images_mounted = False
         await self.recompose()
         self.on_mount()
 
@@ -94,7 +69,7 @@ class EditorScreen(Screen):
         self.refresh_diagnostics()
         self.playback.start()
         self._fit_layout(self.size.width, self.size.height)
-        self.call_after_refresh(self._mount_side)
+        self.call_after_refresh(layout.mount_images, self)
         from . import conflict  # the file guards: lock, journals, changes on disk
 
         conflict.watch_disk(self)

@@ -20,19 +20,30 @@ class ImageView(Widget):
     """An image in a fixed box of cells, with a caption line under it.
 
     With ``protocol`` ``"sixel"`` or ``"kitty"`` the image is drawn by a
-    textual-image widget instead of half-block cells.
+    textual-image widget instead of half-block cells.  A ``bare`` view is the
+    image alone: no border, no caption.
     """
 
     DEFAULT_CSS = """
     ImageView {
         border: round $panel-lighten-2;
     }
+    ImageView.-bare {
+        border: none;
+    }
     """
 
     def __init__(
-        self, size: tuple[int, int], mode: str = "truecolor", protocol: str = "cells", *, id=None
+        self,
+        size: tuple[int, int],
+        mode: str = "truecolor",
+        protocol: str = "cells",
+        *,
+        id=None,
+        bare: bool = False,
     ):
-        super().__init__(id=id)
+        super().__init__(id=id, classes="-bare" if bare else None)
+        self.bare = bare
         self.box = size
         self.mode = mode
         self.protocol = protocol
@@ -40,8 +51,8 @@ class ImageView(Widget):
         self.caption = Text("")
         self._strips: list[Strip] = []
         self._graphic = None
-        self.styles.width = size[0] + 2
-        self.styles.height = size[1] + 3
+        self.styles.width = size[0] + (0 if bare else 2)
+        self.styles.height = size[1] + (0 if bare else 3)
 
     def compose(self) -> ComposeResult:
         if self.protocol in ("sixel", "kitty"):
@@ -77,7 +88,7 @@ class ImageView(Widget):
             if self._graphic is not None or y >= len(self._strips):
                 return Strip.blank(width, base)
             return self._strips[y].apply_style(base).adjust_cell_length(width, base)
-        if y == self.box[1]:
+        if y == self.box[1] and not self.bare:
             caption = self.caption.copy()
             caption.stylize(base)
             caption.truncate(width, overflow="ellipsis")

@@ -145,7 +145,8 @@ class InfoBar(Widget):
     ) -> Text:
         """The status in at most ``width`` cells: the core and the rank-0 item
         (cut only when they alone are too long), then the items that fit, the
-        highest ranks left out first, then ``ellipsis`` when some were left out."""
+        highest ranks left out first, then ``ellipsis`` when some were left out
+        (after two spaces, as between items: "closed flat 1  …")."""
         must = core.copy()
         for rank, item in rest:
             if rank == 0:
@@ -154,11 +155,12 @@ class InfoBar(Widget):
             return cut(must, width, ellipsis)
         kept = list(rest)
         dropped = False
+        more = "  " + ellipsis  # items left out: set off as an item is, not glued to the last
 
         def length() -> int:
             return core.cell_len + sum(item.cell_len for _, item in kept)
 
-        while length() + (cell_len(ellipsis) if dropped else 0) > width:
+        while length() + (cell_len(more) if dropped else 0) > width:
             worst = max(kept, key=lambda pair: pair[0])
             if worst[0] == 0:
                 break
@@ -167,8 +169,8 @@ class InfoBar(Widget):
         out = core.copy()
         for _, item in kept:
             out.append_text(item)
-        if dropped and out.cell_len + cell_len(ellipsis) <= width:
-            out.append(ellipsis)
+        if dropped and out.cell_len + cell_len(more) <= width:
+            out.append(more)
         return out
 
     def line(self, width: int) -> Text:

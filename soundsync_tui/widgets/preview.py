@@ -70,6 +70,9 @@ class PosePreview(Horizontal):
     mode : {"truecolor", "256"}
     protocol : {"cells", "sixel", "kitty"}
         From :func:`soundsync_tui.widgets.graphics.choose_protocol`.
+    compact : bool
+        The Mixed picture alone, without frame, title or caption (the narrow
+        layout's pose); the other windows stay off.
     """
 
     DEFAULT_CSS = """
@@ -94,11 +97,16 @@ class PosePreview(Horizontal):
         cache: ThumbnailCache | None = None,
         mode: str = "truecolor",
         protocol: str = "cells",
+        compact: bool = False,
         name: str | None = None,
         id: str | None = None,
         classes: str | None = None,
     ):
         super().__init__(name=name, id=id, classes=classes)
+        self.compact = compact
+        if compact:
+            self.set_reactive(PosePreview.show_keyset, False)
+            self.set_reactive(PosePreview.show_reference, False)
         self.keyset_file = keyset_file
         self.project = project
         self.track = track
@@ -112,7 +120,9 @@ class PosePreview(Horizontal):
             n: ImageView(image_size, mode, protocol, id=f"keyset-view-{i}")
             for i, n in enumerate(names)
         }
-        self.mixed_view = ImageView(image_size, mode, protocol, id="mixed-view")
+        self.mixed_view = ImageView(
+            image_size, mode, protocol, id="pose-view" if compact else "mixed-view", bare=compact
+        )
         self.reference_view = ImageView(image_size, mode, protocol, id="reference-view")
         self.reference: ReferenceSequence | None = None
         self.frame: float | None = None
@@ -126,6 +136,9 @@ class PosePreview(Horizontal):
         """What the last draw left to the worker (see :meth:`prepare`)."""
 
     def compose(self) -> ComposeResult:
+        if self.compact:
+            yield self.mixed_view
+            return
         yield PreviewWindow("Keyset", list(self.keyset_views.values()), id="keyset-window")
         yield PreviewWindow("Mixed", [self.mixed_view], id="mixed-window")
         yield PreviewWindow("Reference", [self.reference_view], id="reference-window")
@@ -167,11 +180,12 @@ class PosePreview(Horizontal):
     def _sync_windows(self) -> None:
         if not self.is_mounted:
             return
-        for wid, on in (
+        windows = (
             ("#keyset-window", self.show_keyset),
             ("#mixed-window", self.show_mixed),
             ("#reference-window", self.show_reference),
-        ):
+        )
+        for wid, on in windows if not self.compact else ():  # compact: the picture alone
             self.query_one(wid).display = on
         if self.frame is not None:
             self._draw(self.frame)

@@ -35,23 +35,29 @@ class TestOpenDemo:
     frame 0; the ruler with frame numbers and seconds; the waveform of the spoken
     line; the mark lane with each word's initial at its start (R, I, a, t, f...);
     the head and foot lanes with their events, smoothing glyphs, values and curves;
-    the playhead on frame 0; the footer."""
+    the playhead on frame 0; the footer.  At every size the waveform takes the
+    rows the lanes leave: no empty rows under the lanes."""
 
     def test_80x24(self, shipped, snap_compare):
+        """At 80x24 the palette does not fit: above the footer, the pose at the
+        playhead (8x3 cells, the Mixed picture) under the lane names, beside
+        it the head lane's keys numbered 1-5 ('1 open' highlighted) and the
+        foot lane's ('lift' highlighted); the waveform 12 rows."""
         assert snap_compare(
             app_for(shipped / "frog.track"), terminal_size=(80, 24), run_before=settle
         )
 
     def test_200x50(self, shipped, snap_compare):
         """At 200x50 the palette and the pose preview show beside the lanes; the
-        problems panel, empty, takes no rows (the waveform has them)."""
+        problems panel, empty, takes no rows: the waveform has them, down to
+        the lanes at the bottom (41 rows)."""
         assert snap_compare(
             app_for(shipped / "frog.track"), terminal_size=(200, 50), run_before=settle
         )
 
     def test_120x40(self, shipped, snap_compare):
-        """At 120x40 the palette does not fit: the one-line key strip of the
-        current lane above the footer, the waveform grown into the free rows."""
+        """At 120x40 the palette and the preview fit beside the lanes (from 110
+        columns); the waveform has the rows down to the lanes (31)."""
         assert snap_compare(
             app_for(shipped / "frog.track"), terminal_size=(120, 40), run_before=settle
         )

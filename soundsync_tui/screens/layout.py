@@ -1,0 +1,191 @@
+"""The editor's layout for its size (#12, 4).
+
+Wide (the side panel fits: 110 columns with images, 70 without): the lanes,
+and beside them the palette and the pose preview (or a key list).
+Narrow: the lanes take the whole width and a band above the footer holds the
+keys: one line a keytrack lane (the current lane first, its keys numbered as
+the insert keys, the key in effect at the playhead highlighted in each), and
+with images, from :data:`POSE_MIN_HEIGHT` rows, a small picture of the pose
+at the playhead (the Mixed picture, :data:`POSE_SIZE` cells, under the lane
+names' gutter). The problems panel takes rows only when there are problems
+(and 20 rows); the waveform takes every row the rest leave, so no block of
+rows stays empty."""
+
+from __future__ import annotations
+
+from textual.containers import Horizontal, Vertical
+from textual.css.query import NoMatches
+from textual.widgets import Static
+
+from ..widgets.timeline_draw import GUTTER
+
+CSS = """
+EditorScreen { layout: vertical; }
+#main { height: 1fr; }
+#lanes { width: 1fr; height: 1fr; overflow-y: auto; }
+#side { width: 24; height: 1fr; border-left: solid $panel-lighten-2; }
+#side.-images { width: 54; }
+#side.-hidden { display: none; }
+#keys { height: auto; }
+#strip { height: 1; background: $panel; }
+#strip.-hidden { display: none; }
+#strip.-pose { height: %(rows)d; }
+#pose-box { width: %(gutter)d; height: %(rows)d; display: none; }
+#strip.-pose #pose-box { display: block; }
+#keystrip { width: 1fr; height: 1fr; background: $panel; }
+DiagnosticsPanel.-hidden { display: none; }
+DiagnosticsPanel.-empty { display: none; }
+"""
+
+POSE_SIZE = (GUTTER - 1, 3)
+"""The narrow layout's pose picture, in cells: 8 x 3 (8 x 6 half-block pixels,
+the demo's 4:3 images whole, as many pixels as a palette thumbnail), under the
+lane names' gutter so the key lines start at the first time column."""
+POSE_MIN_HEIGHT = 18
+"""Fewer rows: the band is the one key line, the rows go to the lanes."""
+SIDE_MIN_WIDTH = {True: 110, False: 70}
+"""The width from which the side panel shows, with images and without."""
+PANEL_ROWS = 5  # the problems panel, when there are problems
+CSS = CSS % {"rows": POSE_SIZE[1], "gutter": GUTTER}
+
+
+def band():
+    """The narrow layout's band (hidden until :func:`fit_layout` says)."""
+    with Horizontal(id="strip", classes="-hidden"):
+        yield Vertical(id="pose-box")
+        yield Static("", id="keystrip")
+
+
+def shows_images(screen) -> bool:
+    """The side panel shows the palette and the preview (else a key list)."""
+    return bool(screen.services.images and screen.session.keysets is not None)
+
+
+def mount_images(screen) -> None:
+    """The palette and the previews decode images: they are mounted after the
+    first frame, so the lanes show at once (the narrow layout's pose when it
+    is first wanted, see :func:`_want_pose`)."""
+    from .side import show_pose, side_widgets
+
+    if not shows_images(screen):
+        return
+    side = screen.query_one("#side")
+    side.remove_children()
+    side.add_class("-images")
+    side.mount_all(list(side_widgets(screen.services, screen.session)))
+    screen.images_mounted = True
+    fit_layout(screen, screen.size.width, screen.size.height)
+    screen.call_after_refresh(show_pose, screen, screen.session, screen.session.playhead)
+
+
+def _want_pose(screen) -> None:
+    """Mount the narrow layout's pose picture, once, when it is wanted."""
+    box = screen.query_one("#pose-box")
+    if box.children or not screen.images_mounted:
+        return
+    box.mount(pose_widget(screen.services, screen.session))
+
+
+def pose_widget(services, session):
+    """The narrow layout's pose: the Mixed picture alone, in :data:`POSE_SIZE` cells, no
+    frame or caption."""
+    from ..widgets.preview import PosePreview
+
+    return PosePreview(
+        session.keysets,
+        session.project,
+        session.track,
+        current_keyset=session.lane_name(),
+        image_size=POSE_SIZE,
+        mode="ascii" if services.ascii_only else "truecolor",
+        protocol=services.graphics,
+        compact=True,
+        id="pose",
+    )
+
+
+def fit_layout(screen, width: int, height: int) -> None:
+    """Lay the editor out for ``width`` x ``height`` (see the module's text)."""
+    from ..widgets.diagnostics_panel import DiagnosticsPanel
+    from .side import show_pose
+
+    side = screen.query_one("#side")
+    # the threshold of the panel it will hold (the images arrive after the first
+    # frame): deciding by what it holds now made it show, then hide, at 70-109
+    images = side.has_class("-images") or shows_images(screen)
+    narrow = width < SIDE_MIN_WIDTH[images]
+    pose = narrow and images and height >= POSE_MIN_HEIGHT
+    side.set_class(narrow, "-hidden")
+    strip = screen.query_one("#strip")
+    strip.set_class(not narrow, "-hidden")
+    strip.set_class(pose, "-pose")
+    if pose:
+        _want_pose(screen)
+    panel = screen.query_one(DiagnosticsPanel)
+    panel.set_class(height < 20, "-hidden")
+    used = 2 + (0 if not narrow else POSE_SIZE[1] if pose else 1)  # bar, footer, band
+    if height >= 20 and panel.items:
+        used += PANEL_ROWS
+    lanes = 3 + 2 * len(screen.session.lane_names)  # ruler, marks, two rows a lane
+    timeline = screen.timeline
+    timeline.wave_height = max(2, height - used - lanes)  # the waveform: every row left
+    timeline.refresh_all()
+    timeline.refresh(layout=True)
+    show_key_strip(screen)
+    show_pose(screen, screen.session, screen.session.playhead)  # what was hidden shows it
+
+
+def strip_lines(session, width: int, ascii_only: bool, rows: int = 1):
+    """The band's key lines, ``rows`` at most, each cut to ``width`` cells: the
+    current lane's keys by number and name, then the other keytrack lanes'
+    keys by name; in each the key in effect at the playhead highlighted."""
+    from rich.text import Text
+
+    from ..model.text import cells, shown
+
+    def line(name, ks, current):
+        text = Text(no_wrap=True, overflow="crop")
+        text.append(f" {cells(shown(name), ascii_only)}:", style="bold" if current else "")
+        for i, key in enumerate(ks.keys[:9] if current else ks.keys):
+            label = cells(shown(key.name), ascii_only)
+            label = f" {i + 1} {label} " if current else f" {label} "
+            text.append(" ")
+            if key.name == active.get(name):
+                text.append(label, style="reverse bold" if current else "reverse")
+            else:
+                text.append(label)
+        text.truncate(max(0, width), overflow="crop")
+        return text
+
+    active = session.active_keys()
+    ks, name = session.keyset_of(), session.lane_name()
+    if ks is None:
+        note = " no keyset for this lane" if name else " marks: m then a character"
+        first = Text(note, style="dim", no_wrap=True)
+        first.truncate(max(0, width), overflow="crop")
+        lines = [first]
+    else:
+        lines = [line(name, ks, True)]
+    for lane, other in enumerate(session.lane_names):
+        other_ks = session.keyset_of(lane)
+        if len(lines) < rows and other != name and other_ks is not None:
+            lines.append(line(other, other_ks, False))
+    return Text("\n", no_wrap=True).join(lines) if len(lines) > 1 else lines[0]
+
+
+def key_strip(session, width: int, ascii_only: bool):
+    """The current lane's key line alone (the band of one row)."""
+    return strip_lines(session, width, ascii_only, 1)
+
+
+def show_key_strip(screen) -> None:
+    try:
+        strip = screen.query_one("#strip")
+    except NoMatches:
+        return
+    if strip.has_class("-hidden"):
+        return
+    rows = POSE_SIZE[1] if strip.has_class("-pose") else 1
+    width = screen.size.width - (GUTTER if rows > 1 else 0)
+    text = strip_lines(screen.session, width, screen.services.ascii_only, rows)
+    screen.query_one("#keystrip").update(text)
