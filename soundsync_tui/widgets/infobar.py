@@ -5,7 +5,8 @@ The bar is one line as wide as the screen. The message (an error with its
 file, line and column, the result of an action) uses the room there is: when
 the whole line does not fit, the status items give way to the message, in
 this order: audio, zoom, fps, the playback modes, the selection, playing,
-the current event (the one at the playhead, which the edit keys act on);
+the current event (the one at the playhead, which the edit keys act on),
+and an ellipsis set off like an item ("closed flat 1  …") says some are out;
 then the message is cut with an ellipsis (to no fewer than MESSAGE_ROOM
 cells). The file, the unsaved marker, the timecode and the frame stay.
 Nothing wraps.
