@@ -7,7 +7,11 @@ Two decodings (the ``decoding`` setting):
   forward-backward pass gives each 10 ms the probability of every phone
   (:mod:`.phone_loop`); each animation frame takes the shape most probably seen.
   With ``adaptation on`` (the default) a first pass adapts the model's means to
-  the voice (unsupervised MLLR) and the sound is scored again.
+  the voice (unsupervised MLLR) and the sound is scored again.  Where the
+  bilabials' summed probability peaks, rising by ``closure_rise`` or more, and
+  no closed shape is within a frame, the peak's frame is closed: a P, B or M is
+  often heard as another stop or nasal, yet its closure is the most visible
+  lip-sync error when it is missing.
 - ``best_path``: PocketSphinx's allphone search, one best phone sequence, each frame
   the shape of the phone covering most of it.
 """
@@ -25,8 +29,8 @@ from .base import Recognizer, Result
 from .gmm_scoring import Scorer, as_scores, features
 from .phone_loop import LoopSettings, PhoneLoop, bigram
 from .pieces import cut_points
-from .rules import Rules
-from .shape_posteriors import frame_posteriors, most_probable
+from .rules import CLOSED, Rules
+from .shape_posteriors import closure_peaks, frame_posteriors, most_probable, with_closures
 from .shapes import SHAPE_SETS
 from .speech import shapes_from_frames, shapes_from_phones
 
@@ -71,6 +75,7 @@ def _scorer() -> Scorer:
     return Scorer(sphinx_model.acoustic_model(sphinx.model_dir()))
 
 
+CLOSURE_RISE = 0.2  # the setting's default (chosen on the tuning corpus)
 ADAPTATION_PRIOR = 75.0  # frames' worth of evidence that the voice needs no transform
 
 
@@ -92,9 +97,13 @@ def phone_posteriors(pcm: bytes, loop: PhoneLoop, adapt: bool, tick, check) -> n
     return post
 
 
-def shape_probabilities(mono, rate, fps, settings, job, start: float, span: float) -> np.ndarray:
+def shape_probabilities(
+    mono, rate, fps, settings, job, start: float, span: float
+) -> tuple[np.ndarray, np.ndarray]:
     """``(frames, shapes)``: how probably each animation frame shows each shape (of
-    the ``shapes`` setting), from the phone posteriors, piece by piece."""
+    the ``shapes`` setting), from the phone posteriors, piece by piece; and the
+    frames where the bilabials' probability peaks by ``closure_rise`` or more
+    (:func:`.shape_posteriors.closure_peaks`)."""
     loop = _loop(
         LoopSettings(
             acoustic_scale=float(settings["acoustic_scale"]),
@@ -105,12 +114,15 @@ def shape_probabilities(mono, rate, fps, settings, job, start: float, span: floa
     shape_set = Rules.from_settings(settings).shape_set
     n = frames_in(len(mono), fps, rate)
     names = loop.phones.names
+    rise = float(settings.get("closure_rise", CLOSURE_RISE))
     out = np.zeros((n, len(SHAPE_SETS[shape_set][1])))
+    peaks = []
     for a, _b, pcm, tick in _pieces(mono, rate, settings, job, start, span):
         post = phone_posteriors(pcm, loop, adapt, tick, job.check)
         times = a / rate + np.arange(len(post)) * sphinx.FRAME + sphinx.SHIFT
         out += frame_posteriors(post, names, shape_set, times, fps, n)
-    return out
+        peaks.append(closure_peaks(post, names, times, fps, n, rise))
+    return out, np.unique(np.concatenate(peaks)) if peaks else np.zeros(0, dtype=np.int64)
 
 
 class PhonemeRecognizer(Recognizer):
@@ -124,6 +136,7 @@ class PhonemeRecognizer(Recognizer):
             segs = free_phones(mono, rate, settings, job, 0.05, 0.85)
             phones = [(s.phone, s.start, s.end) for s in segs]
             return Result(shapes_from_phones(phones, mono, rate, fps, settings, job.reference))
-        probs = shape_probabilities(mono, rate, fps, settings, job, 0.05, 0.85)
-        frames = most_probable(probs, Rules.from_settings(settings).shape_set)
+        probs, peaks = shape_probabilities(mono, rate, fps, settings, job, 0.05, 0.85)
+        shape_set = Rules.from_settings(settings).shape_set
+        frames = with_closures(most_probable(probs, shape_set), peaks, CLOSED[shape_set])
         return Result(shapes_from_frames(frames, mono, rate, fps, settings, job.reference))

@@ -7,6 +7,9 @@ import numpy as np
 from .shapes import NEXT, REST, SHAPE_SETS, normalise_phone
 
 HH_LOOKAHEAD = 6  # 10 ms frames: where an ``HH`` frame looks for the shape it takes
+BILABIAL_PHONES = ("M", "B", "P", "EM")
+CLOSURE_WINDOW = 3  # 10 ms frames either side within which a closure peak is the highest
+CLOSURE_SIDE = 10  # 10 ms frames before and after a peak in which the bilabials must be lower
 
 
 def shape_matrix(names: tuple[str, ...], shape_set: str) -> tuple[np.ndarray, np.ndarray]:
@@ -56,3 +59,47 @@ def most_probable(frames: np.ndarray, shape_set: str) -> list[str]:
     rest = REST[shape_set]
     best = frames.argmax(axis=1) if len(frames) else []
     return [shapes[b] if frames[i].sum() > 0 else rest for i, b in enumerate(best)]
+
+
+def closure_peaks(
+    post: np.ndarray,
+    names: tuple[str, ...],
+    times: np.ndarray,
+    fps: float,
+    n: int,
+    rise: float,
+) -> np.ndarray:
+    """The animation frames (sorted, unique) where the summed posterior of the
+    bilabial phones (M, B, P) peaks: the highest within ``CLOSURE_WINDOW`` 10 ms
+    frames either side, and at least ``rise`` above its lowest in the
+    ``CLOSURE_SIDE`` frames before it and in those after it (both).  The lips shut
+    on a bilabial for a few tens of milliseconds, which the acoustic model often
+    hears as a stop or a nasal of another place: the closure then wins no frame of
+    its own although the bilabials' probability rises there.  ``rise`` above 1
+    finds none."""
+    if rise > 1 or not len(post):
+        return np.zeros(0, dtype=np.int64)
+    cols = [i for i, name in enumerate(names) if normalise_phone(name) in BILABIAL_PHONES]
+    b = post[:, cols].sum(axis=1) if cols else np.zeros(len(post))
+    view = np.lib.stride_tricks.sliding_window_view
+    w, side = CLOSURE_WINDOW, CLOSURE_SIDE
+    around = view(np.concatenate([np.full(w, -1.0), b, np.full(w, -1.0)]), 2 * w + 1).max(axis=1)
+    padded = np.concatenate([np.full(side, np.inf), b, np.full(side, np.inf)])
+    mins = view(padded, side).min(axis=1)  # mins[j]: lowest of padded[j : j + side]
+    before, after = mins[: len(b)], mins[side + 1 : side + 1 + len(b)]
+    floor = np.maximum(
+        np.where(np.isinf(before), 0.0, before), np.where(np.isinf(after), 0.0, after)
+    )
+    peaks = np.flatnonzero((b >= around) & (b - floor >= rise))
+    f = np.floor(np.asarray(times)[peaks] * fps).astype(np.int64)
+    return np.unique(f[(f >= 0) & (f < n)])
+
+
+def with_closures(frames: list[str], peaks, closed: str) -> list[str]:
+    """``frames`` with the closed shape at each peak frame that has none within one
+    frame of it."""
+    out = list(frames)
+    for f in peaks:
+        if closed not in out[max(0, f - 1) : f + 2]:
+            out[f] = closed
+    return out

@@ -124,6 +124,30 @@ def test_dialog_shows_every_bilabial_of_espeak_speech(text):
     assert closures_missed(utt, matches, fps) == []
 
 
+# five benchmark sentences with 14 P, B and M (voices as the benchmark corpus's)
+CLOSURE_SENTENCES = (0, 5, 14, 22, 24)
+
+
+def test_phoneme_closes_the_lips_on_espeak_bilabials_it_does_not_recognise():
+    """Regression floor (bench/RESULTS.md has the figures on the corpora): phoneme
+    shows 8 of the 14 bilabials, 4 with its closure detection off (``closure_rise``
+    above 1: only where a P, B or M is the most probable shape)."""
+    from soundsync_dev.evaluation.corpus import HARVARD, VOICES
+    from soundsync_dev.evaluation.scoring import bilabial_closures
+
+    rec = Registry().load("phoneme")
+    shown = off = total = 0
+    for n, i in enumerate(CLOSURE_SENTENCES):
+        utt = synthesize(HARVARD[i], voice=VOICES[n % len(VOICES)])
+        got, here = bilabial_closures(utt, rec.recognize(utt.samples, utt.rate, 24), 24)
+        shown, total = shown + got, total + here
+        plain = rec.recognize(utt.samples, utt.rate, 24, {"closure_rise": 1.01})
+        off += bilabial_closures(utt, plain, 24)[0]
+    assert total == 14
+    assert shown >= 7
+    assert shown >= off + 2
+
+
 def test_the_demo_run_whole_closes_the_mouth_in_its_silence_with_one_event_per_pose():
     from soundsync_tui.demo import make_frog
     from soundsync_tui.model import new_track

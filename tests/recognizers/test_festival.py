@@ -97,3 +97,22 @@ def test_the_festival_family_speaks_the_benchmark_sentences(spoken):
     assert [u.text for u in utts] == list(texts[:3])
     # sentence i in voice i mod 3: the HTS voice runs at its own rate
     assert utts[0].rate == utts[1].rate == 16000 != utts[2].rate
+
+
+def test_phoneme_closes_the_lips_on_most_festival_bilabials(spoken):
+    """Regression floor (bench/RESULTS.md has the figures on the corpora): of the 21
+    P, B and M of TEXT in the three voices, phoneme shows 18 (15 with its closure
+    detection off, ``closure_rise`` above 1)."""
+    from soundsync_tui.recognizers.registry import Registry
+
+    rec = Registry().load("phoneme")
+    shown = off = total = 0
+    for _raw, utt in spoken.values():
+        matches = rec.recognize(utt.samples, utt.rate, 24)
+        n, total_here = bilabial_closures(utt, matches, 24)
+        shown, total = shown + n, total + total_here
+        plain = rec.recognize(utt.samples, utt.rate, 24, {"closure_rise": 1.01})
+        off += bilabial_closures(utt, plain, 24)[0]
+    assert total == 21
+    assert shown >= 16
+    assert shown > off

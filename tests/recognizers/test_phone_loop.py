@@ -12,7 +12,12 @@ from soundsync_tui.recognizers import sphinx, sphinx_model
 from soundsync_tui.recognizers.base import Cancelled
 from soundsync_tui.recognizers.phone_loop import LoopSettings, PhoneLoop, bigram
 from soundsync_tui.recognizers.registry import Registry
-from soundsync_tui.recognizers.shape_posteriors import frame_posteriors, most_probable
+from soundsync_tui.recognizers.shape_posteriors import (
+    closure_peaks,
+    frame_posteriors,
+    most_probable,
+    with_closures,
+)
 from soundsync_tui.recognizers.shapes import RHUBARB_SHAPES
 
 
@@ -178,3 +183,41 @@ def test_both_decodings_recognise_real_speech(hello):
         assert score_matches(hello, matches, 24).accuracy >= 0.6
     with pytest.raises(Exception, match="decoding"):
         rec.recognize(hello.samples, hello.rate, 24, {"decoding": "guess"})
+
+
+def test_closure_peaks_find_a_bilabial_that_rises_without_winning():
+    names = ("SIL", "AA", "M", "B", "L")
+    frames = 60
+    post = np.zeros((frames, len(names)))
+    post[:, 1] = 1.0  # AA throughout ...
+    bump = np.array([0.05, 0.15, 0.3, 0.35, 0.3, 0.15, 0.05])  # ... M and B rise at 20-26
+    post[20:27, 2] = bump / 2
+    post[20:27, 3] = bump / 2
+    post[20:27, 1] -= bump
+    post[40:50, 4] = 0.25  # a flat L: no bilabial
+    times = np.arange(frames) * 0.01 + 0.005
+    # the summed M and B (0.35 at 23, 0 within 0.1 s either side) rise by 0.35: the
+    # 10 ms frame at 0.235 s falls in animation frame 5 at 24 fps
+    assert list(closure_peaks(post, names, times, 24, 15, 0.2)) == [5]
+    assert list(closure_peaks(post, names, times, 24, 15, 0.35)) == [5]
+    assert len(closure_peaks(post, names, times, 24, 15, 0.36)) == 0
+    assert len(closure_peaks(post, names, times, 24, 15, 1.01)) == 0  # off
+    # a high, nearly flat bilabial probability is no peak: it must rise on both sides
+    flat = post.copy()
+    flat[:, 2] = 0.4  # M everywhere, the B bump (up to 0.175) on top
+    assert len(closure_peaks(flat, names, times, 24, 15, 0.2)) == 0
+    assert list(closure_peaks(flat, names, times, 24, 15, 0.15)) == [5]
+    # a rise on one side only (a bilabial that stays) is none either
+    step = post.copy()
+    step[23:, 2] = 0.35
+    assert len(closure_peaks(step, names, times, 24, 15, 0.2)) == 0
+    # the argmax never shows the closure (AA wins every frame), the peaks do
+    shapes = most_probable(frame_posteriors(post, names, "rhubarb", times, 24, 15), "rhubarb")
+    assert "A" not in shapes
+    closed = with_closures(shapes, closure_peaks(post, names, times, 24, 15, 0.2), "A")
+    assert closed[5] == "A" and closed.count("A") == 1
+    # a closed shape already within a frame of a peak is left alone
+    near = ["D"] * 15
+    near[4] = "A"
+    assert with_closures(near, [5], "A") == near
+    assert with_closures(near, [7], "A")[7] == "A"
