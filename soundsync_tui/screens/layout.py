@@ -8,8 +8,11 @@ the insert keys, the key in effect at the playhead highlighted in each), and
 with images, from :data:`POSE_MIN_HEIGHT` rows, a small picture of the pose
 at the playhead (the Mixed picture, :data:`POSE_SIZE` cells, under the lane
 names' gutter). The problems panel takes rows only when there are problems
-(and 20 rows); the waveform takes every row the rest leave, so no block of
-rows stays empty."""
+(and 20 rows). The waveform and the keytrack lanes share the rows the rest
+leave, so no block of rows stays empty: with rows to spare each lane's value
+curve grows (up to 4 rows, :func:`~soundsync_tui.widgets.lane_curve.lane_heights`)
+while the waveform keeps half of them and :data:`WAVE_MIN_ROWS`; the waveform
+takes what is left. At 80x24 the lanes stay two rows each."""
 
 from __future__ import annotations
 
@@ -17,6 +20,7 @@ from textual.containers import Horizontal, Vertical
 from textual.css.query import NoMatches
 from textual.widgets import Static
 
+from ..widgets.lane_curve import lane_heights
 from ..widgets.timeline_draw import GUTTER
 
 CSS = """
@@ -46,6 +50,9 @@ POSE_MIN_HEIGHT = 18
 SIDE_MIN_WIDTH = {True: 110, False: 70}
 """The width from which the side panel shows, with images and without."""
 PANEL_ROWS = 5  # the problems panel, when there are problems
+WAVE_MIN_ROWS = 12
+"""The lanes' curves grow only while the waveform keeps this many rows (its
+rows at 80x24, where the lanes keep one curve row)."""
 CSS = CSS % {"rows": POSE_SIZE[1], "gutter": GUTTER}
 
 
@@ -126,9 +133,10 @@ def fit_layout(screen, width: int, height: int) -> None:
     used = 2 + (0 if not narrow else POSE_SIZE[1] if pose else 1)  # bar, footer, band
     if height >= 20 and panel.items:
         used += PANEL_ROWS
-    lanes = 3 + 2 * len(screen.session.lane_names)  # ruler, marks, two rows a lane
+    shared = height - used - 3  # less the ruler and the mark lane
     timeline = screen.timeline
-    timeline.wave_height = max(2, height - used - lanes)  # the waveform: every row left
+    curve, wave = lane_heights(shared, len(screen.session.lane_names), WAVE_MIN_ROWS)
+    timeline.curve_rows, timeline.wave_height = curve, wave
     timeline.refresh_all()
     timeline.refresh(layout=True)
     show_key_strip(screen)

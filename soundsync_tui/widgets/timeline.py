@@ -17,6 +17,7 @@ from textual.widget import Widget
 from ..model.text import cells
 from ..session import MARK_LANE
 from . import timeline_draw as D
+from .lane_curve import curve_rows
 from .timeline_draw import GUTTER, PLAYHEAD, SELECTION, STYLES  # noqa: F401 - used by others
 
 
@@ -106,6 +107,7 @@ class Timeline(Widget, can_focus=True):
         self.ascii_only = ascii_only
         self.glyphs = D.ASCII if ascii_only else D.UNICODE
         self.wave_height = wave_height
+        self.curve_rows = 1  # rows of each keytrack lane's value curve (the layout's)
         self.wave_columns = None  # (mins, maxs, rms) for the current view
         self.wave_status: str | None = "no sound"
         self.wave_version = 0
@@ -120,7 +122,7 @@ class Timeline(Widget, can_focus=True):
 
     # -- layout --------------------------------------------------------------
     def rows(self) -> list[RowKind]:
-        key = (self.wave_height, len(self.session.lane_names))
+        key = (self.wave_height, self.curve_rows, len(self.session.lane_names))
         if self._rows is not None and self._rows[0] == key:
             return self._rows[1]
         out = self._make_rows()
@@ -132,7 +134,8 @@ class Timeline(Widget, can_focus=True):
         out += [RowKind("wave", None, i) for i in range(self.wave_height)]
         out.append(RowKind("marks", MARK_LANE))
         for lane in range(len(self.session.lane_names)):
-            out += [RowKind("events", lane), RowKind("curve", lane)]
+            out.append(RowKind("events", lane))
+            out += [RowKind("curve", lane, i) for i in range(self.curve_rows)]
         return out
 
     def get_content_height(self, container, viewport, width) -> int:
@@ -213,10 +216,14 @@ class Timeline(Widget, can_focus=True):
             kt = s.keytrack(kind.lane)
             ks = s.keyset_of(kind.lane)
             ev, curve = D.event_rows(v, kt, ks, length, g, self.ascii_only)
-            first_y = y if kind.kind == "events" else y - 1
+            curves = [curve]
+            if self.curve_rows > 1:  # spare rows: a taller curve
+                curves = curve_rows(v, kt, ks, length, g, self.curve_rows)
+            first_y = y if kind.kind == "events" else y - 1 - kind.index
             self._cache[first_y] = (key, ev)
-            self._cache[first_y + 1] = (key, curve)
-            row = ev if kind.kind == "events" else curve
+            for i, c in enumerate(curves):
+                self._cache[first_y + 1 + i] = (key, c)
+            row = ev if kind.kind == "events" else curves[kind.index]
         self._cache[y] = (key, row)
         return row
 

@@ -51,7 +51,11 @@ async def test_no_rows_are_left_empty(demo, size, ascii_only):
         # the ruler, the waveform, the mark lane and both keytrack lanes
         assert tl.region.height == len(tl.rows()) == lanes.region.height
         assert lanes.max_scroll_y == 0
-        assert [r.kind for r in tl.rows()][-5:] == ["marks", "events", "curve", "events", "curve"]
+        # the lanes grow with the rows to spare (80x24: two rows a lane, as before)
+        curve = {(80, 24): 1, (120, 40): 4, (200, 50): 4}[size]
+        assert tl.curve_rows == curve
+        lane = ["events"] + ["curve"] * curve
+        assert [r.kind for r in tl.rows()][-1 - 2 * len(lane) :] == ["marks"] + lane + lane
         band = screen.query_one("#strip")
         band_rows = band.region.height if band.display else 0
         # the bar, the timeline, the band of keys (narrow), the footer: every row
@@ -59,8 +63,10 @@ async def test_no_rows_are_left_empty(demo, size, ascii_only):
         narrow = width < 110
         assert band_rows == (POSE_SIZE[1] if narrow else 0)
         assert screen.query_one("#side").display is not narrow
-        # what the lanes leave goes to the waveform
-        assert tl.wave_height == height - 2 - band_rows - (3 + 2 * 2)
+        # what the lanes leave goes to the waveform, which keeps at least half
+        shared = height - 2 - band_rows - 3
+        assert tl.wave_height == shared - 2 * (1 + curve)
+        assert tl.wave_height >= shared / 2
 
 
 async def test_the_band_follows_the_playhead_with_keys_and_pose(demo):
@@ -151,3 +157,92 @@ async def test_items_left_out_read_as_an_item(demo, ascii_only):
             assert line.endswith("  " + ellipsis), width  # set off as the items are
             assert not line[: -len(ellipsis) - 2].endswith(" "), width
             assert len(line) <= width
+
+
+def test_the_lanes_share_of_the_rows():
+    """The curves grow (to 4 rows) while the waveform keeps half the rows it
+    shares with the lanes and 12 at least; the waveform takes the rest."""
+    from soundsync_tui.widgets.lane_curve import lane_heights
+
+    assert lane_heights(16, 2, 12) == (1, 12)  # 80x24: as before
+    assert lane_heights(45, 2, 12) == (4, 35)  # 200x50
+    assert lane_heights(35, 2, 12) == (4, 25)  # 120x40
+    assert lane_heights(45, 6, 12) == (2, 27)  # half the rows for the waveform
+    assert lane_heights(45, 20, 12) == (1, 5)  # no rows to spare: as before
+    assert lane_heights(10, 20, 12) == (1, 2)  # scrolled: the waveform's two rows
+    assert lane_heights(45, 0, 12) == (1, 45)
+
+
+@pytest.mark.parametrize("rows", [1, 2, 4])
+@pytest.mark.parametrize("g", ["UNICODE", "ASCII"])
+def test_a_curve_of_a_known_value_fills_its_cells(rows, g):
+    """A lane's curve over ``rows`` rows: full cells from the bottom, the
+    eighth at the top; one row draws what event_rows draws."""
+    from soundsync_tui.model.track import parse_track
+    from soundsync_tui.viewport import Viewport
+    from soundsync_tui.widgets import timeline_draw as D
+    from soundsync_tui.widgets.lane_curve import curve_rows
+
+    glyphs = getattr(D, g)
+    levels = glyphs["levels"]
+    text = "fps 24\nbegin keytrack k\n\tevent 0 a flat 0.3\n\tevent 10 b flat 0.5\nend\n"
+    kt = parse_track(text.encode(), "<t>").keytrack("k")
+    v = Viewport(40, 40)
+    v.fit(0, 39)  # one column a frame
+    drawn = curve_rows(v, kt, None, 40, glyphs, rows)
+    assert len(drawn) == rows
+    column = [r.chars[20] for r in drawn]  # frame 20, top first: "b" held at 0.5
+    level = round(0.5 * 8 * rows)
+    want = [levels[max(0, min(8, level - 8 * r))] for r in reversed(range(rows))]
+    assert column == want
+    assert column.count(levels[-1]) == level // 8  # rows == 1: none full (half a cell)
+    assert all(st == "key0" for r in drawn for st in r.styles[11:40] if st != "bg")
+    if rows == 1:
+        _, curve = D.event_rows(v, kt, None, 40, glyphs, g == "ASCII")
+        assert drawn[0].chars == curve.chars and drawn[0].styles == curve.styles
+
+
+def _lane_rows(tl, lane):
+    return [y for y, r in enumerate(tl.rows()) if r.lane == lane]
+
+
+@pytest.mark.parametrize("ascii_only", [False, True], ids=["unicode", "ascii"])
+async def test_taller_lanes_at_200x50_draw_the_value(demo, ascii_only):
+    """The classic track's foot lane holds "lift" at 0.5 after frame 24, the
+    head lane "closed" at 1.0 after frame 40: half the foot's four curve rows
+    full, all of the head's."""
+    from soundsync_tui.widgets.timeline_draw import ASCII, UNICODE
+
+    full = (ASCII if ascii_only else UNICODE)["levels"][-1]
+    app, services = make(demo, *(["--ascii"] if ascii_only else []))
+    async with app.run_test(size=(200, 50)) as pilot:
+        await _ready(pilot)
+        tl, v = app.screen.timeline, services.viewport
+        head, foot = _lane_rows(tl, 0), _lane_rows(tl, 1)
+        assert len(head) == len(foot) == 5  # the events row and four curve rows
+        assert tl.wave_height == 50 - 2 - 3 - 10
+
+        def column(ys, frame):
+            x = GUTTER + v.column_of(frame)
+            return "".join(tl.render_line(y).text[x] for y in ys[1:])
+
+        assert column(foot, 30) == "  " + full * 2
+        assert column(head, 45) == full * 4
+
+
+async def test_clicks_on_taller_lanes_pick_their_lane(demo):
+    app, services = make(demo, "--no-images")
+    s, v = services.session, services.viewport
+    async with app.run_test(size=(200, 50)) as pilot:
+        await _ready(pilot)
+        tl = app.screen.timeline
+        assert tl.curve_rows == 4
+        x = GUTTER + v.column_of(20)
+        for lane in (1, 0):
+            for y in _lane_rows(tl, lane):  # the events row and every curve row
+                s.lane = 1 - lane
+                await pilot.click(tl, offset=(x, y))
+                assert s.lane == lane, y
+        marks = next(y for y, r in enumerate(tl.rows()) if r.kind == "marks")
+        await pilot.click(tl, offset=(x, marks))
+        assert s.lane == tl.rows()[marks].lane
