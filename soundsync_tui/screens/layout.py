@@ -50,9 +50,9 @@ POSE_MIN_HEIGHT = 18
 SIDE_MIN_WIDTH = {True: 110, False: 70}
 """The width from which the side panel shows, with images and without."""
 PANEL_ROWS = 5  # the problems panel, when there are problems
-WAVE_MIN_ROWS = 12
-"""The lanes' curves grow only while the waveform keeps this many rows (its
-rows at 80x24, where the lanes keep one curve row)."""
+WAVE_MIN_ROWS = 14
+"""The lanes' curves grow only while the waveform keeps this many rows (at
+80x24 it has 12 rows, 15 without images: the lanes stay two rows each there)."""
 CSS = CSS % {"rows": POSE_SIZE[1], "gutter": GUTTER}
 
 

@@ -161,16 +161,20 @@ async def test_items_left_out_read_as_an_item(demo, ascii_only):
 
 def test_the_lanes_share_of_the_rows():
     """The curves grow (to 4 rows) while the waveform keeps half the rows it
-    shares with the lanes and 12 at least; the waveform takes the rest."""
+    shares with the lanes and 14 at least; the waveform takes the rest."""
+    from soundsync_tui.screens.layout import WAVE_MIN_ROWS
     from soundsync_tui.widgets.lane_curve import lane_heights
 
-    assert lane_heights(16, 2, 12) == (1, 12)  # 80x24: as before
-    assert lane_heights(45, 2, 12) == (4, 35)  # 200x50
-    assert lane_heights(35, 2, 12) == (4, 25)  # 120x40
-    assert lane_heights(45, 6, 12) == (2, 27)  # half the rows for the waveform
-    assert lane_heights(45, 20, 12) == (1, 5)  # no rows to spare: as before
-    assert lane_heights(10, 20, 12) == (1, 2)  # scrolled: the waveform's two rows
-    assert lane_heights(45, 0, 12) == (1, 45)
+    assert WAVE_MIN_ROWS == 14
+    assert lane_heights(16, 2, 14) == (1, 12)  # 80x24: as before
+    assert lane_heights(19, 2, 14) == (1, 15)  # 80x24 without images (no band)
+    assert lane_heights(22, 2, 14) == (3, 14)  # 80x30
+    assert lane_heights(45, 2, 14) == (4, 35)  # 200x50
+    assert lane_heights(35, 2, 14) == (4, 25)  # 120x40
+    assert lane_heights(45, 6, 14) == (2, 27)  # half the rows for the waveform
+    assert lane_heights(45, 20, 14) == (1, 5)  # no rows to spare: as before
+    assert lane_heights(10, 20, 14) == (1, 2)  # scrolled: the waveform's two rows
+    assert lane_heights(45, 0, 14) == (1, 45)
 
 
 @pytest.mark.parametrize("rows", [1, 2, 4])
@@ -246,3 +250,12 @@ async def test_clicks_on_taller_lanes_pick_their_lane(demo):
         marks = next(y for y, r in enumerate(tl.rows()) if r.kind == "marks")
         await pilot.click(tl, offset=(x, marks))
         assert s.lane == tl.rows()[marks].lane
+
+        await pilot.resize_terminal(80, 24)  # no rows to spare: two rows a lane again
+        await _ready(pilot)
+        assert tl.curve_rows == 1 and tl.wave_height == 24 - 2 - 3 - 4  # no band
+        x = GUTTER + v.column_of(20)
+        for y in _lane_rows(tl, 1):
+            s.lane = 0
+            await pilot.click(tl, offset=(x, y))
+            assert s.lane == 1, y
