@@ -16,6 +16,8 @@ import uuid
 
 import pytest
 
+from soundsync_tui.widgets.timeline_draw import GUTTER
+
 pytestmark = pytest.mark.usefixtures("tmux")  # tests/conftest.py: fails under CI without it
 
 
@@ -99,8 +101,9 @@ def test_200x50_lanes_reach_the_footer(demo):
     try:
         lines = _wait(lambda: (lines := tmux.lines()) and "Keyset" in lines[1] and lines)
         assert lines, "\n".join(tmux.lines())
-        # bar, ruler (2), waveform (41), marks, head and its curve, foot and its curve, footer
-        assert lines[44].startswith("marks") and lines[45].startswith("head")
-        assert lines[47].startswith("foot") and "Go to frame" in lines[49]
+        # bar, ruler (2), waveform (35), marks, head and foot with four curve rows each, footer
+        assert lines[38].startswith("marks") and lines[39].startswith("head")
+        assert lines[44].startswith("foot") and "Go to frame" in lines[49]
+        assert lines[48][: GUTTER - 1].strip() == "" and lines[48][GUTTER:140].strip()  # a curve
     finally:
         tmux.close()
