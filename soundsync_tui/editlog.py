@@ -85,22 +85,23 @@ _CHUNK = 1 << 14
 
 def _prefix(a: str, b: str, limit: int) -> int:
     """The length of the common start of ``a`` and ``b`` (at most ``limit``),
-    compared a chunk at a time (C speed: a long file costs little)."""
-    i = 0
-    while i + _CHUNK <= limit and a[i : i + _CHUNK] == b[i : i + _CHUNK]:
-        i += _CHUNK
-    while i < limit and a[i] == b[i]:
-        i += 1
+    compared a chunk at a time, then in halving chunks (C speed: a long file
+    costs little)."""
+    i, size = 0, _CHUNK
+    while size:
+        while i + size <= limit and a[i : i + size] == b[i : i + size]:
+            i += size
+        size //= 2
     return i
 
 
 def _suffix(a: str, b: str, limit: int) -> int:
     """The length of the common end of ``a`` and ``b`` (at most ``limit``)."""
-    la, lb, i = len(a), len(b), 0
-    while i + _CHUNK <= limit and a[la - i - _CHUNK : la - i] == b[lb - i - _CHUNK : lb - i]:
-        i += _CHUNK
-    while i < limit and a[la - 1 - i] == b[lb - 1 - i]:
-        i += 1
+    la, lb, i, size = len(a), len(b), 0, _CHUNK
+    while size:
+        while i + size <= limit and a[la - i - size : la - i] == b[lb - i - size : lb - i]:
+            i += size
+        size //= 2
     return i
 
 
@@ -150,6 +151,11 @@ class EditLog:
     def take(self, base: str, hunks: list[Hunk], text: str) -> None:
         """The edits are now ``hunks`` on ``base``, the document ``text``."""
         self.base, self.hunks, self._text = base, list(hunks), text
+
+    @property
+    def text(self) -> str:
+        """The document as last recorded."""
+        return self._text
 
     def record(self, text: str, label: str) -> tuple[str, Hunk | None]:
         """The document is now ``text``: ``("add", hunk)``, ``("pop", last)`` (an

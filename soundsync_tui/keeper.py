@@ -15,6 +15,7 @@ from .journal import Found, Journal, journals_for
 from .lockfile import Holder, TrackLock
 from .model.blockfile import dump_bytes
 from .model.text import shown
+from .tracktext import TrackText
 
 
 def _named(path: str) -> bool:
@@ -29,6 +30,7 @@ class Keeper:
         self.journal: Journal | None = None
         self.lock: TrackLock | None = None
         self.declined: set[Path] = set()  # journals the user said "not now" to
+        self.tracked = TrackText(session)  # the text, edit by edit (not dumped whole)
         self.watch()
 
     # -- what the files were ---------------------------------------------------------
@@ -42,7 +44,8 @@ class Keeper:
         self.log = EditLog(self.text())
 
     def text(self) -> str:
-        return as_text(dump_bytes(self.session.track.doc))
+        """The track's text as a save would write it."""
+        return self.tracked.text()
 
     def change(self) -> str | None:
         """CHANGED when the track (or the keyset file a save would write) differs
@@ -88,6 +91,21 @@ class Keeper:
         a problem to show, or None."""
         s = self.session
         op, hunk = self.log.record(self.text(), shown(label or s.message or "edit", 60))
+        return self._journal_op(op, hunk)
+
+    def verify(self, data: bytes) -> str | None:
+        """``data`` is the track as dumped whole (for the recovery copy): when the
+        text kept edit by edit differs (which would be a bug), the log and
+        journal take the difference as one more edit, so that they restore
+        ``data``.  Returns a problem to show, or None."""
+        text = as_text(data)
+        if text == self.log.text:
+            return None
+        op, hunk = self.log.record(text, "edit")
+        return self._journal_op(op, hunk)
+
+    def _journal_op(self, op: str, hunk: Hunk | None) -> str | None:
+        s = self.session
         journal = self._journal()
         if journal is None or op == "none":
             return None

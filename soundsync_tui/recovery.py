@@ -62,6 +62,7 @@ class Recovery:
         self.on_term = None  # set by the running app: ask it to exit (from the signal handler)
         self.on_signal = None  # set by the services: the editor ends (its lock is removed)
         self.on_discard = None  # set by the services: journals holding the same edits go too
+        self.on_take = None  # set by the services: the copy's bytes checked against the journal
         self._first_unwritten: float | None = None  # clock time of the oldest edit not in the copy
         self._generation = 0  # bumped by discard: a write taken before it is dropped
         self._taken = self._stored = 0  # numbers of copies taken / last written (in order)
@@ -119,7 +120,10 @@ class Recovery:
             return None
         self._first_unwritten = None
         self._taken += 1
-        return self.path, dump_bytes(session.track.doc), self._generation, self._taken
+        data = dump_bytes(session.track.doc)
+        if self.on_take is not None:
+            self.on_take(data)
+        return self.path, data, self._generation, self._taken
 
     def write_taken(self, taken) -> Path | None:
         """Write what :meth:`take` returned (any thread), unless the copy was

@@ -117,7 +117,14 @@ class Services:
             self.session.message = problem
         if self.recovery is None:
             return None
+        self.recovery.on_take = self._check_copy
         return self.recovery.changed(self.session)
+
+    def _check_copy(self, data: bytes) -> None:
+        """The recovery copy's bytes (the whole dump) against the edit log's text."""
+        problem = self.keeper.verify(data)
+        if problem:
+            self.session.message = problem
 
     def quitting(self) -> None:
         """A clean quit (saved, or unsaved edits given up): no recovery copy or

@@ -1,0 +1,168 @@
+"""The track's text kept edit by edit (tracktext.py) is, after every kind of
+edit, undo and redo, the text of the whole dump; an ordinary edit re-dumps
+only its block, whatever cannot be placed for sure is dumped whole; a
+recovery copy that differed would be journaled as one more edit."""
+
+from __future__ import annotations
+
+import random
+
+from soundsync_tui.editlog import replay, split_lines
+from soundsync_tui.loading import load_session
+from soundsync_tui.model import edit_base as EB
+from soundsync_tui.model import edits as E
+from soundsync_tui.model import range_edits as R
+from soundsync_tui.model.blockfile import dump, dump_bytes
+from soundsync_tui.tracktext import TrackText
+
+
+def _services(track):
+    return load_session([str(track), "--no-audio"])
+
+
+def _check(services):
+    """The kept text, the edit log's text and the whole dump agree."""
+    s, keeper = services.session, services.keeper
+    services.on_change()
+    whole = dump(s.track.doc)
+    assert keeper.tracked.text() == whole
+    assert keeper.log.text == whole
+    # the log's hunks turn the loaded text into this one
+    assert "".join(replay(split_lines(keeper.log.base), keeper.log.hunks)[0]) == whole
+
+
+def test_every_kind_of_edit_undo_and_redo_keeps_the_whole_text(demo):
+    services = _services(demo)
+    s = services.session
+    for kt in s.track.keytracks:
+        assert kt.block.children  # the lanes drawn: the blocks read into lines
+    edits = [
+        lambda: s.apply(E.InsertEvent(s.track, "head", 2, "wide", "linear", 0.5)),
+        lambda: s.apply(E.InsertEvent(s.track, "newlane", 3, "a", "flat", 1.0)),  # a new block
+        lambda: s.apply(E.InsertMark(s.track, 5, "x")),
+        lambda: s.apply(
+            E.Compound(
+                [
+                    E.InsertEvent(s.track, "foot", 7, "stomp", "flat", 1.0),
+                    E.InsertMark(s.track, 8, "y"),
+                ],
+                "two lanes",
+            )
+        ),
+        lambda: s.apply(R.ShiftRange(s.track, 10, 20, 3, clamp=True)),
+        lambda: s.apply(R.ChangeFps(s.track, 30)),
+        lambda: s.apply(R.ChangeFps(s.track, 25, keep="time")),
+    ]
+    for edit in edits:
+        edit()
+        _check(services)
+    s.move_to(9)
+    for step in (s.cycle_smooth, lambda: s.nudge_value(0.1), lambda: s.move_events(2), s.delete):
+        step()
+        _check(services)
+    for _ in range(len(edits) + 6):
+        s.undo()
+        _check(services)
+    for _ in range(5):
+        s.redo()
+        _check(services)
+    s.undo()
+    s.undo()
+    s.apply(E.InsertEvent(s.track, "head", 33, "open", "flat", 1.0))  # the redos dropped
+    _check(services)
+
+
+def test_random_inserts_moves_deletes_undos_keep_the_whole_text(demo):
+    services = _services(demo)
+    s = services.session
+    rng = random.Random(4)
+    for _ in range(120):
+        s.set_lane(rng.randrange(s.lane_count()))
+        s.move_to(rng.randrange(0, 60))
+        choice = rng.randrange(6)
+        if choice == 0:
+            s.insert_key(rng.randrange(1, 4))
+        elif choice == 1:
+            s.delete()
+        elif choice == 2:
+            s.move_events(rng.choice((-2, -1, 1, 2)))
+        elif choice == 3:
+            s.undo()
+        elif choice == 4:
+            s.redo()
+        else:
+            s.insert_mark("z") if s.lane == 0 else s.cycle_smooth()
+        _check(services)
+
+
+def test_an_insert_dumps_only_its_block_and_odd_files_are_dumped_whole(tmp_path, demo):
+    services = _services(demo)
+    s, tracked = services.session, services.keeper.tracked
+    s.move_to(3)
+    s.insert_key(1)
+    _check(services)
+    dumps = tracked.full_dumps
+    for frame in (5, 6, 7):
+        s.move_to(frame)
+        s.insert_key(2)
+        _check(services)
+    assert tracked.full_dumps == dumps  # only the edited block was written again
+
+    # a line ending that the whole dump rewrites (no newline before another line):
+    # left to the whole dump
+    class Unend(E.Edit):
+        label = "unend"
+
+        def build(self):
+            self.step(EB._SetEol(s.track.fps_line, ""))
+
+    s.apply(Unend())
+    _check(services)
+    assert tracked.full_dumps > dumps
+    s.undo()
+    _check(services)
+
+
+def test_a_file_without_a_final_newline_and_a_nested_block(tmp_path):
+    odd = tmp_path / "odd.track"
+    odd.write_bytes(
+        b"fps 24\r\nbegin keytrack head\r\n\tevent 0 closed flat 1.0\r\n"
+        b"\tbegin note\r\n\tx\r\n\tend\r\nend"
+    )
+    services = _services(odd)
+    s = services.session
+    for frame in (4, 8):
+        s.move_to(frame)
+        s.insert_key(1)
+        _check(services)
+    s.apply(E.InsertEvent(s.track, "tail", 3, "a", "flat", 1.0))  # a block after the last line
+    _check(services)
+    assert not dump(s.track.doc).endswith("endbegin keytrack tail")
+    s.undo()
+    _check(services)
+
+
+def test_the_kept_text_follows_a_replaced_track(demo):
+    services = _services(demo)
+    s = services.session
+    tracked = TrackText(s)
+    assert tracked.text() == dump(s.track.doc)
+    s.insert_key(1)
+    from soundsync_tui.model.track import parse_track
+
+    s.replace_track(parse_track(dump_bytes(s.track.doc) + b"# more\n", s.track.path))
+    assert tracked.text() == dump(s.track.doc)
+
+
+def test_a_copy_that_differs_from_the_log_is_journaled_as_one_more_edit(demo):
+    services = _services(demo)
+    keeper = services.keeper
+    services.session.insert_key(1)
+    services.on_change()
+    hunks = len(keeper.log.hunks)
+    assert keeper.verify(dump_bytes(services.session.track.doc)) is None
+    assert len(keeper.log.hunks) == hunks  # the same text: nothing to add
+    other = keeper.log.text + "# not what the log had\n"
+    assert keeper.verify(other.encode()) is None
+    assert len(keeper.log.hunks) == hunks + 1
+    assert "".join(replay(split_lines(keeper.log.base), keeper.log.hunks)[0]) == other
