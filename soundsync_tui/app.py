@@ -78,6 +78,14 @@ class SoundSyncApp(App):
         if recovery is not None and recovery.pending() is not None:
             self.call_after_refresh(self._ask_restore)
 
+    def guard_files(self, editor: EditorScreen) -> None:
+        """The editor's file guards, after its first frame: the lock, the journals
+        of editors that were killed, the watch for changes on disk."""
+        from .screens import conflict
+
+        conflict.watch_disk(editor)
+        conflict.on_open(editor)
+
     _recovery_timer = None
 
     def recovery_due(self, delay: float | None) -> None:

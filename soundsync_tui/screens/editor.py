@@ -16,7 +16,6 @@ from ..session import MARK_LANE
 from ..widgets.diagnostics_panel import DiagnosticsPanel
 from ..widgets.infobar import InfoBar
 from ..widgets.timeline import Timeline
-from .interop_dialog import open_export, open_import
 from .keymap import bindings
 from .playback import Playback
 from .side import fit_layout, key_list, lane_changed, show_key_strip, show_pose, side_widgets
@@ -95,10 +94,7 @@ class EditorScreen(Screen):
         self.playback.start()
         self._fit_layout(self.size.width, self.size.height)
         self.call_after_refresh(self._mount_side)
-        from . import conflict  # the file guards: lock, journals, changes on disk
-
-        conflict.watch_disk(self)
-        self.call_after_refresh(conflict.on_open, self)
+        self.call_after_refresh(self.app.guard_files, self)  # lock, journals, changes on disk
 
     def on_resize(self, event: events.Resize) -> None:
         self._fit_layout(event.size.width, event.size.height)
@@ -487,9 +483,13 @@ class EditorScreen(Screen):
         self.app.push_screen(FilePicker.for_track(self.session.track.path), done)
 
     def action_import_cues(self) -> None:
+        from .interop_dialog import open_import
+
         open_import(self)
 
     def action_export_track(self) -> None:
+        from .interop_dialog import open_export
+
         open_export(self)
 
     def _ask_before_open(self, path: str) -> None:

@@ -17,16 +17,6 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, Checkbox, Input, Label, Select
 
-from ..interop.cues import InteropError
-from ..interop.formats import EXPORT_FORMATS, IMPORT_FORMATS
-from ..interop.jobs import (
-    ExportRequest,
-    ImportRequest,
-    export_files,
-    export_images,
-    import_file,
-    write_files,
-)
 from ..model.edits import EditError
 from ..model.text import shown
 from .dialogs import DIALOG_CSS, _Dialog
@@ -99,6 +89,8 @@ class ImportDialog(_InteropDialog):
         with Vertical():
             yield Label(Text("Import cues into this track (one undoable edit)", style="bold"))
             yield self._row("file", Input(value=f"{folder}/", id="path", compact=True))
+            from ..interop.formats import IMPORT_FORMATS  # (imported when first opened)
+
             formats = [(AUTO, AUTO)] + [(f, f) for f in IMPORT_FORMATS]
             yield self._row(
                 "format", Select(formats, value=AUTO, allow_blank=False, id="format", compact=True)
@@ -119,6 +111,9 @@ class ImportDialog(_InteropDialog):
                 yield Button("Cancel", id="cancel")
 
     def _go(self) -> None:
+        from ..interop.cues import InteropError
+        from ..interop.jobs import ImportRequest, import_file
+
         path = self.query_one("#path", Input).value.strip()
         fmt = self.query_one("#format", Select).value
         if not path or Path(path).is_dir():
@@ -157,6 +152,8 @@ class ExportDialog(_InteropDialog):
         names = [kt.name for kt in self.session.track.keytracks]
         with Vertical():
             yield Label(Text("Export this track (written at once)", style="bold"))
+            from ..interop.formats import EXPORT_FORMATS
+
             formats = [(f, f) for f in EXPORT_FORMATS]
             yield self._row(
                 "format", Select(formats, value="dat", allow_blank=False, id="format", compact=True)
@@ -181,6 +178,9 @@ class ExportDialog(_InteropDialog):
             self.query_one("#path", Input).value = self._default_path(str(event.value))
 
     def _go(self) -> None:
+        from ..interop.cues import InteropError
+        from ..interop.jobs import ExportRequest, export_files, export_images, write_files
+
         s = self.session
         fmt = str(self.query_one("#format", Select).value)
         path = self.query_one("#path", Input).value.strip()

@@ -67,7 +67,10 @@ class Playback:
         self.status.refresh()
         # one worker, in order: the sound and its waveform first, then PortAudio
         # (two threads importing the audio modules at once can deadlock)
-        self.screen.run_worker(self._startup, thread=True, exclusive=True, group="sound")
+        # (after the first frame: its imports would hold the interpreter meanwhile)
+        self.screen.call_after_refresh(
+            self.screen.run_worker, self._startup, thread=True, exclusive=True, group="sound"
+        )
 
     def _startup(self) -> None:
         if self.services.sound_path is not None:

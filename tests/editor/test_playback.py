@@ -100,6 +100,9 @@ def test_playback_reads_session_and_viewport_and_never_looks_up_a_widget(demo):
         def run_worker(self, fn, **kw):
             fn()
 
+        def call_after_refresh(self, fn, *args, **kw):  # the worker starts after the first frame
+            fn(*args, **kw)
+
         def set_interval(self, interval, callback):
             return Timer()
 
