@@ -2,8 +2,9 @@
 
 (a) process start to the first painted frame: the editor on the demo against
     a bare Textual app (``startup_vs_bare_ratio``, goal <= 1.3);
-(b) median key-press-to-frame time for ``right`` and for inserting an event
-    (``1``) on a large document (a 60-minute sound, 20 keytracks of 5,000
+(b) median key-press-to-frame time for ``right`` (whole file in view, the
+    closest zoom of 16 columns a frame, and 4 columns a frame as session 1's
+    closest zoom was) and for inserting an event (``1``) on a large document (a 60-minute sound, 20 keytracks of 5,000
     events) at 200x50, against the same measurement on a minimal Line-API
     Textual app (``key_latency_vs_floor_ratio``, goal <= 2).
 
@@ -135,15 +136,19 @@ def startup(argv, marker: bytes, cwd=None, env=None) -> float:
         p.close()
 
 
-def key_latency(argv, cwd, keys: bytes, expect, n: int, env=None, setup: bytes = b"") -> float:
+def key_latency(
+    argv, cwd, keys: bytes, expect, n: int, env=None, setup: bytes = b"", shows: bytes = b""
+) -> float:
     """Median seconds from writing ``keys`` to reading the frame ``expect(i)``
-    (after writing ``setup``, e.g. zoom keys)."""
+    (after writing ``setup``, e.g. zoom keys, whose last frame shows ``shows``)."""
     p = Pty(argv, cwd=cwd, env=env)
     try:
         p.read_until(expect(0))
         p.drain(1.0)
-        for byte in setup:
-            os.write(p.master, bytes([byte]))
+        for k, byte in enumerate(setup):
+            p.send(bytes([byte]))
+            if shows and k == len(setup) - 1:
+                p.read_until(shows)
             p.drain(0.2)
         times = []
         for i in range(1, n + 1):
@@ -261,9 +266,10 @@ def main() -> int:
         cmd = [py, "-m", "soundsync_tui", str(large), "--no-audio", "--no-images"]
         right = key_latency(cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env)
         # zoomed in to the closest zoom, every step moves the playhead's columns
-        right_zoomed = key_latency(
-            cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env, setup=b"+" * 40
-        )
+        step = (cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n)
+        right_zoomed = key_latency(*step, env=env, setup=b"+" * 40, shows=b"zoom 16 col/fr")
+        # and at 4 columns a frame (session 1's closest zoom): in to 16, out twice
+        right_zoomed4 = key_latency(*step, env=env, setup=b"+" * 40 + b"--", shows=b"zoom 4 col/fr")
         # insert: step one frame (not timed), then time '1' until the info bar
         # says that the event was inserted on that frame
         insert = insert_latency(cmd, tmp, 5 if quick else 15, env=env)
@@ -272,10 +278,12 @@ def main() -> int:
         print(
             f"editor_right_zoomed_ms {right_zoomed * 1000:.1f} (the closest zoom, 16 columns a frame)"
         )
+        print(f"editor_right_zoomed4_ms {right_zoomed4 * 1000:.1f} (4 columns a frame)")
         print(f"editor_insert_ms {insert * 1000:.1f}")
         print(
             f"key_latency_vs_floor_ratio {right / floor:.2f} (right), "
             f"{right_zoomed / floor:.2f} (right, zoomed in), "
+            f"{right_zoomed4 / floor:.2f} (right, 4 col/fr), "
             f"{insert / floor:.2f} (insert)  (goal <= 2)"
         )
     finally:

@@ -29,7 +29,7 @@ def _weight(e, key: str) -> float:
     return e.value if e.key == key else 0.0
 
 
-def weights_at(events, frame: float) -> dict[str, float]:
+def weights_at(events, frame: float, frames=None) -> dict[str, float]:
     """The weight of every key at ``frame`` (FORMAT-NOTES §10).
 
     Parameters
@@ -39,6 +39,8 @@ def weights_at(events, frame: float) -> dict[str, float]:
         ``value`` (a :class:`~.keytrack.Keytrack`'s ``events``).
     frame : float
         Any frame, fractional or outside the events.
+    frames : list, optional
+        The events' frames (a keytrack's ``frames``): searched instead of the events.
 
     Returns
     -------
@@ -46,7 +48,7 @@ def weights_at(events, frame: float) -> dict[str, float]:
         Every key that does not weigh 0 (absent keys weigh 0); empty before
         the first event, the last pose after the last.
     """
-    i = bisect_right(events, frame, key=_frame) - 1
+    i = (bisect_right(frames, frame) if frames else bisect_right(events, frame, key=_frame)) - 1
     if i < 0:
         return {}
     a = events[i]

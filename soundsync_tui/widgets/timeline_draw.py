@@ -233,9 +233,11 @@ def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tupl
         return events_row, curve
     w = view.width
     frames, events = kt.frames, kt.events
+    first, fpc = view.first, view.fpc  # view.column_frames(col), inlined
     occupied = []  # (column, index of its first event, count)
     for col in range(w):
-        a, b = view.column_frames(col)
+        a = first + col * fpc
+        b = a + fpc
         i = bisect_left(frames, a - 1e-9)
         j = bisect_left(frames, b - 1e-9)
         if j > i:
@@ -267,7 +269,8 @@ def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tupl
     # (and draws faster) than a colour per key
     per_key = view.fpc <= 2
     for col in range(w):
-        a, b = view.column_frames(col)
+        a = first + col * fpc
+        b = a + fpc
         if a >= length:
             break
         mid = (a + b) / 2 if view.fpc > 1 else a
@@ -275,7 +278,7 @@ def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tupl
         if j < 0:
             continue
         target = events[j + 1] if j + 1 < len(events) else events[j]
-        weight = weights_at(events, mid).get(target.key, 0.0)
+        weight = weights_at(events, mid, frames).get(target.key, 0.0)
         level = int(round(max(0.0, min(1.0, weight)) * top))
         if level:
             curve.chars[col] = levels[level]
@@ -315,6 +318,12 @@ for _i, _c in enumerate(_KEY_COLOURS):
     STYLES[f"key{_i}"] = Style(color=_c, bgcolor="#101418", bold=True)
 PLAYHEAD = Style(bgcolor="#e8e8e8", color="#101418")
 SELECTION = Style(bgcolor="#2a3f66")
+# each style under the playhead, combined once (not per cell and key); the same
+# object for styles that come out alike, so that the cells join into few runs
+_ALIKE: dict[Style, Style] = {PLAYHEAD: PLAYHEAD}
+_UNDER_PLAYHEAD = {
+    name: _ALIKE.setdefault(style + PLAYHEAD, style + PLAYHEAD) for name, style in STYLES.items()
+}
 
 
 def overlay_segments(
@@ -331,12 +340,18 @@ def overlay_segments(
         seg = segments[i]
         out.append(Segment(seg.text[: a - starts[i]], seg.style))
     n = len(chars)
-    out += [
-        Segment(chars[c - GUTTER], STYLES[styles[c - GUTTER]] + PLAYHEAD)
-        if c - GUTTER < n
-        else Segment(" ", PLAYHEAD)
-        for c in range(a, b)
-    ]
+    under = _UNDER_PLAYHEAD
+    run: list[str] = []
+    run_style = None
+    for c in range(a - GUTTER, b - GUTTER):  # runs of one style, not a Segment a cell
+        ch, style = (chars[c], under[styles[c]]) if c < n else (" ", PLAYHEAD)
+        if style is not run_style:
+            if run:
+                out.append(Segment("".join(run), run_style))
+            run, run_style = [], style
+        run.append(ch)
+    if run:
+        out.append(Segment("".join(run), run_style))
     seg = segments[j]
     end = starts[j] + len(seg.text)
     if b < end:
