@@ -112,16 +112,18 @@ class Recovery:
             self._first_unwritten = now
         return max(0.0, min(now + self.idle, self._first_unwritten + self.longest) - now)
 
-    def take(self, session=None):
+    def take(self, session=None, *, check: bool = True):
         """The copy to write, taken on the editing thread (the document is not read
-        by another thread while it may change), or None when there is nothing to write."""
+        by another thread while it may change), or None when there is nothing to write.
+        ``check``: :attr:`on_take` sees the bytes (not from a signal handler, which
+        may have stopped the editing thread in the middle of journaling an edit)."""
         session = session or self.session
         if session is None or self._closed or not session.dirty:
             return None
         self._first_unwritten = None
         self._taken += 1
         data = dump_bytes(session.track.doc)
-        if self.on_take is not None:
+        if check and self.on_take is not None:
             self.on_take(data)
         return self.path, data, self._generation, self._taken
 
@@ -144,7 +146,7 @@ class Recovery:
     def write(self, session) -> Path | None:
         """Write the copy now (signal handlers, tests)."""
         with self._lock:
-            taken = self.take(session)
+            taken = self.take(session, check=False)
             return self.write_taken(taken) if taken is not None else None
 
     def discard(self) -> None:

@@ -166,3 +166,19 @@ def test_a_copy_that_differs_from_the_log_is_journaled_as_one_more_edit(demo):
     assert keeper.verify(other.encode()) is None
     assert len(keeper.log.hunks) == hunks + 1
     assert "".join(replay(split_lines(keeper.log.base), keeper.log.hunks)[0]) == other
+
+
+def test_the_periodic_copy_is_checked_and_the_signal_copy_is_not(demo, tmp_path):
+    from soundsync_tui.recovery import Recovery
+
+    services = _services(demo)
+    services.recovery = Recovery.for_session(services.session, idle=3600, longest=3600)
+    seen = []
+    services.session.insert_key(1)
+    services.on_change()
+    services.recovery.on_take = seen.append
+    taken = services.recovery.take(services.session)
+    assert seen == [taken[1]] == [dump_bytes(services.session.track.doc)]
+    services.recovery.write(services.session)  # as from SIGHUP / SIGTERM
+    assert len(seen) == 1
+    services.quitting()
