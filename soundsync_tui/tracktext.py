@@ -1,11 +1,13 @@
 """The track's text kept up to date edit by edit, for the edit log (keeper.py):
-after an edit only the top-level blocks it touched are written out again, so
-the cost of one edit follows the size of the edited block, not of the file.
-No Textual import.
+after an edit only the lines it added or rewrote are written out again; the
+rest is joined from cached pieces at C speed, so one key does not cost a
+whole dump of a long file.  No Textual import.
 
 The text is made of the top-level nodes in order: a line's own text, a
 block's ``begin`` and ``end`` lines (written each time: a few per block) and
-its children's text, cached per block.  Which blocks an edit touched is read
+its children's text, cached per block as one piece a line (:class:`_Body`:
+the lines added or removed are found by comparing the children with the list
+as it was, the lines rewritten in place are named by the edit's steps).  Which blocks an edit touched is read
 from its steps (:mod:`soundsync_tui.model.edit_base`, ``LaneChange``): the
 edits applied or undone since the last call are those by which the history's
 list of done edits changed.  Whatever cannot be attributed for sure to one
@@ -40,6 +42,101 @@ def _same(a: list, b: list) -> bool:
     return len(a) == len(b) and all(x is y for x, y in zip(a, b, strict=True))
 
 
+def _common_start(a: list, b: list, limit: int) -> int:
+    """How many first items ``a`` and ``b`` share (at most ``limit``), by halving
+    (list comparisons at C speed; lines compare by identity)."""
+    lo, hi = 0, limit
+    if a[:hi] == b[:hi]:
+        return hi
+    while lo < hi:  # a[:lo] == b[:lo], and they differ before hi
+        mid = (lo + hi + 1) // 2
+        if a[lo:mid] == b[lo:mid]:
+            lo = mid
+        else:
+            hi = mid - 1
+    return lo
+
+
+def _common_end(a: list, b: list, limit: int) -> int:
+    la, lb = len(a), len(b)
+    lo, hi = 0, limit
+    if a[la - hi :] == b[lb - hi :]:
+        return hi
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if a[la - mid : la - lo] == b[lb - mid : lb - lo]:
+            lo = mid
+        else:
+            hi = mid - 1
+    return lo
+
+
+class _Body:
+    """The text of a top-level block's children: one piece a line, so that an
+    edit writes again only the lines it added or rewrote (the others are found
+    by comparing the children with the list as it was); the whole children's
+    dump where a piece would not do (a nested block, a line without a newline
+    before another line)."""
+
+    __slots__ = ("kids", "doc", "_snap", "_pieces", "_text", "_rewritten", "_dirty")
+
+    def __init__(self, kids: list, doc):
+        self.kids, self.doc = kids, doc
+        self._snap: list = []
+        self._pieces: list[str] | None = None
+        self._text: str | None = None
+        self._rewritten: list = []
+        self._dirty = True
+
+    def changed(self, rewritten: list) -> None:
+        self._dirty = True
+        self._rewritten.extend(rewritten)
+
+    def text(self) -> str:
+        if not self._dirty:
+            return self._text
+        kids, old, pieces = self.kids, self._snap, self._pieces
+        last = kids[-1] if kids else None
+        if pieces is None:
+            pieces = _pieces(kids, last)
+        else:
+            p = _common_start(old, kids, min(len(old), len(kids)))
+            e = _common_end(old, kids, min(len(old), len(kids)) - p)
+            fresh = _pieces(kids[p : len(kids) - e], last)
+            # the line before the new ones may have been the last, without a newline
+            if fresh is None or (p and _pieces(kids[p - 1 : p], last) is None):
+                pieces = None
+            else:
+                pieces = pieces[:p] + fresh + pieces[len(old) - e :]
+                for line in self._rewritten:
+                    try:
+                        i = kids.index(line)
+                    except ValueError:
+                        continue  # no longer in the block
+                    if _pieces([line], last) is None:
+                        pieces = None
+                        break
+                    pieces[i] = line.raw + line.eol
+        self._pieces = pieces
+        self._text = dump(_Part(kids, self.doc)) if pieces is None else "".join(pieces)
+        self._snap, self._rewritten, self._dirty = list(kids), [], False
+        return self._text
+
+
+def _pieces(nodes: list, last) -> list[str] | None:
+    """``raw + eol`` of each line (None: a nested block, or a line without a
+    newline that is not the ``last`` of its block: left to :func:`dump`)."""
+    out = []
+    for node in nodes:
+        if node.__class__ is not Line:
+            return None
+        eol = node.eol
+        if eol != "\n" and eol != "\r\n" and node is not last:
+            return None
+        out.append(node.raw + eol)
+    return out
+
+
 class _Unsure(Exception):
     """A step whose effect on the text cannot be placed: dump the whole file."""
 
@@ -50,7 +147,7 @@ class TrackText:
         self._key: tuple | None = None  # (history, doc, doc.children) the cache is for
         self._done: list = []  # the history's done edits when last seen
         self._nodes: list = []  # the top-level nodes when last seen
-        self._children: dict[int, tuple[list, str]] = {}  # id(block) -> (children, text)
+        self._children: dict[int, _Body] = {}  # id(block) -> its children's text
         self._text: str | None = None
         self.full_dumps = 0  # how often the whole file was dumped (for the tests)
 
@@ -103,6 +200,7 @@ class TrackText:
                 if step.doc is not doc:
                     raise _Unsure
                 blocks.add(id(step.lane.block))
+                lines.extend(item.line for item, _ in step.changes)  # rewritten in place
             elif cls is EB._Insert or cls is EB._Remove:
                 if step.children is doc.children:
                     raise _Unsure
@@ -121,9 +219,10 @@ class TrackText:
         return blocks, lists, lines
 
     def _forget(self, touched) -> None:
-        """Drop the cached text of the top-level blocks ``touched`` names; a
-        change that is not in one of them (or in its begin/end lines, which are
-        written each time) is not placed for sure."""
+        """Mark the cached text of the top-level blocks ``touched`` names as
+        changed (with the lines rewritten in place); a change that is not in
+        one of them (or in its begin/end lines, which are written each time)
+        is not placed for sure."""
         blocks, lists, lines = touched
         if not (blocks or lists or lines):
             return
@@ -140,17 +239,19 @@ class TrackText:
                 found_blocks.add(id(node))
             if kids is not None and id(kids) in lists:
                 found_lists.add(id(kids))
-            rest = []
+            rest, inside = [], []
             for line in lines:
                 if line is node.begin or line is node.end:
                     continue
                 if kids is not None and line in kids:  # identity: lines have no __eq__
-                    hit = True
+                    inside.append(line)
                     continue
                 rest.append(line)
             lines = rest
-            if hit:
-                self._children.pop(id(node), None)
+            if hit or inside:
+                body = self._children.get(id(node))
+                if body is not None:
+                    body.changed(inside)
         if lines or found_blocks != blocks or found_lists != lists:
             raise _Unsure  # in a nested block, another file, or no longer in the file
 
@@ -173,10 +274,9 @@ class TrackText:
                     body = node._lazy[0]
                 else:
                     got = cache.get(id(node))
-                    if got is None or got[0] is not kids:
-                        got = (kids, dump(_Part(kids, doc)))
-                        cache[id(node)] = got
-                    body = got[1]
+                    if got is None or got.kids is not kids:
+                        got = cache[id(node)] = _Body(kids, doc)
+                    body = got.text()
                 pieces = (begin.raw + begin.eol, body)
                 ends = (begin.eol, "\n" if body.endswith("\n") else "")
                 if end is not None:

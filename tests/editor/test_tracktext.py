@@ -182,3 +182,23 @@ def test_the_periodic_copy_is_checked_and_the_signal_copy_is_not(demo, tmp_path)
     services.recovery.write(services.session)  # as from SIGHUP / SIGTERM
     assert len(seen) == 1
     services.quitting()
+
+
+def test_a_line_after_the_last_line_without_a_newline(tmp_path):
+    """A block never closed, its last line without a newline: an event put after
+    that line gives it the file's line ending (as the whole dump does)."""
+    odd = tmp_path / "open.track"
+    odd.write_bytes(
+        b"fps 24\nbegin keytrack head\n\tevent 0 closed flat 1.0\n\tevent 2 open flat 1.0"
+    )
+    services = _services(odd)
+    s = services.session
+    for kt in s.track.keytracks:
+        assert kt.block.children  # the lane drawn: read into lines
+    _check(services)
+    for frame in (1, 5, 9):
+        assert s.apply(E.InsertEvent(s.track, "head", frame, "open", "flat", 1.0)), s.message
+        _check(services)
+    assert "event 2 open flat 1.0\n" in dump(s.track.doc)
+    s.undo()
+    _check(services)
