@@ -192,12 +192,22 @@ def wave_rows(
     return rows
 
 
+_GRID: dict = {}  # the last grid drawn (every lane's row starts from the same one)
+
+
 def grid_row(view, length: int, g: dict) -> Row:
-    row = Row(view.width)
-    for col in range(view.width):
-        a, _ = view.column_frames(col)
-        if a < length and _column_has_multiple(view, col, 10) is not None:
-            row.chars[col], row.styles[col] = g["grid"], "grid"
+    key = (view.first, view.fpc, view.width, length, g["grid"])
+    got = _GRID.get(key)
+    if got is None:
+        got = Row(view.width)
+        for col in range(view.width):
+            a, _ = view.column_frames(col)
+            if a < length and _column_has_multiple(view, col, 10) is not None:
+                got.chars[col], got.styles[col] = g["grid"], "grid"
+        _GRID.clear()
+        _GRID[key] = got
+    row = Row(0)
+    row.chars, row.styles = list(got.chars), list(got.styles)
     return row
 
 
