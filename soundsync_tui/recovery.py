@@ -63,6 +63,7 @@ class Recovery:
         self.on_term = None  # set by the running app: ask it to exit (from the signal handler)
         self.on_signal = None  # set by the services: the editor ends (its lock is removed)
         self.on_discard = None  # set by the services: journals holding the same edits go too
+        self.on_take = None  # set by the services: the copy's bytes checked against the journal
         self._first_unwritten: float | None = None  # clock time of the oldest edit not in the copy
         self._generation = 0  # bumped by discard: a write taken before it is dropped
         self._taken = self._stored = 0  # numbers of copies taken / last written (in order)
@@ -112,15 +113,20 @@ class Recovery:
             self._first_unwritten = now
         return max(0.0, min(now + self.idle, self._first_unwritten + self.longest) - now)
 
-    def take(self, session=None):
+    def take(self, session=None, *, check: bool = True):
         """The copy to write, taken on the editing thread (the document is not read
-        by another thread while it may change), or None when there is nothing to write."""
+        by another thread while it may change), or None when there is nothing to write.
+        ``check``: :attr:`on_take` sees the bytes (not from a signal handler, which
+        may have stopped the editing thread in the middle of journaling an edit)."""
         session = session or self.session
         if session is None or self._closed or not session.dirty:
             return None
         self._first_unwritten = None
         self._taken += 1
-        return self.path, dump_bytes(session.track.doc), self._generation, self._taken
+        data = dump_bytes(session.track.doc)
+        if check and self.on_take is not None:
+            self.on_take(data)
+        return self.path, data, self._generation, self._taken
 
     def write_taken(self, taken) -> Path | None:
         """Write what :meth:`take` returned (any thread), unless the copy was
@@ -141,7 +147,7 @@ class Recovery:
     def write(self, session) -> Path | None:
         """Write the copy now (signal handlers, tests)."""
         with self._lock:
-            taken = self.take(session)
+            taken = self.take(session, check=False)
             return self.write_taken(taken) if taken is not None else None
 
     def discard(self) -> None:

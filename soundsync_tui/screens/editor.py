@@ -17,7 +17,6 @@ from ..widgets.diagnostics_panel import DiagnosticsPanel
 from ..widgets.infobar import InfoBar
 from ..widgets.timeline import Timeline
 from . import layout
-from .interop_dialog import open_export, open_import
 from .keymap import bindings
 from .layout import fit_layout, show_key_strip, shows_images
 from .playback import Playback
@@ -70,10 +69,7 @@ class EditorScreen(Screen):
         self.playback.start()
         self._fit_layout(self.size.width, self.size.height)
         self.call_after_refresh(layout.mount_images, self)
-        from . import conflict  # the file guards: lock, journals, changes on disk
-
-        conflict.watch_disk(self)
-        self.call_after_refresh(conflict.on_open, self)
+        self.call_after_refresh(self.app.guard_files, self)  # lock, journals, changes on disk
 
     def on_resize(self, event: events.Resize) -> None:
         self._fit_layout(event.size.width, event.size.height)
@@ -462,9 +458,13 @@ class EditorScreen(Screen):
         self.app.push_screen(FilePicker.for_track(self.session.track.path), done)
 
     def action_import_cues(self) -> None:
+        from .interop_dialog import open_import
+
         open_import(self)
 
     def action_export_track(self) -> None:
+        from .interop_dialog import open_export
+
         open_export(self)
 
     def _ask_before_open(self, path: str) -> None:
