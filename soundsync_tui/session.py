@@ -163,12 +163,19 @@ class Session(Navigation, Editing):
         """The problems of the open files as they are now (after edits)."""
         return diagnostics_of(self.snapshot(), self.project)
 
-    def snapshot(self) -> tuple:
+    def snapshot(self, track_text: str | None = None) -> tuple:
         """The open files' current text, taken on the editing thread, so the
-        checks can run in a worker: ((path, bytes, is_track), ...)."""
+        checks can run in a worker: ((path, bytes, is_track), ...).
+        ``track_text``: the track's text when the caller keeps it already (the
+        keeper's, edit by edit), so a long track is not dumped whole again."""
         from .model.blockfile import dump_bytes
 
-        files = [(self.track.path, dump_bytes(self.track.doc), True)]
+        track = (
+            dump_bytes(self.track.doc)
+            if track_text is None
+            else track_text.encode("utf-8", "surrogateescape")
+        )
+        files = [(self.track.path, track, True)]
         if self.keysets is not None:
             files.append((self.keysets.path, dump_bytes(self.keysets.doc), False))
         return tuple(files)

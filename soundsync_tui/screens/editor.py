@@ -135,7 +135,7 @@ class EditorScreen(Screen):
         """Check the files as they are now: the text is taken here, read and
         checked again in a worker (a long track takes a while)."""
         self._diag_timer = None
-        snapshot = self.session.snapshot()
+        snapshot = self.session.snapshot(self.services.keeper.text())  # not a whole dump
         project = self.session.project
         app = self.app
 

@@ -202,3 +202,22 @@ def test_a_line_after_the_last_line_without_a_newline(tmp_path):
     assert "event 2 open flat 1.0\n" in dump(s.track.doc)
     s.undo()
     _check(services)
+
+
+def test_the_files_check_after_an_edit_takes_the_kept_text_not_a_whole_dump(demo, monkeypatch):
+    """The editor's re-check of the files (0.25 s after the keys stop) used to
+    dump the whole track on the editing thread: ~40 ms on a 100k-line track."""
+    import soundsync_tui.model.blockfile as blockfile
+
+    services = _services(demo)
+    s = services.session
+    s.apply(E.InsertEvent(s.track, "head", 2, "wide", "linear", 0.5))
+    services.on_change()
+    dumped = []
+    real = blockfile.dump_bytes
+    monkeypatch.setattr(blockfile, "dump_bytes", lambda doc: dumped.append(doc) or real(doc))
+    snapshot = s.snapshot(services.keeper.text())
+    assert s.track.doc not in dumped  # the keysets' file may be dumped, the track not
+    assert snapshot[0][1] == real(s.track.doc)
+    assert s.snapshot()[0][1] == snapshot[0][1]  # without the kept text: the same bytes
+    assert s.track.doc in dumped
