@@ -1,11 +1,17 @@
-"""Signal helpers shared by the recognizers: mixing, resampling, framing."""
+"""Signal helpers shared by the recognizers: mixing, resampling, framing.
+
+The resampler is numpy's own (no scipy.signal: importing it took about a second of
+every worker's start): the same polyphase filter as ``scipy.signal.resample_poly``
+with its default Kaiser window, summed in the same order, so the samples are the
+same to the bit (tests/recognizers/test_signal.py compares them).
+"""
 
 from __future__ import annotations
 
+from functools import lru_cache
 from math import gcd
 
 import numpy as np
-from scipy.signal import resample_poly
 
 from soundsync_tui.model.timing import frame_to_sample, frames_in
 
@@ -43,7 +49,59 @@ def resample(x: np.ndarray, rate: int, target: int) -> np.ndarray:
         up, down = round(ratio * 1000), 1000
         g = gcd(up, down)
         up, down = up // g, down // g
-    return resample_poly(x, up, down).astype(np.float32)
+    return resample_poly(x, up, down).astype(np.float32, copy=False)
+
+
+@lru_cache(maxsize=8)
+def _polyphase(up: int, down: int, dtype: type) -> tuple[np.ndarray, int, int]:
+    """``(taps, first, per_phase)`` of the anti-aliasing low-pass for ``up/down``:
+    ``taps[t, j]`` the coefficient (of ``dtype``) of phase ``t`` on the ``j``-th of
+    the ``per_phase`` inputs it sums, ``first`` the first output kept.  The filter
+    is scipy's ``firwin(2 * half + 1, 1 / max(up, down), window=("kaiser", 5.0))``
+    (``half = 10 * max(up, down)``) scaled by ``up``, zero-padded in front to centre
+    the outputs."""
+    rate = max(up, down)
+    half = 10 * rate
+    m = np.arange(2 * half + 1, dtype=np.float64) - half
+    cutoff = 1.0 / rate
+    h = cutoff * np.sinc(cutoff * m)
+    n = np.arange(2 * half + 1, dtype=np.float64)
+    h *= np.i0(5.0 * np.sqrt(1 - ((n - half) / half) ** 2.0)) / np.i0(np.float64(5.0))
+    h /= np.sum(h)
+    h = h.astype(dtype)
+    h *= up
+    pad = down - half % down
+    full = np.concatenate([np.zeros(pad, dtype), h])
+    per_phase = -(-len(full) // up)
+    full = np.concatenate([full, np.zeros(per_phase * up - len(full), dtype)])
+    flipped = full.reshape(per_phase, up).T[:, ::-1]  # phase t: full[t + up * (per_phase - 1 - j)]
+    return flipped, (half + pad) // down, per_phase
+
+
+def resample_poly(x: np.ndarray, up: int, down: int) -> np.ndarray:
+    """``x`` upsampled by ``up``, low-passed and downsampled by ``down`` (coprime):
+    ``ceil(len(x) * up / down)`` samples, as ``scipy.signal.resample_poly(x, up,
+    down)`` gives them (zero padding at both ends); float32 for float32 ``x``, else
+    float64."""
+    dtype = np.float32 if x.dtype == np.float32 else np.float64
+    taps, first, per_phase = _polyphase(up, down, dtype)
+    n_out = -(-(len(x) * up) // down)
+    # output first + r + up * b reads inputs base[r] - (per_phase - 1) + j + down * b
+    r = np.arange(up)
+    phase = ((first + r) * down) % up
+    base = ((first + r) * down) // up
+    coef = np.ascontiguousarray(taps[phase])  # (up, per_phase)
+    blocks = -(-n_out // up)
+    padded = np.zeros(int(base[-1]) + per_phase + down * blocks + 1 + len(x), dtype)
+    padded[per_phase - 1 : per_phase - 1 + len(x)] = x
+    rows = len(padded) - down * (blocks - 1)
+    view = np.lib.stride_tricks.as_strided(
+        padded, (rows, blocks), (padded.itemsize, down * padded.itemsize), writeable=False
+    )
+    out = np.zeros((up, blocks), dtype)
+    for j in range(per_phase):  # in scipy's order, one product at a time
+        out += view[base + j] * coef[:, j, None]
+    return out.T.reshape(-1)[:n_out]
 
 
 def frame_rms(

@@ -64,3 +64,39 @@ def test_cut_points_fall_in_pauses():
     y = np.full(25 * rate, 0.5, np.float32)
     y[8 * rate] = 0.0
     assert cut_points(y, rate, longest=10.0)[0] == (0, 8 * rate)
+
+
+@pytest.mark.parametrize("rate", [8000, 11025, 22050, 24000, 32000, 44100, 48000, 96000, 22051])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("n", [1, 7, 4410, 30001])
+def test_resampling_is_scipy_resample_poly_to_the_bit(rate, dtype, n):
+    """The numpy resampler (no scipy.signal import at start-up) gives the samples
+    scipy's resample_poly gave, so the tracks stay the same byte for byte."""
+    from math import gcd
+
+    from scipy.signal import resample_poly
+
+    x = np.random.default_rng(n).normal(0.0, 0.2, n).astype(dtype)
+    g = gcd(rate, 16000)
+    up, down = 16000 // g, rate // g
+    if up > 4096 or down > 4096:
+        up, down = round(16000 / rate * 1000), 1000
+        g = gcd(up, down)
+        up, down = up // g, down // g
+    expected = resample_poly(x, up, down).astype(np.float32)
+    got = resample(x, rate, 16000)
+    assert got.dtype == np.float32
+    assert got.shape == expected.shape
+    assert np.array_equal(got, expected)
+
+
+def test_the_recognizers_do_not_import_scipy_signal():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; import soundsync_tui.recognizers.phoneme, soundsync_tui.recognizers.dialog;"
+        "print('scipy.signal' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
