@@ -4,7 +4,7 @@ over sound files and write a track per sound.
 Links and settings come from the keyset file's ``begin recognizer NAME`` block,
 overridden by ``--link TARGET=KEYSET.KEY`` and ``--set SETTING=VALUE``.  Files
 run in parallel over a process pool (``-j N``: spawned workers, each loading the
-recognizer once, with the cores' numeric threads shared among them) or on a Dask
+recognizer once, one numeric thread each unless ``--threads`` says more) or on a Dask
 distributed cluster (``--executor dask --scheduler ADDRESS``); each reports its own
 line, and one failing file does not stop the others.  A long batch shows a progress
 bar with its ETA on a terminal and can be resumed (``--skip-existing``).  Each sound
@@ -15,6 +15,7 @@ are the same byte for byte wherever they are made.
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -85,8 +86,8 @@ def add_arguments(parser) -> None:
         type=int,
         default=None,
         metavar="N",
-        help="numeric threads per worker (default: the cores shared among the -j workers; "
-        "with -j 1, as the machine allows)",
+        help="numeric threads per worker (default 1: more cores are put to use by more "
+        "workers, -j; keep -j x --threads within the cores)",
     )
     existing = parser.add_mutually_exclusive_group()
     existing.add_argument("--force", action="store_true", help="overwrite existing track files")
@@ -132,6 +133,13 @@ def _parse_settings(items: list[str]) -> dict[str, str]:
 
 
 def run(args) -> int:
+    if args.threads is not None and args.threads < 1:
+        raise UsageError("--threads must be 1 or more")
+    from soundsync_tui.recognizers import batch
+
+    # before numpy is imported (below): this process's numeric threads, and those
+    # of the workers it spawns (they start from its environment)
+    os.environ.update(batch.thread_env(args.threads or batch.DEFAULT_THREADS))
     from soundsync_tui.model import has_errors, load_keyset
     from soundsync_tui.model.timing import DEFAULT_FPS, check_fps
     from soundsync_tui.recognizers.base import RecognizerError
@@ -164,8 +172,6 @@ def run(args) -> int:
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     given = _parse_settings(args.settings)
-    if args.threads is not None and args.threads < 1:
-        raise UsageError("--threads must be 1 or more")
     jobs_n = args.jobs if args.jobs > 0 else _cores()
 
     try:
@@ -255,8 +261,7 @@ def _run_batch(jobs, args, jobs_n: int) -> int:
     if args.executor == "dask":
         outcomes = batch.run_dask(todo, args.scheduler)
     elif jobs_n == 1 or len(todo) <= 1:
-        if args.threads is not None:
-            batch.limit_threads(args.threads)
+        batch.limit_threads(args.threads or batch.DEFAULT_THREADS)
         outcomes = batch.run_here(todo)
     else:
         outcomes = batch.run_pool(todo, jobs_n, threads=args.threads)

@@ -6,9 +6,11 @@ What a worker costs is loaded once per worker process, not per file: the pool's
 initializer (:func:`init_worker`) and, on Dask, the per-process cache of
 :func:`warm` load the recognizer and run it once on a moment of faint noise, which
 makes its models and PocketSphinx decoders (kept per process by the recognizer
-modules).  Each pool worker's numeric thread pools are sized before it imports
-numpy (:func:`thread_env`, :func:`limit_threads`), so that workers x threads never
-exceeds the cores.
+modules).  Each worker's numeric thread pools are sized before it imports numpy
+(:func:`thread_env`, :func:`limit_threads`): one thread each by default
+(``DEFAULT_THREADS``; the matrices of a short line are too small for a second
+BLAS thread to pay, even on an idle machine), so that workers x threads never
+exceeds the cores while ``-j`` is at most the cores.
 
 The tracks do not depend on where they were made: each is the model's bytes of a
 track made from the sound alone (same request, same settings, same links), so a
@@ -35,6 +37,7 @@ THREAD_VARIABLES = (
     "VECLIB_MAXIMUM_THREADS",
     "NUMEXPR_NUM_THREADS",
 )
+DEFAULT_THREADS = 1  # numeric threads per worker unless --threads says otherwise
 CONNECT_TIMEOUT = 30.0  # seconds to reach a Dask scheduler
 WARM_SECONDS = 0.5  # of faint noise, run once per worker to load everything
 
@@ -237,9 +240,9 @@ def run_pool(
     jobs: Sequence[BatchJob], workers: int, *, threads: int | None = None
 ) -> Iterator[tuple[BatchJob, Outcome]]:
     """The jobs over ``workers`` spawned processes, each with ``threads`` numeric
-    threads (default its share of the cores, :func:`threads_per_worker`) set before
-    it imports numpy, and the recognizer loaded once by its initializer (the jobs
-    share one recognizer and settings: the first job's)."""
+    threads (default ``DEFAULT_THREADS``) set before it imports numpy, and the
+    recognizer loaded once by its initializer (the jobs share one recognizer and
+    settings: the first job's)."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
@@ -251,7 +254,7 @@ def run_pool(
         max_workers=workers,
         mp_context=multiprocessing.get_context("spawn"),
         initializer=init_worker,
-        initargs=(threads or threads_per_worker(workers), first.name, dict(first.settings)),
+        initargs=(threads or DEFAULT_THREADS, first.name, dict(first.settings)),
     )
     with pool:
         futures = {pool.submit(run_job, job): job for job in jobs}

@@ -184,10 +184,42 @@ def test_a_progress_bar_with_eta_when_stderr_is_a_terminal(lines, keyset, tmp_pa
 
 
 def test_threads_sets_the_numeric_threads_in_this_process(lines, keyset, tmp_path, monkeypatch):
+    for name in batch.THREAD_VARIABLES:
+        monkeypatch.setenv(name, "7")
     calls = []
     monkeypatch.setattr(batch, "limit_threads", calls.append)
     assert recognize(lines, keyset, tmp_path / "out", "volume", "--threads", "1") == 0
     assert calls == [1]
-    assert recognize(lines, keyset, tmp_path / "again", "volume") == 0
-    assert calls == [1]  # -j 1 without --threads leaves them as the machine allows
+    assert recognize(lines, keyset, tmp_path / "again", "volume", "--threads", "2") == 0
+    assert calls == [1, 2]
+    assert recognize(lines, keyset, tmp_path / "default", "volume") == 0
+    assert calls == [1, 2, 1]  # -j 1 without --threads: one thread (faster even when idle)
+    assert os.environ["OMP_NUM_THREADS"] == "1"  # also for numpy imported after it
     assert recognize(lines, keyset, tmp_path / "no", "volume", "--threads", "0") == 2
+
+
+def test_j1_runs_one_numeric_thread_set_before_numpy_is_imported(lines, keyset, tmp_path):
+    """In a fresh process (numpy not yet imported), ``-j 1`` without ``--threads``
+    sizes the BLAS pool to one thread through the environment, before numpy loads."""
+    import subprocess
+    import sys
+
+    sounds = [str(lines / f"{stem}.wav") for stem in LINES]
+    argv = ["recognize", *sounds, "-r", "volume", "-k", str(keyset), *VOLUME]
+    argv += ["--out-dir", str(tmp_path / "out")]
+    code = (
+        "import sys\n"
+        "from soundsync_tui.cli import main\n"
+        "assert 'numpy' not in sys.modules\n"
+        "import soundsync_tui.recognizers.batch as batch\n"
+        "seen = []\n"
+        "batch.limit_threads = lambda n: seen.append(__import__('os').environ['OMP_NUM_THREADS'])\n"
+        f"rc = main({argv!r})\n"
+        "from threadpoolctl import threadpool_info\n"
+        "print(rc, seen, sorted({p['num_threads'] for p in threadpool_info()}))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in batch.THREAD_VARIABLES}
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert done.returncode == 0, done.stderr
+    # threadpoolctl was not asked: the environment alone gave numpy one thread
+    assert done.stdout.splitlines()[-1] == "0 ['1'] [1]"
