@@ -22,11 +22,22 @@ from soundsync_tui.model.timing import seconds_to_frame
 
 from . import sphinx
 from .base import MarkMatch, RecognizerError, Result
-from .phoneme import PhonemeRecognizer, free_phones
+from .phoneme import PhonemeRecognizer
 from .pieces import cut_points
 from .speech import loudness_db, shapes_from_phones
 from .spelling import guess_phones
 from .text import words_of
+
+# The words' fit is first measured against a free decoding with narrower beams
+# (PocketSphinx's beam and pbeam; its defaults are 1e-48), which costs about two
+# thirds as much and fits words within 8 units per 10 ms of the full search (the
+# benchmark's lines); only when a word might be doubted with ``SURE`` to spare that
+# way is the full search run and the words judged on it, as before
+# (bench/RESULTS.md).  The phones shown where the text is not followed come from
+# the full search.
+NARROW_BEAMS: tuple[tuple[str, float], ...] = (("beam", 1e-6), ("pbeam", 1e-6))
+FULL_BEAMS: tuple[tuple[str, float], ...] = ()
+SURE = 10.0  # per 10 ms, PocketSphinx log units (base 1.0001), as ``mismatch``
 
 ALIGN_OPTIONS = {
     "bestpath": False,
@@ -89,25 +100,29 @@ def _frame_scores(free: list[sphinx.PhoneSegment], n: int) -> np.ndarray:
     return out
 
 
-def doubtful_words(spoken, reference: np.ndarray, limit: float, reach: int = 1) -> set[int]:
+def doubtful_words(
+    spoken, reference: np.ndarray, limit: float, reach: int = 1, sure: float = 0.0
+) -> set[int]:
     """Indices of the words taken as not said: a word whose fit is more than 1.5 x
     ``limit`` per frame worse than free decoding, or more than ``limit`` worse while
     it and its ``reach`` neighbours each side (weighted by length) are more than
     0.75 x ``limit`` worse.  Neighbours count because a word that was not said
-    disturbs the alignment around it, and short words alone score noisily."""
+    disturbs the alignment around it, and short words alone score noisily.
+
+    ``sure``: each bound raised by that much, so that no word is left out that
+    might be doubted against a reference up to ``sure`` per frame lower."""
     if limit <= 0 or not spoken:
         return set()
     diffs, lengths = [], []
     for w in spoken:
-        a = max(0, int(round((w.start - sphinx.SHIFT) / sphinx.FRAME)))
-        b = max(a + 1, int(round((w.end - sphinx.SHIFT) / sphinx.FRAME)))
+        a, b = _frames(w)
         diffs.append(w.score - float(reference[a:b].sum()))
         lengths.append(b - a)
     out = set()
     for i in range(len(spoken)):
         lo, hi = max(0, i - reach), min(len(spoken), i + reach + 1)
-        own = diffs[i] / lengths[i]
-        around = sum(diffs[lo:hi]) / sum(lengths[lo:hi])
+        own = diffs[i] / lengths[i] - sure
+        around = sum(diffs[lo:hi]) / sum(lengths[lo:hi]) - sure
         if own < -1.5 * limit or (own < -limit and around < -0.75 * limit):
             out.add(i)
     return out
@@ -155,6 +170,74 @@ def _onset(
     return f if f < last else first
 
 
+class _FreeDecoding:
+    """Phone recognition over the whole sound, piece by piece (cut at pauses, as the
+    phoneme recognizer's ``best_path`` decoding), made only when first asked for:
+    when the text aligns well nothing needs it (:func:`fits`).
+
+    ``segments`` are the phones shapes follow where the text does not (the full
+    search); ``reference(beams)`` the acoustic score per 10 ms the words' fit is
+    measured against.  Progress from ``start`` to ``start + span``: the narrow
+    search's in the first third, the full one's after it."""
+
+    def __init__(self, mono, rate, settings, job, start: float, span: float):
+        self.mono, self.rate, self.settings, self.job = mono, rate, settings, job
+        self.start, self.span = start, span
+        self._made: dict[tuple, list[sphinx.PhoneSegment]] = {}
+
+    def _decode(self, beams: tuple[tuple[str, float], ...], start: float, span: float):
+        if beams not in self._made:
+            options = {"lw": float(self.settings["language_weight"]), **dict(beams)}
+            pieces = cut_points(self.mono, self.rate, silence_db=float(self.settings["silence_db"]))
+            total = max(1, len(self.mono))
+            out = []
+            for a, b in pieces:
+
+                def tick(f, a=a, b=b):
+                    self.job.step(start + span * (a + f * (b - a)) / total)
+
+                pcm = sphinx.prepare(self.mono[a:b], self.rate)
+                offset = a / self.rate
+                for seg in sphinx.recognise_phones(pcm, tick, **options):
+                    out.append(
+                        sphinx.PhoneSegment(
+                            seg.phone, seg.start + offset, seg.end + offset, seg.score
+                        )
+                    )
+            self._made[beams] = out
+        return self._made[beams]
+
+    def _span(self, beams) -> tuple[float, float]:
+        third = self.span / 3
+        return (self.start, third) if beams == NARROW_BEAMS else (self.start + third, 2 * third)
+
+    def segments(self) -> list[sphinx.PhoneSegment]:
+        return self._decode(FULL_BEAMS, *self._span(FULL_BEAMS))
+
+    def reference(self, beams) -> np.ndarray:
+        n = int(len(self.mono) / self.rate / sphinx.FRAME) + 200
+        return _frame_scores(self._decode(beams, *self._span(beams)), n)
+
+
+def _frames(word: sphinx.WordSegment) -> tuple[int, int]:
+    """The 10 ms frames a word covers (at least one)."""
+    a = max(0, int(round((word.start - sphinx.SHIFT) / sphinx.FRAME)))
+    return a, max(a + 1, int(round((word.end - sphinx.SHIFT) / sphinx.FRAME)))
+
+
+def fits(spoken, limit: float) -> bool:
+    """Whether every word of ``spoken`` scores at least ``-limit`` per 10 ms aligned,
+    so that none can be doubted whatever the free decoding: a word's fit is its
+    score less the free decoding's over its frames, and the free decoding's best
+    path scores below 0 over a word (senone scores are normalised to the frame's
+    best, transitions cost; the benchmark's words: -1 to -40 per 10 ms)."""
+    for w in spoken:
+        a, b = _frames(w)
+        if w.score < -limit * (b - a):
+            return False
+    return True
+
+
 class DialogRecognizer(PhonemeRecognizer):
     """Mouth shapes from the sound guided by its text (typed, or a transcript file)."""
 
@@ -165,38 +248,44 @@ class DialogRecognizer(PhonemeRecognizer):
             raise RecognizerError("the dialog recognizer needs the spoken text (--text FILE)")
         job.step(0.0)
         known, notes = dictionary_words(words_of(text))
-        free = free_phones(mono, rate, settings, job, 0.02, 0.38)
+        free = _FreeDecoding(mono, rate, settings, job, 0.6, 0.38)
         groups = self._groups(mono, rate, settings, known, job) if known else None
         if not groups:
             notes.append(
                 "the text could not be aligned to the sound; shapes follow the sound alone"
             )
-            phones = [(p.phone, p.start, p.end) for p in free]
+            phones = [(p.phone, p.start, p.end) for p in free.segments()]
             return Result(
                 shapes_from_phones(phones, mono, rate, fps, settings, job.reference), [], notes
             )
-        job.step(0.5)
-        reference = _frame_scores(free, int(len(mono) / rate / sphinx.FRAME) + 200)
         limit = float(settings.get("mismatch", 0.0))
-        phones, pairs, doubtful, lost = [], [], set(), []
         total = max(1, len(mono))
+        aligned_groups = []
         for a, b, words in groups:
             lo, hi = a / rate, b / rate
             aligned = []
             if words:
-                tick = lambda f, a=a, b=b: job.step(0.5 + 0.45 * (a + f * (b - a)) / total)  # noqa: E731
+                tick = lambda f, a=a, b=b: job.step(0.1 + 0.5 * (a + f * (b - a)) / total)  # noqa: E731
                 pcm = sphinx.prepare(mono[a:b], rate)
                 aligned = sphinx.align_words(pcm, [s for _, s in words], tick, **ALIGN_OPTIONS)
                 aligned = [sphinx.shifted(w, lo) for w in aligned]
+            aligned_groups.append((lo, hi, words, aligned))
+        phones, pairs, doubtful, lost = [], [], set(), []
+        for lo, hi, words, aligned in aligned_groups:
             spoken = [w for w in aligned if not _is_filler(w.word)]
             if len(spoken) != len(words):
-                phones += _clip(free, lo, hi)
+                phones += _clip(free.segments(), lo, hi)
                 lost += [written for written, _ in words]
                 continue
-            doubtful |= {id(spoken[i]) for i in doubtful_words(spoken, reference, limit)}
+            # the free decoding only where a word might be doubted (see NARROW_BEAMS)
+            if limit > 0 and not fits(spoken, limit):
+                narrow = free.reference(NARROW_BEAMS)
+                if doubtful_words(spoken, narrow, limit, sure=SURE):
+                    found = doubtful_words(spoken, free.reference(FULL_BEAMS), limit)
+                    doubtful |= {id(spoken[i]) for i in found}
             for w in aligned:
                 if id(w) in doubtful:
-                    phones += _clip(free, w.start, w.end)
+                    phones += _clip(free.segments(), w.start, w.end)
                 else:
                     phones += [(p.phone, p.start, p.end) for p in w.phones]
             pairs += [(word, seg, lo, hi) for word, seg in zip(words, spoken, strict=True)]
@@ -233,7 +322,7 @@ class DialogRecognizer(PhonemeRecognizer):
         if len(pieces) == 1:
             return [(0, len(mono), known)]
         pcm = sphinx.prepare(mono, rate)
-        tick = lambda f: job.step(0.4 + 0.1 * f)  # noqa: E731
+        tick = lambda f: job.step(0.02 + 0.08 * f)  # noqa: E731
         times = sphinx.word_times(pcm, [s for _, s in known], tick, **ALIGN_OPTIONS)
         spoken = [t for t in times if not _is_filler(t[0])]
         if len(spoken) != len(known):
