@@ -12,9 +12,19 @@ time, models loaded and all) with each ``-j`` and prints:
   the figure per core);
 - ``batch_rtf_short_lines_j2`` and per core, and ``batch_scaling_j2_vs_j1`` (wall
   clock of -j 1 over that of -j 2);
+- the CPU seconds of each run (user + system of the command and its workers,
+  ``resource.getrusage(RUSAGE_CHILDREN)``) and the audio per CPU second: other
+  load on the machine hardly changes them, the wall clock it does;
 - the load average (``os.getloadavg``) before each run: the machine may be shared.
 
-The tracks of every run are compared byte for byte.
+``--against DIR`` also times the code of another checkout (e.g. the base commit:
+``git archive BASE | tar -x -C DIR``) the same way, each run of it just before the
+same run of this one, and prints the ratios: a fair comparison on a busy machine.
+Byte code is compiled once before the timed runs (into a temporary cache, as an
+installed package has it), so no run pays for compiling the sources.
+
+The tracks of every run are compared byte for byte (with ``--against``, with the
+other checkout's too).
 """
 
 from __future__ import annotations
@@ -22,6 +32,7 @@ from __future__ import annotations
 import argparse
 import os
 import random
+import resource
 import subprocess
 import sys
 import tempfile
@@ -80,18 +91,44 @@ def make_corpus(folder: Path, n: int) -> float:
     raise SystemExit(f"only {made} lines of 1-3 s from {4 * n} tried")
 
 
-def run(folder: Path, out: Path, recognizer: str, jobs: int, *extra: str) -> float:
-    sounds = sorted(str(p) for p in folder.glob("*.wav"))
+def environment(source: str | None, cache: Path) -> dict[str, str]:
+    """The commands' environment: byte code cached in ``cache`` (not beside the
+    sources), ``source``'s package first on the path when given."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONPYCACHEPREFIX"] = str(cache)
+    if source:
+        env["PYTHONPATH"] = os.pathsep.join([source, *filter(None, [env.get("PYTHONPATH")])])
+    return env
+
+
+def command(folder: Path, out: Path, recognizer: str, jobs: int, sounds, *extra) -> list[str]:
     links = [f"--link={t}=mouth.{t}" for t in "ABCDEFGHX"]
     cmd = [sys.executable, "-m", "soundsync_tui", "recognize", *sounds, "-r", recognizer]
     cmd += ["-k", str(folder / "mouth.keyset"), *links, "-fps", "24", "--out-dir", str(out)]
-    cmd += ["-j", str(jobs), *extra]
+    return cmd + ["-j", str(jobs), *extra]
+
+
+def run(folder: Path, out: Path, recognizer: str, jobs: int, *extra, env=None):
+    """``(wall seconds, CPU seconds)`` of one command over every sound."""
+    sounds = sorted(str(p) for p in folder.glob("*.wav"))
+    cmd = command(folder, out, recognizer, jobs, sounds, *extra)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
-    done = subprocess.run(cmd, capture_output=True, text=True)
+    done = subprocess.run(cmd, capture_output=True, text=True, env=env)
     wall = time.perf_counter() - t
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode != 0:
         raise SystemExit(f"-j {jobs} failed:\n{done.stderr[-2000:]}")
-    return wall
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
+
+
+def warm_up(folder: Path, recognizer: str, env) -> None:
+    """One untimed command over one sound: byte code compiled, files cached."""
+    sound = sorted(str(p) for p in folder.glob("*.wav"))[:1]
+    out = folder / "warm-up"
+    cmd = command(folder, out, recognizer, 1, sound, "--force")
+    subprocess.run(cmd, capture_output=True, env=env, check=True)
 
 
 def main() -> None:
@@ -99,6 +136,9 @@ def main() -> None:
     parser.add_argument("--lines", type=int, default=200)
     parser.add_argument("--recognizer", nargs="+", default=["phoneme", "dialog"])
     parser.add_argument("--jobs", type=int, nargs="+", default=[1, 2])
+    parser.add_argument(
+        "--against", metavar="DIR", help="also time the soundsync_tui package in DIR"
+    )
     args = parser.parse_args()
     with tempfile.TemporaryDirectory(prefix="soundsync-batch-") as tmp:
         folder = Path(tmp)
@@ -108,37 +148,56 @@ def main() -> None:
             f"corpus: {args.lines} espeak-ng lines of 1-3 s, {audio:.1f} s in all "
             f"(voices {', '.join(VOICES)}); {os.cpu_count()} cores"
         )
+        sources = {"this": environment(None, folder / "pycache-this")}
+        if args.against:
+            sources = {"other": environment(args.against, folder / "pycache-other"), **sources}
         for recognizer in args.recognizer:
+            for env in sources.values():
+                warm_up(folder, recognizer, env)
             print(f"\n{recognizer}:")
-            measure(folder, recognizer, args.jobs, audio, args.lines)
+            measure(folder, recognizer, args.jobs, audio, args.lines, sources)
 
 
-def measure(folder: Path, recognizer: str, jobs: list[int], audio: float, lines: int) -> None:
+def measure(folder, recognizer, jobs, audio, lines, sources) -> None:
     runs = [(j, ()) for j in jobs]
     if 1 in jobs:
         runs.insert(jobs.index(1) + 1, (1, ("--threads", "1")))
     walls, outputs = {}, {}
     for j, extra in runs:
         key = f"j{j}" + ("_threads1" if extra else "")
-        load = os.getloadavg()[0]
-        out = folder / f"tracks-{recognizer}-{key}"
-        walls[key] = run(folder, out, recognizer, j, *extra)
-        outputs[key] = {p.name: p.read_bytes() for p in out.glob("*.track")}
-        rtf = audio / walls[key]
-        name = "batch_rtf_short_lines" + ("" if key == "j1" else f"_{key}")
-        print(
-            f"{name} {rtf:.1f}  (-j {j} {' '.join(extra)}: {walls[key]:.2f} s wall, "
-            f"{rtf / j:.1f} per process; load average {load:.2f} before)"
-        )
-    for j in jobs:
-        if j != 1 and "j1" in walls:
-            print(f"batch_scaling_j{j}_vs_j1 {walls['j1'] / walls[f'j{j}']:.2f}")
-            if "j1_threads1" in walls:
-                scaling = walls["j1_threads1"] / walls[f"j{j}"]
-                print(f"batch_scaling_j{j}_vs_j1_threads1 {scaling:.2f}")
+        for who, env in sources.items():
+            load = os.getloadavg()[0]
+            out = folder / f"tracks-{recognizer}-{key}-{who}"
+            wall, cpu = run(folder, out, recognizer, j, *extra, env=env)
+            walls[who, key] = wall
+            outputs[who, key] = {p.name: p.read_bytes() for p in out.glob("*.track")}
+            rtf = audio / wall
+            name = "batch_rtf_short_lines" + ("" if key == "j1" else f"_{key}")
+            label = "" if who == "this" else f"  [{args_label(who)}]"
+            print(
+                f"{name} {rtf:.1f}  (-j {j} {' '.join(extra)}: {wall:.2f} s wall, "
+                f"{rtf / j:.1f} per process; {cpu:.2f} s CPU, {audio / cpu:.1f}x per CPU "
+                f"second; load average {load:.2f} before){label}"
+            )
+            if who == "this" and ("other", key) in walls:
+                print(f"  this / other: wall {walls['other', key] / wall:.2f}x faster")
+    for who in sources:
+        label = "" if who == "this" else f"  [{args_label(who)}]"
+        for j in jobs:
+            if j != 1 and (who, "j1") in walls:
+                print(
+                    f"batch_scaling_j{j}_vs_j1 {walls[who, 'j1'] / walls[who, f'j{j}']:.2f}{label}"
+                )
+                if (who, "j1_threads1") in walls:
+                    scaling = walls[who, "j1_threads1"] / walls[who, f"j{j}"]
+                    print(f"batch_scaling_j{j}_vs_j1_threads1 {scaling:.2f}{label}")
     first = next(iter(outputs.values()))
     same = all(o == first for o in outputs.values()) and len(first) == lines
     print(f"tracks byte-identical across the runs: {same}")
+
+
+def args_label(who: str) -> str:
+    return "the --against checkout" if who == "other" else who
 
 
 if __name__ == "__main__":
