@@ -38,6 +38,7 @@ from .text import words_of
 NARROW_BEAMS: tuple[tuple[str, float], ...] = (("beam", 1e-6), ("pbeam", 1e-6))
 FULL_BEAMS: tuple[tuple[str, float], ...] = ()
 SURE = 10.0  # per 10 ms, PocketSphinx log units (base 1.0001), as ``mismatch``
+SURELY = 40.0  # a word aligned 1.5 x mismatch + this worse than 0 per 10 ms is doubted
 
 ALIGN_OPTIONS = {
     "bestpath": False,
@@ -277,10 +278,12 @@ class DialogRecognizer(PhonemeRecognizer):
                 phones += _clip(free.segments(), lo, hi)
                 lost += [written for written, _ in words]
                 continue
-            # the free decoding only where a word might be doubted (see NARROW_BEAMS)
+            # the free decoding only where a word might be doubted (see NARROW_BEAMS);
+            # straight to the full search where one surely will be (it is needed then)
             if limit > 0 and not fits(spoken, limit):
-                narrow = free.reference(NARROW_BEAMS)
-                if doubtful_words(spoken, narrow, limit, sure=SURE):
+                if not fits(spoken, 1.5 * limit + SURELY) or doubtful_words(
+                    spoken, free.reference(NARROW_BEAMS), limit, sure=SURE
+                ):
                     found = doubtful_words(spoken, free.reference(FULL_BEAMS), limit)
                     doubtful |= {id(spoken[i]) for i in found}
             for w in aligned:
