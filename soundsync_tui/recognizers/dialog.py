@@ -39,6 +39,7 @@ NARROW_BEAMS: tuple[tuple[str, float], ...] = (("beam", 1e-6), ("pbeam", 1e-6))
 FULL_BEAMS: tuple[tuple[str, float], ...] = ()
 SURE = 10.0  # per 10 ms, PocketSphinx log units (base 1.0001), as ``mismatch``
 SURELY = 40.0  # a word aligned 1.5 x mismatch + this worse than 0 per 10 ms is doubted
+NARROW_WORDS = 12  # a piece of more words has some word doubted too often to try narrow
 
 ALIGN_OPTIONS = {
     "bestpath": False,
@@ -172,52 +173,57 @@ def _onset(
 
 
 class _FreeDecoding:
-    """Phone recognition over the whole sound, piece by piece (cut at pauses, as the
-    phoneme recognizer's ``best_path`` decoding), made only when first asked for:
-    when the text aligns well nothing needs it (:func:`fits`).
+    """Phone recognition over the sound, piece by piece (cut at pauses, as the phoneme
+    recognizer's ``best_path`` decoding), each piece decoded only when first asked
+    for: when the text aligns well nothing needs it (:func:`fits`).
 
-    ``segments`` are the phones shapes follow where the text does not (the full
-    search); ``reference(beams)`` the acoustic score per 10 ms the words' fit is
-    measured against.  Progress from ``start`` to ``start + span``: the narrow
-    search's in the first third, the full one's after it."""
+    ``segments(lo, hi)`` are the phones shapes follow where the text does not (the
+    full search); ``reference(beams, words)`` the acoustic score per 10 ms the
+    words' fit is measured against.  Both hold what decoding the whole sound
+    would over those times (each piece is its own utterance).  Progress from
+    ``start`` to ``start + span``: the narrow search's in the first third."""
+
+    REACH = sphinx.PAD + 0.05  # a piece's phones reach into the quiet added around it
 
     def __init__(self, mono, rate, settings, job, start: float, span: float):
         self.mono, self.rate, self.settings, self.job = mono, rate, settings, job
         self.start, self.span = start, span
+        self.pieces = cut_points(mono, rate, silence_db=float(settings["silence_db"]))
         self._made: dict[tuple, list[sphinx.PhoneSegment]] = {}
 
-    def _decode(self, beams: tuple[tuple[str, float], ...], start: float, span: float):
-        if beams not in self._made:
-            options = {"lw": float(self.settings["language_weight"]), **dict(beams)}
-            pieces = cut_points(self.mono, self.rate, silence_db=float(self.settings["silence_db"]))
-            total = max(1, len(self.mono))
-            out = []
-            for a, b in pieces:
+    def _decode(self, beams, lo: float, hi: float) -> list[sphinx.PhoneSegment]:
+        """The phones of every piece that may reach into ``lo..hi`` seconds."""
+        third = self.span / 3
+        start, span = (
+            (self.start, third) if beams == NARROW_BEAMS else (self.start + third, 2 * third)
+        )
+        total = max(1, len(self.mono))
+        out = []
+        for a, b in self.pieces:
+            if b / self.rate + self.REACH < lo or a / self.rate - self.REACH > hi:
+                continue
+            if (beams, a) not in self._made:
 
                 def tick(f, a=a, b=b):
                     self.job.step(start + span * (a + f * (b - a)) / total)
 
+                options = {"lw": float(self.settings["language_weight"]), **dict(beams)}
                 pcm = sphinx.prepare(self.mono[a:b], self.rate)
-                offset = a / self.rate
-                for seg in sphinx.recognise_phones(pcm, tick, **options):
-                    out.append(
-                        sphinx.PhoneSegment(
-                            seg.phone, seg.start + offset, seg.end + offset, seg.score
-                        )
-                    )
-            self._made[beams] = out
-        return self._made[beams]
+                at = a / self.rate
+                self._made[beams, a] = [
+                    sphinx.PhoneSegment(seg.phone, seg.start + at, seg.end + at, seg.score)
+                    for seg in sphinx.recognise_phones(pcm, tick, **options)
+                ]
+            out += self._made[beams, a]
+        return out
 
-    def _span(self, beams) -> tuple[float, float]:
-        third = self.span / 3
-        return (self.start, third) if beams == NARROW_BEAMS else (self.start + third, 2 * third)
+    def segments(self, lo: float = 0.0, hi: float = float("inf")) -> list[sphinx.PhoneSegment]:
+        return self._decode(FULL_BEAMS, lo, hi)
 
-    def segments(self) -> list[sphinx.PhoneSegment]:
-        return self._decode(FULL_BEAMS, *self._span(FULL_BEAMS))
-
-    def reference(self, beams) -> np.ndarray:
+    def reference(self, beams, words) -> np.ndarray:
         n = int(len(self.mono) / self.rate / sphinx.FRAME) + 200
-        return _frame_scores(self._decode(beams, *self._span(beams)), n)
+        lo, hi = min(w.start for w in words), max(w.end for w in words)
+        return _frame_scores(self._decode(beams, lo, hi), n)
 
 
 def _frames(word: sphinx.WordSegment) -> tuple[int, int]:
@@ -275,20 +281,24 @@ class DialogRecognizer(PhonemeRecognizer):
         for lo, hi, words, aligned in aligned_groups:
             spoken = [w for w in aligned if not _is_filler(w.word)]
             if len(spoken) != len(words):
-                phones += _clip(free.segments(), lo, hi)
+                phones += _clip(free.segments(lo, hi), lo, hi)
                 lost += [written for written, _ in words]
                 continue
             # the free decoding only where a word might be doubted (see NARROW_BEAMS);
             # straight to the full search where one surely will be (it is needed then)
             if limit > 0 and not fits(spoken, limit):
-                if not fits(spoken, 1.5 * limit + SURELY) or doubtful_words(
-                    spoken, free.reference(NARROW_BEAMS), limit, sure=SURE
+                if (
+                    len(spoken) > NARROW_WORDS
+                    or not fits(spoken, 1.5 * limit + SURELY)
+                    or doubtful_words(
+                        spoken, free.reference(NARROW_BEAMS, spoken), limit, sure=SURE
+                    )
                 ):
-                    found = doubtful_words(spoken, free.reference(FULL_BEAMS), limit)
+                    found = doubtful_words(spoken, free.reference(FULL_BEAMS, spoken), limit)
                     doubtful |= {id(spoken[i]) for i in found}
             for w in aligned:
                 if id(w) in doubtful:
-                    phones += _clip(free.segments(), w.start, w.end)
+                    phones += _clip(free.segments(w.start, w.end), w.start, w.end)
                 else:
                     phones += [(p.phone, p.start, p.end) for p in w.phones]
             pairs += [(word, seg, lo, hi) for word, seg in zip(words, spoken, strict=True)]
