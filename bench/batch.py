@@ -93,7 +93,8 @@ def make_corpus(folder: Path, n: int) -> float:
 
 def environment(source: str | None, cache: Path) -> dict[str, str]:
     """The commands' environment: byte code cached in ``cache`` (not beside the
-    sources), ``source``'s package first on the path when given."""
+    sources), ``source``'s package first on the path when given (the commands run
+    in the corpus folder, so that ``-m`` does not put this checkout first)."""
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     env["PYTHONPYCACHEPREFIX"] = str(cache)
     if source:
@@ -114,7 +115,7 @@ def run(folder: Path, out: Path, recognizer: str, jobs: int, *extra, env=None):
     cmd = command(folder, out, recognizer, jobs, sounds, *extra)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
-    done = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    done = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=folder)
     wall = time.perf_counter() - t
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode != 0:
@@ -128,7 +129,7 @@ def warm_up(folder: Path, recognizer: str, env) -> None:
     sound = sorted(str(p) for p in folder.glob("*.wav"))[:1]
     out = folder / "warm-up"
     cmd = command(folder, out, recognizer, 1, sound, "--force")
-    subprocess.run(cmd, capture_output=True, env=env, check=True)
+    subprocess.run(cmd, capture_output=True, env=env, check=True, cwd=folder)
 
 
 def main() -> None:
