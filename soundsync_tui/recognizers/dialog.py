@@ -29,13 +29,14 @@ from .spelling import guess_phones
 from .text import words_of
 
 # The words' fit is first measured against a free decoding with narrower beams
-# (PocketSphinx's beam and pbeam; its defaults are 1e-48), which costs about two
-# thirds as much and fits words within 8 units per 10 ms of the full search (the
-# benchmark's lines); only when a word might be doubted with ``SURE`` to spare that
+# (PocketSphinx's beam and pbeam; its defaults are 1e-48), which costs less than
+# half as much and made each word's fit at most 9.3 units per 10 ms better than the
+# full search did (310 words of the batch lines); only when a word might be
+# doubted with ``SURE`` to spare that
 # way is the full search run and the words judged on it, as before
 # (bench/RESULTS.md).  The phones shown where the text is not followed come from
 # the full search.
-NARROW_BEAMS: tuple[tuple[str, float], ...] = (("beam", 1e-6), ("pbeam", 1e-6))
+NARROW_BEAMS: tuple[tuple[str, float], ...] = (("beam", 1e-4), ("pbeam", 1e-4))
 FULL_BEAMS: tuple[tuple[str, float], ...] = ()
 SURE = 10.0  # per 10 ms, PocketSphinx log units (base 1.0001), as ``mismatch``
 SURELY = 40.0  # a word aligned 1.5 x mismatch + this worse than 0 per 10 ms is doubted
