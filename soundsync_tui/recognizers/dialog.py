@@ -8,7 +8,9 @@ the alignment's acoustic score per 10 ms less the free decoding's over the same
 frames.  A word that fits much worse than free decoding (``mismatch``) is taken
 as not said, and its frames follow the free decoding.  When no alignment can be
 made at all, every frame follows the free decoding (as the phoneme recognizer
-does).
+does).  The free decoding is made only for the pieces of the sound where a word
+might be doubted (:func:`fits`, ``NARROW_BEAMS``): when the text aligns well,
+the alignment alone makes the shapes.
 """
 
 from __future__ import annotations
@@ -238,7 +240,8 @@ def fits(spoken, limit: float) -> bool:
     so that none can be doubted whatever the free decoding: a word's fit is its
     score less the free decoding's over its frames, and the free decoding's best
     path scores below 0 over a word (senone scores are normalised to the frame's
-    best, transitions cost; the benchmark's words: -1 to -40 per 10 ms)."""
+    best, transitions cost; at most -1.1 per 10 ms on each of about 1600 words
+    of the benchmark's corpora, bench/RESULTS.md)."""
     for w in spoken:
         a, b = _frames(w)
         if w.score < -limit * (b - a):
