@@ -8,7 +8,9 @@ the alignment's acoustic score per 10 ms less the free decoding's over the same
 frames.  A word that fits much worse than free decoding (``mismatch``) is taken
 as not said, and its frames follow the free decoding.  When no alignment can be
 made at all, every frame follows the free decoding (as the phoneme recognizer
-does).
+does).  The free decoding is made only for the pieces of the sound where a word
+might be doubted (:func:`fits`, ``NARROW_BEAMS``): when the text aligns well,
+the alignment alone makes the shapes.
 """
 
 from __future__ import annotations
@@ -22,11 +24,25 @@ from soundsync_tui.model.timing import seconds_to_frame
 
 from . import sphinx
 from .base import MarkMatch, Result, TextNeeded
-from .phoneme import PhonemeRecognizer, free_phones
+from .phoneme import PhonemeRecognizer
 from .pieces import cut_points
 from .speech import loudness_db, shapes_from_phones
 from .spelling import guess_phones
 from .text import words_of
+
+# The words' fit is first measured against a free decoding with narrower beams
+# (PocketSphinx's beam and pbeam; its defaults are 1e-48), which costs less than
+# half as much and made each word's fit at most 9.3 units per 10 ms better than the
+# full search did (310 words of the batch lines); only when a word might be
+# doubted with ``SURE`` to spare that
+# way is the full search run and the words judged on it, as before
+# (bench/RESULTS.md).  The phones shown where the text is not followed come from
+# the full search.
+NARROW_BEAMS: tuple[tuple[str, float], ...] = (("beam", 1e-4), ("pbeam", 1e-4))
+FULL_BEAMS: tuple[tuple[str, float], ...] = ()
+SURE = 10.0  # per 10 ms, PocketSphinx log units (base 1.0001), as ``mismatch``
+SURELY = 40.0  # a word aligned 1.5 x mismatch + this worse than 0 per 10 ms is doubted
+NARROW_WORDS = 12  # a piece of more words has some word doubted too often to try narrow
 
 ALIGN_OPTIONS = {
     "bestpath": False,
@@ -89,25 +105,29 @@ def _frame_scores(free: list[sphinx.PhoneSegment], n: int) -> np.ndarray:
     return out
 
 
-def doubtful_words(spoken, reference: np.ndarray, limit: float, reach: int = 1) -> set[int]:
+def doubtful_words(
+    spoken, reference: np.ndarray, limit: float, reach: int = 1, sure: float = 0.0
+) -> set[int]:
     """Indices of the words taken as not said: a word whose fit is more than 1.5 x
     ``limit`` per frame worse than free decoding, or more than ``limit`` worse while
     it and its ``reach`` neighbours each side (weighted by length) are more than
     0.75 x ``limit`` worse.  Neighbours count because a word that was not said
-    disturbs the alignment around it, and short words alone score noisily."""
+    disturbs the alignment around it, and short words alone score noisily.
+
+    ``sure``: each bound raised by that much, so that no word is left out that
+    might be doubted against a reference up to ``sure`` per frame lower."""
     if limit <= 0 or not spoken:
         return set()
     diffs, lengths = [], []
     for w in spoken:
-        a = max(0, int(round((w.start - sphinx.SHIFT) / sphinx.FRAME)))
-        b = max(a + 1, int(round((w.end - sphinx.SHIFT) / sphinx.FRAME)))
+        a, b = _frames(w)
         diffs.append(w.score - float(reference[a:b].sum()))
         lengths.append(b - a)
     out = set()
     for i in range(len(spoken)):
         lo, hi = max(0, i - reach), min(len(spoken), i + reach + 1)
-        own = diffs[i] / lengths[i]
-        around = sum(diffs[lo:hi]) / sum(lengths[lo:hi])
+        own = diffs[i] / lengths[i] - sure
+        around = sum(diffs[lo:hi]) / sum(lengths[lo:hi]) - sure
         if own < -1.5 * limit or (own < -limit and around < -0.75 * limit):
             out.add(i)
     return out
@@ -155,6 +175,80 @@ def _onset(
     return f if f < last else first
 
 
+class _FreeDecoding:
+    """Phone recognition over the sound, piece by piece (cut at pauses, as the phoneme
+    recognizer's ``best_path`` decoding), each piece decoded only when first asked
+    for: when the text aligns well nothing needs it (:func:`fits`).
+
+    ``segments(lo, hi)`` are the phones shapes follow where the text does not (the
+    full search); ``reference(beams, words)`` the acoustic score per 10 ms the
+    words' fit is measured against.  Both hold what decoding the whole sound
+    would over those times (each piece is its own utterance).  Progress from
+    ``start`` to ``start + span``: the narrow search's in the first third."""
+
+    REACH = sphinx.PAD + 0.05  # a piece's phones reach into the quiet added around it
+
+    def __init__(self, mono, rate, settings, job, start: float, span: float):
+        self.mono, self.rate, self.settings, self.job = mono, rate, settings, job
+        self.start, self.span = start, span
+        self.pieces = cut_points(mono, rate, silence_db=float(settings["silence_db"]))
+        self._made: dict[tuple, list[sphinx.PhoneSegment]] = {}
+
+    def _decode(self, beams, lo: float, hi: float) -> list[sphinx.PhoneSegment]:
+        """The phones of every piece that may reach into ``lo..hi`` seconds."""
+        third = self.span / 3
+        start, span = (
+            (self.start, third) if beams == NARROW_BEAMS else (self.start + third, 2 * third)
+        )
+        total = max(1, len(self.mono))
+        out = []
+        for a, b in self.pieces:
+            if b / self.rate + self.REACH < lo or a / self.rate - self.REACH > hi:
+                continue
+            if (beams, a) not in self._made:
+
+                def tick(f, a=a, b=b):
+                    self.job.step(start + span * (a + f * (b - a)) / total)
+
+                options = {"lw": float(self.settings["language_weight"]), **dict(beams)}
+                pcm = sphinx.prepare(self.mono[a:b], self.rate)
+                at = a / self.rate
+                self._made[beams, a] = [
+                    sphinx.PhoneSegment(seg.phone, seg.start + at, seg.end + at, seg.score)
+                    for seg in sphinx.recognise_phones(pcm, tick, **options)
+                ]
+            out += self._made[beams, a]
+        return out
+
+    def segments(self, lo: float = 0.0, hi: float = float("inf")) -> list[sphinx.PhoneSegment]:
+        return self._decode(FULL_BEAMS, lo, hi)
+
+    def reference(self, beams, words) -> np.ndarray:
+        n = int(len(self.mono) / self.rate / sphinx.FRAME) + 200
+        lo, hi = min(w.start for w in words), max(w.end for w in words)
+        return _frame_scores(self._decode(beams, lo, hi), n)
+
+
+def _frames(word: sphinx.WordSegment) -> tuple[int, int]:
+    """The 10 ms frames a word covers (at least one)."""
+    a = max(0, int(round((word.start - sphinx.SHIFT) / sphinx.FRAME)))
+    return a, max(a + 1, int(round((word.end - sphinx.SHIFT) / sphinx.FRAME)))
+
+
+def fits(spoken, limit: float) -> bool:
+    """Whether every word of ``spoken`` scores at least ``-limit`` per 10 ms aligned,
+    so that none can be doubted whatever the free decoding: a word's fit is its
+    score less the free decoding's over its frames, and the free decoding's best
+    path scores below 0 over a word (senone scores are normalised to the frame's
+    best, transitions cost; at most -1.1 per 10 ms on each of about 1600 words
+    of the benchmark's corpora, bench/RESULTS.md)."""
+    for w in spoken:
+        a, b = _frames(w)
+        if w.score < -limit * (b - a):
+            return False
+    return True
+
+
 class DialogRecognizer(PhonemeRecognizer):
     """Mouth shapes from the sound guided by its text (typed, or a transcript file)."""
 
@@ -165,38 +259,50 @@ class DialogRecognizer(PhonemeRecognizer):
             raise TextNeeded("the dialog recognizer needs the spoken text (--text FILE)")
         job.step(0.0)
         known, notes = dictionary_words(words_of(text))
-        free = free_phones(mono, rate, settings, job, 0.02, 0.38)
+        free = _FreeDecoding(mono, rate, settings, job, 0.6, 0.38)
         groups = self._groups(mono, rate, settings, known, job) if known else None
         if not groups:
             notes.append(
                 "the text could not be aligned to the sound; shapes follow the sound alone"
             )
-            phones = [(p.phone, p.start, p.end) for p in free]
+            phones = [(p.phone, p.start, p.end) for p in free.segments()]
             return Result(
                 shapes_from_phones(phones, mono, rate, fps, settings, job.reference), [], notes
             )
-        job.step(0.5)
-        reference = _frame_scores(free, int(len(mono) / rate / sphinx.FRAME) + 200)
         limit = float(settings.get("mismatch", 0.0))
-        phones, pairs, doubtful, lost = [], [], set(), []
         total = max(1, len(mono))
+        aligned_groups = []
         for a, b, words in groups:
             lo, hi = a / rate, b / rate
             aligned = []
             if words:
-                tick = lambda f, a=a, b=b: job.step(0.5 + 0.45 * (a + f * (b - a)) / total)  # noqa: E731
+                tick = lambda f, a=a, b=b: job.step(0.1 + 0.5 * (a + f * (b - a)) / total)  # noqa: E731
                 pcm = sphinx.prepare(mono[a:b], rate)
                 aligned = sphinx.align_words(pcm, [s for _, s in words], tick, **ALIGN_OPTIONS)
                 aligned = [sphinx.shifted(w, lo) for w in aligned]
+            aligned_groups.append((lo, hi, words, aligned))
+        phones, pairs, doubtful, lost = [], [], set(), []
+        for lo, hi, words, aligned in aligned_groups:
             spoken = [w for w in aligned if not _is_filler(w.word)]
             if len(spoken) != len(words):
-                phones += _clip(free, lo, hi)
+                phones += _clip(free.segments(lo, hi), lo, hi)
                 lost += [written for written, _ in words]
                 continue
-            doubtful |= {id(spoken[i]) for i in doubtful_words(spoken, reference, limit)}
+            # the free decoding only where a word might be doubted (see NARROW_BEAMS);
+            # straight to the full search where one surely will be (it is needed then)
+            if limit > 0 and not fits(spoken, limit):
+                if (
+                    len(spoken) > NARROW_WORDS
+                    or not fits(spoken, 1.5 * limit + SURELY)
+                    or doubtful_words(
+                        spoken, free.reference(NARROW_BEAMS, spoken), limit, sure=SURE
+                    )
+                ):
+                    found = doubtful_words(spoken, free.reference(FULL_BEAMS, spoken), limit)
+                    doubtful |= {id(spoken[i]) for i in found}
             for w in aligned:
                 if id(w) in doubtful:
-                    phones += _clip(free, w.start, w.end)
+                    phones += _clip(free.segments(w.start, w.end), w.start, w.end)
                 else:
                     phones += [(p.phone, p.start, p.end) for p in w.phones]
             pairs += [(word, seg, lo, hi) for word, seg in zip(words, spoken, strict=True)]
@@ -233,7 +339,7 @@ class DialogRecognizer(PhonemeRecognizer):
         if len(pieces) == 1:
             return [(0, len(mono), known)]
         pcm = sphinx.prepare(mono, rate)
-        tick = lambda f: job.step(0.4 + 0.1 * f)  # noqa: E731
+        tick = lambda f: job.step(0.02 + 0.08 * f)  # noqa: E731
         times = sphinx.word_times(pcm, [s for _, s in known], tick, **ALIGN_OPTIONS)
         spoken = [t for t in times if not _is_filler(t[0])]
         if len(spoken) != len(known):
