@@ -7,6 +7,7 @@ from __future__ import annotations
 from textual import events, on
 from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
+from textual.css.query import NoMatches
 from textual.screen import Screen
 from textual.widgets import Footer, Static
 
@@ -85,9 +86,11 @@ class EditorScreen(Screen):
         """Hand the playback's status (audio, playing, waveform) to the widgets
         (the information bar shows it at its next refresh, by ``changed``)."""
         st = self.playback.status
-        info = self.query_one(InfoBar)
+        try:  # (not while the screen is recomposed for another session)
+            info, tl = self.query_one(InfoBar), self.timeline
+        except NoMatches:
+            return
         info.audio, info.playing, info.modes = st.audio, st.playing, st.modes
-        tl = self.timeline
         tl.wave_status, tl.wave_columns, tl.wave_version = (
             st.wave_status,
             st.wave_columns,

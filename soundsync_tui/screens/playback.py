@@ -9,6 +9,7 @@ to the information bar and the timeline."""
 
 from __future__ import annotations
 
+import contextlib
 import threading
 from dataclasses import dataclass
 
@@ -73,8 +74,13 @@ class Playback:
         )
 
     def _startup(self) -> None:
+        # a closed playback (the screen went on to another session) does nothing
+        if self._cancel.is_set():
+            return
         if self.services.sound_path is not None:
             self._load()
+        if self._cancel.is_set():
+            return
         if self.player is None and self.services.player_factory is not None:
             self._open_player()
 
@@ -88,6 +94,10 @@ class Playback:
         self.screen.app.call_from_thread(self._player_ready, player)
 
     def _player_ready(self, player) -> None:
+        if self._cancel.is_set():  # closed meanwhile: this player is nobody's
+            with contextlib.suppress(Exception):
+                player.close()
+            return
         self.services.player = player
         if self._samples is not None:
             player.load(*self._samples)
@@ -147,6 +157,8 @@ class Playback:
         app.call_from_thread(self._loaded, source, pyramid, samples)
 
     def _progress(self, fraction: float) -> None:
+        if self._cancel.is_set():
+            return
         tl = self.status
         tl.wave_status = f"computing the waveform… {fraction:.0%}"
         tl.wave_version += 1
@@ -155,6 +167,9 @@ class Playback:
     def _failed(self, reason: str) -> None:
         from ..loading import open_ended
 
+        if self._cancel.is_set():
+            return
+
         open_ended(self.session, sound=False)  # edited as without a sound
         tl = self.status
         tl.wave_status = shown(reason)  # it names the file: text from the track
@@ -162,6 +177,8 @@ class Playback:
         tl.refresh()
 
     def _loaded(self, source, pyramid, samples) -> None:
+        if self._cancel.is_set():
+            return
         self.source, self.pyramid = source, pyramid
         s = self.session
         s.sound_frames = source.frames_at(s.fps)
@@ -274,6 +291,7 @@ class Playback:
 
     def close(self) -> None:
         self._cancel.set()
+        self.status.show = None  # a closed playback never touches the screen again
         if self.player is not None:
             try:
                 self.player.stop()

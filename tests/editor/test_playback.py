@@ -151,3 +151,41 @@ async def test_the_widgets_show_the_playback_status(demo):
         assert info.playing == status.playing == "▶ playing"
         await pilot.press("plus")
         assert tl.wave_columns is status.wave_columns and tl.wave_version == status.wave_version
+
+
+async def test_a_closed_playback_never_touches_the_screen_again(demo):
+    """A restored journal recomposes the editor for a new session while the old
+    playback's sound worker may still post back (CI saw the app die of
+    NoMatches 'Timeline' in show_playback): the old one stays quiet, a player
+    it opens late is closed, and the status shown is the new playback's."""
+    app, services, players = _app(demo)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        editor = app.screen
+        old = editor.playback
+        source, pyramid, samples = old.source, old.pyramid, old._samples
+        await editor.reload(services)
+        await _ready(pilot)
+        assert editor.playback is not old
+        old.status.wave_status = "stale"
+        old.status.refresh()  # shown nowhere
+        old._loaded(source, pyramid, samples[0] if samples else None)
+        old._progress(0.5)
+        late, closed = FakePlayer(), []
+        late.close = lambda: closed.append(True)
+        old._player_ready(late)  # a player opened after the close
+        assert closed == [True] and late.calls == []
+        assert services.player is not late
+        await pilot.pause()
+        assert "stale" not in str(editor.timeline.wave_status)
+        assert "computing" not in str(editor.timeline.wave_status)
+        editor.show_playback()  # the live one still shows
+
+
+async def test_the_playback_status_waits_while_the_screen_is_recomposed(demo):
+    app, services, players = _app(demo)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _ready(pilot)
+        editor = app.screen
+        await editor.timeline.remove()  # as during a recompose
+        editor.show_playback()  # no NoMatches: nothing to show it on yet
