@@ -199,6 +199,8 @@ async def test_a_stale_lock_is_taken_over_silently_and_removed_on_quit(demo):
     _write_lock(demo, gone.pid)
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
+        # the file guards start after the first frame: wait for the lock to be ours
+        await _until(pilot, lambda: json.loads(lock_path(demo).read_text())["pid"] == os.getpid())
         await pilot.pause(0.3)
         assert not app.screen.query("#edit")  # no warning
         held = json.loads(lock_path(demo).read_text())
@@ -216,9 +218,11 @@ async def test_a_lock_whose_pid_a_later_process_has_is_taken_over(demo):
         _write_lock(demo, other.pid, started=time.time() - 3600)
         app, services = make(demo)
         async with app.run_test(size=(120, 40)) as pilot:
+            mine = lambda: json.loads(lock_path(demo).read_text())["pid"] == os.getpid()  # noqa: E731
+            await _until(pilot, mine)  # the file guards start after the first frame
             await pilot.pause(0.3)
             assert not app.screen.query("#edit")
-            assert json.loads(lock_path(demo).read_text())["pid"] == os.getpid()
+            assert mine()
     finally:
         other.kill()
         other.wait()
