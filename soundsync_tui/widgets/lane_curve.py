@@ -3,11 +3,12 @@
 When the layout has rows to spare, each keytrack lane's curve takes up to
 :data:`MAX_CURVE_ROWS` rows: a column's weight fills full cells from the
 bottom and the eighth (``g["levels"]``, ASCII ``" .:-=+*#%"`` in ``--ascii``)
-at its top, so a curve of ``n`` rows shows ``8 * n`` levels.  One row draws
-exactly what :func:`~soundsync_tui.widgets.timeline_draw.event_rows` draws.
+at its top, so a curve of ``n`` rows shows ``8 * n`` levels; one row is the
+curve of a lane with no rows to spare.
 
-Per visible column (one bisection and one weight each), as ``event_rows``;
-the timeline caches the rows per lane."""
+Per visible column (one bisection and one weight each), so its cost does not
+grow with the number of events in the view; the timeline caches the rows per
+lane."""
 
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ MAX_CURVE_ROWS = 4
 
 def curve_rows(view, kt, keyset, length: int, g: dict, rows: int) -> list[Row]:
     """``rows`` curve rows, top first: the weight of the key of the next event
-    (its incoming transition) in each column, as in ``event_rows``."""
+    (its incoming transition) in each column."""
     out = [Row(view.width) for _ in range(rows)]
     if kt is None or not kt.events:
         return out
@@ -29,17 +30,21 @@ def curve_rows(view, kt, keyset, length: int, g: dict, rows: int) -> list[Row]:
     levels = g["levels"]
     step = len(levels) - 1  # levels a cell
     top = step * rows
-    per_key = view.fpc <= 2  # zoomed out: one colour, as in event_rows
+    # zoomed out, a column holds several transitions: one colour reads better
+    # (and draws faster) than a colour per key
+    per_key = view.fpc <= 2
+    first, fpc = view.first, view.fpc  # view.column_frames(col), inlined
     for col in range(view.width):
-        a, b = view.column_frames(col)
+        a = first + col * fpc
+        b = a + fpc
         if a >= length:
             break
-        mid = (a + b) / 2 if view.fpc > 1 else a
+        mid = (a + b) / 2 if fpc > 1 else a
         j = bisect_right(frames, mid) - 1
         if j < 0:
             continue
         target = events[j + 1] if j + 1 < len(events) else events[j]
-        weight = weights_at(events, mid).get(target.key, 0.0)
+        weight = weights_at(events, mid, frames).get(target.key, 0.0)
         level = int(round(max(0.0, min(1.0, weight)) * top))
         if not level:
             continue

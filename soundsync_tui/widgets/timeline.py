@@ -215,10 +215,8 @@ class Timeline(Widget, can_focus=True):
         else:
             kt = s.keytrack(kind.lane)
             ks = s.keyset_of(kind.lane)
-            ev, curve = D.event_rows(v, kt, ks, length, g, self.ascii_only)
-            curves = [curve]
-            if self.curve_rows > 1:  # spare rows: a taller curve
-                curves = curve_rows(v, kt, ks, length, g, self.curve_rows)
+            ev = D.event_rows(v, kt, ks, length, g, self.ascii_only)
+            curves = curve_rows(v, kt, ks, length, g, self.curve_rows)  # more with spare rows
             first_y = y if kind.kind == "events" else y - 1 - kind.index
             self._cache[first_y] = (key, ev)
             for i, c in enumerate(curves):

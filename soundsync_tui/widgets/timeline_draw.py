@@ -15,7 +15,6 @@ from rich.segment import Segment
 from rich.style import Style
 from textual.strip import Strip
 
-from ..model.curves import weights_at
 from ..model.text import cells, one_cell, shown
 from ..model.timing import format_frame
 
@@ -232,15 +231,15 @@ def key_style(keyset, key: str) -> str:
     return "unknown" if i < 0 else f"key{i % KEY_COLOURS}"
 
 
-def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tuple[Row, Row]:
-    """The events row (glyph + label per occupied column) and the curve row.
+def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> Row:
+    """The events row (glyph + label per occupied column); its curve rows are
+    :func:`~soundsync_tui.widgets.lane_curve.curve_rows`.
 
     Works per visible column (two bisections each), so its cost does not grow
     with the number of events in the view."""
     events_row = grid_row(view, length, g)
-    curve = Row(view.width)
     if kt is None or not kt.events:
-        return events_row, curve
+        return events_row
     w = view.width
     frames, events = kt.frames, kt.events
     first, fpc = view.first, view.fpc  # view.column_frames(col), inlined
@@ -272,28 +271,7 @@ def event_rows(view, kt, keyset, length: int, g: dict, ascii_only: bool) -> tupl
                         label += value
             if label:
                 events_row.put(col + 1, label, style)
-    # the curve: weight of the key of the next event (its incoming transition)
-    levels = g["levels"]
-    top = len(levels) - 1
-    # zoomed out, a column holds several transitions: one colour reads better
-    # (and draws faster) than a colour per key
-    per_key = view.fpc <= 2
-    for col in range(w):
-        a = first + col * fpc
-        b = a + fpc
-        if a >= length:
-            break
-        mid = (a + b) / 2 if view.fpc > 1 else a
-        j = bisect_right(frames, mid) - 1
-        if j < 0:
-            continue
-        target = events[j + 1] if j + 1 < len(events) else events[j]
-        weight = weights_at(events, mid, frames).get(target.key, 0.0)
-        level = int(round(max(0.0, min(1.0, weight)) * top))
-        if level:
-            curve.chars[col] = levels[level]
-            curve.styles[col] = key_style(keyset, target.key) if per_key else "crowded"
-    return events_row, curve
+    return events_row
 
 
 # -- from cells to Strips ------------------------------------------------------

@@ -95,11 +95,11 @@ def test_a_label_is_never_cut_into_a_wrong_number():
     kt = parse_track(text.encode(), "<t>").keytrack("k")
     v = Viewport(40, 40)
     v.fit(0, 39)  # one column a frame: room for 2 cells after frame 0's glyph
-    row, _ = D.event_rows(v, kt, None, 40, D.UNICODE, False)
+    row = D.event_rows(v, kt, None, 40, D.UNICODE, False)
     drawn = "".join(row.chars[:3])
     assert drawn == "┃a" + row.chars[2] and "×" not in drawn and "0" not in drawn
     v.fit(0, 9)  # four columns a frame: "a×0.9" fits in 11
-    row, _ = D.event_rows(v, kt, None, 40, D.UNICODE, False)
+    row = D.event_rows(v, kt, None, 40, D.UNICODE, False)
     assert "".join(row.chars[:6]) == "┃a×0.9"
 
 

@@ -181,7 +181,7 @@ def test_the_lanes_share_of_the_rows():
 @pytest.mark.parametrize("g", ["UNICODE", "ASCII"])
 def test_a_curve_of_a_known_value_fills_its_cells(rows, g):
     """A lane's curve over ``rows`` rows: full cells from the bottom, the
-    eighth at the top; one row draws what event_rows draws."""
+    eighth at the top; one row is the lane's curve without rows to spare."""
     from soundsync_tui.model.track import parse_track
     from soundsync_tui.viewport import Viewport
     from soundsync_tui.widgets import timeline_draw as D
@@ -201,9 +201,8 @@ def test_a_curve_of_a_known_value_fills_its_cells(rows, g):
     assert column == want
     assert column.count(levels[-1]) == level // 8  # rows == 1: none full (half a cell)
     assert all(st == "key0" for r in drawn for st in r.styles[11:40] if st != "bg")
-    if rows == 1:
-        _, curve = D.event_rows(v, kt, None, 40, glyphs, g == "ASCII")
-        assert drawn[0].chars == curve.chars and drawn[0].styles == curve.styles
+    if rows == 1:  # one row: the curve of a lane without rows to spare, as it was
+        assert drawn[0].chars[20] == levels[4] and drawn[0].chars[5] == levels[round(0.3 * 8)]
 
 
 def _lane_rows(tl, lane):
