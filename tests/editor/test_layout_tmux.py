@@ -6,54 +6,14 @@ band or the footer (no empty rows under them)."""
 
 from __future__ import annotations
 
-import os
 import re
-import shlex
-import subprocess
-import sys
-import time
-import uuid
 
 import pytest
 
+from soundsync_dev.tmux_pane import Pane, wait
 from soundsync_tui.widgets.timeline_draw import GUTTER
 
 pytestmark = pytest.mark.usefixtures("tmux")  # tests/conftest.py: fails under CI without it
-
-
-def _wait(predicate, timeout=20.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    return predicate()
-
-
-class _Tmux:
-    def __init__(self, demo, width, height):
-        self.name = f"sstui-{uuid.uuid4().hex[:8]}"
-        cmd = (
-            f"cd {shlex.quote(str(demo.parent))} && {shlex.quote(sys.executable)} -m "
-            f"soundsync_tui frog.track --no-audio; sleep 30"
-        )
-        subprocess.run(
-            ["tmux", "new-session", "-d", "-s", self.name, "-x", str(width), "-y", str(height)]
-            + [cmd],
-            check=True,
-            env=dict(os.environ, TERM="xterm-256color"),
-        )
-
-    def lines(self, escapes=False) -> list[str]:
-        args = ["tmux", "capture-pane", "-p", "-t", self.name] + (["-e"] if escapes else [])
-        return subprocess.run(args, capture_output=True, text=True).stdout.splitlines()
-
-    def keys(self, *k):
-        subprocess.run(["tmux", "send-keys", "-t", self.name, *k], check=True)
-
-    def close(self):
-        subprocess.run(["tmux", "kill-session", "-t", self.name], capture_output=True)
 
 
 def _pose_colours(line: str, width: int = 8) -> list[str]:
@@ -68,16 +28,16 @@ def _pose_colours(line: str, width: int = 8) -> list[str]:
 
 
 def test_80x24_band_with_pose_and_keys(demo):
-    tmux = _Tmux(demo, 80, 24)
+    tmux = Pane(demo.parent, ["frog.track", "--no-audio"], 80, 24)
     try:
 
         def drawn():
             lines = tmux.lines()
             return len(lines) == 24 and "head:  1 open" in lines[20] and lines
 
-        lines = _wait(drawn)
+        lines = wait(drawn)
         assert lines, "\n".join(tmux.lines())
-        assert _wait(lambda: all(set(line[:8]) <= set("▀▄█") for line in tmux.lines()[20:23]))
+        assert wait(lambda: all(set(line[:8]) <= set("▀▄█") for line in tmux.lines()[20:23]))
         lines = tmux.lines()
         assert lines[15].startswith("marks") and lines[16].startswith("head")
         assert lines[18].startswith("foot") and lines[19].strip()  # its curve, then the band
@@ -87,9 +47,9 @@ def test_80x24_band_with_pose_and_keys(demo):
         assert all(len(set(_pose_colours(line))) > 2 for line in tmux.lines(escapes=True)[20:23])
         before = [_pose_colours(line) for line in tmux.lines(escapes=True)[20:23]]
         tmux.keys(*["l"] * 12)
-        assert _wait(lambda: "frame 12" in tmux.lines()[0]), "\n".join(tmux.lines())
+        assert wait(lambda: "frame 12" in tmux.lines()[0]), "\n".join(tmux.lines())
         # the pose at frame 12 (head wide, foot stomp) is not the pose at frame 0
-        assert _wait(
+        assert wait(
             lambda: [_pose_colours(line) for line in tmux.lines(escapes=True)[20:23]] != before
         )
     finally:
@@ -97,9 +57,9 @@ def test_80x24_band_with_pose_and_keys(demo):
 
 
 def test_200x50_lanes_reach_the_footer(demo):
-    tmux = _Tmux(demo, 200, 50)
+    tmux = Pane(demo.parent, ["frog.track", "--no-audio"], 200, 50)
     try:
-        lines = _wait(lambda: (lines := tmux.lines()) and "Keyset" in lines[1] and lines)
+        lines = wait(lambda: (lines := tmux.lines()) and "Keyset" in lines[1] and lines)
         assert lines, "\n".join(tmux.lines())
         # bar, ruler (2), waveform (35), marks, head and foot with four curve rows each, footer
         assert lines[38].startswith("marks") and lines[39].startswith("head")

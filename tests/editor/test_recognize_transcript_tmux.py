@@ -5,16 +5,11 @@ capture-pane, the real dialog recognizer)."""
 
 from __future__ import annotations
 
-import os
 import re
-import shlex
-import subprocess
-import sys
-import uuid
 
 import pytest
 
-from tests.editor.test_tmux import _wait
+from soundsync_dev.tmux_pane import Pane, wait
 
 pytestmark = pytest.mark.usefixtures("tmux")  # tests/conftest.py: fails under CI without it
 
@@ -28,48 +23,29 @@ def test_type_the_transcript_in_the_prompt_in_tmux(shipped):
     text = re.sub(r"begin marktrack\n.*?end marktrack\n\n", "", text, flags=re.S)
     assert "mark " not in text and "begin recognizer dialog" in text
     track.write_text(text)
-    session = f"sstui-{uuid.uuid4().hex[:8]}"
-    env = dict(os.environ, TERM="xterm-256color")
-    cmd = (
-        f"cd {shlex.quote(str(shipped))} && {shlex.quote(sys.executable)} -m soundsync_tui "
-        f"frog.track --no-audio --no-images; echo EDITOR-EXIT $?; sleep 30"
-    )
-    subprocess.run(
-        ["tmux", "new-session", "-d", "-s", session, "-x", "120", "-y", "40", cmd],
-        check=True,
-        env=env,
-    )
-
-    def screen():
-        return subprocess.run(
-            ["tmux", "capture-pane", "-p", "-t", session], capture_output=True, text=True
-        ).stdout
-
-    def keys(*k, literal=False):
-        subprocess.run(
-            ["tmux", "send-keys", "-t", session, *(["-l"] if literal else []), *k], check=True
-        )
+    pane = Pane(shipped, ["frog.track", "--no-audio", "--no-images"])
+    screen, keys = pane.screen, pane.keys
 
     try:
-        assert _wait(lambda: "frame 0" in screen() and "head" in screen()), screen()
+        assert wait(lambda: "frame 0" in screen() and "head" in screen()), screen()
         keys("R")
-        assert _wait(lambda: "Recognize frames" in screen()), screen()
+        assert wait(lambda: "Recognize frames" in screen()), screen()
         # the track's first recognizer block is dialog's: it is the one chosen
-        assert _wait(lambda: "PocketSphinx" in screen()), screen()
+        assert wait(lambda: "PocketSphinx" in screen()), screen()
         keys("C-r")
-        assert _wait(lambda: "needs the words spoken" in screen(), 60), screen()
+        assert wait(lambda: "needs the words spoken" in screen(), 60), screen()
         assert "frog.wav has no frog.txt beside it" in screen()
         keys(LINE, literal=True)
-        assert _wait(lambda: "night long." in screen()), screen()
+        assert wait(lambda: "night long." in screen()), screen()
         keys("Enter")
-        assert _wait(lambda: "recognize dialog" in screen(), 120), screen()
+        assert wait(lambda: "recognize dialog" in screen(), 120), screen()
         assert "[+]" in screen()
         keys("C-s")
-        assert _wait(lambda: "saved frog.track" in screen()), screen()
+        assert wait(lambda: "saved frog.track" in screen()), screen()
         keys("q")
-        assert _wait(lambda: "EDITOR-EXIT 0" in screen()), screen()
+        assert wait(lambda: "EDITOR-EXIT 0" in screen()), screen()
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", session], capture_output=True)
+        pane.close()
     saved = track.read_text()
     marks = re.findall(r"^\s*mark (\d+) (\S)$", saved, flags=re.M)
     initials = iter("RIatfaIsanl")

@@ -1,0 +1,58 @@
+"""The editor in a real terminal for the tests: a detached tmux session running
+``python -m soundsync_tui ARGS`` in a folder, keys sent with ``send-keys``, the
+screen read with ``capture-pane``.  After the editor ends the pane prints
+``EDITOR-EXIT <status>`` and stays 30 s, so a test can read how it ended.
+(The editor draws on stderr: it is never redirected here.)"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import subprocess
+import sys
+import time
+import uuid
+
+
+def wait(predicate, timeout: float = 20.0):
+    """``predicate()`` once it is true (polled every 0.1 s), else its last value."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.1)
+    return predicate()
+
+
+class Pane:
+    def __init__(self, cwd, args: list[str], width: int = 120, height: int = 40):
+        self.name = f"sstui-{uuid.uuid4().hex[:8]}"
+        editor = " ".join(shlex.quote(a) for a in [sys.executable, "-m", "soundsync_tui", *args])
+        cmd = f"cd {shlex.quote(str(cwd))} && {editor}; echo EDITOR-EXIT $?; sleep 30"
+        subprocess.run(
+            ["tmux", "new-session", "-d", "-s", self.name, "-x", str(width), "-y", str(height)]
+            + [cmd],
+            check=True,
+            env=dict(os.environ, TERM="xterm-256color"),
+        )
+
+    def screen(self, escapes: bool = False) -> str:
+        args = ["tmux", "capture-pane", "-p", "-t", self.name] + (["-e"] if escapes else [])
+        return subprocess.run(args, capture_output=True, text=True).stdout
+
+    def lines(self, escapes: bool = False) -> list[str]:
+        return self.screen(escapes).splitlines()
+
+    def keys(self, *k: str, literal: bool = False) -> None:
+        flags = ["-l"] if literal else []
+        subprocess.run(["tmux", "send-keys", "-t", self.name, *flags, *k], check=True)
+
+    def close(self) -> None:
+        subprocess.run(["tmux", "kill-session", "-t", self.name], capture_output=True)
+
+    def __enter__(self) -> Pane:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
