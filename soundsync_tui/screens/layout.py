@@ -181,11 +181,6 @@ def strip_lines(session, width: int, ascii_only: bool, rows: int = 1):
     return Text("\n", no_wrap=True).join(lines) if len(lines) > 1 else lines[0]
 
 
-def key_strip(session, width: int, ascii_only: bool):
-    """The current lane's key line alone (the band of one row)."""
-    return strip_lines(session, width, ascii_only, 1)
-
-
 def show_key_strip(screen) -> None:
     try:
         strip = screen.query_one("#strip")
