@@ -8,10 +8,11 @@ Two decodings (the ``decoding`` setting):
   (:mod:`.phone_loop`); each animation frame takes the shape most probably seen.
   With ``adaptation on`` (the default) a first pass adapts the model's means to
   the voice (unsupervised MLLR) and the sound is scored again.  Where the
-  bilabials' summed probability peaks, rising by ``closure_rise`` or more, and
-  no closed shape is within a frame, the peak's frame is closed: a P, B or M is
-  often heard as another stop or nasal, yet its closure is the most visible
-  lip-sync error when it is missing.
+  bilabials' summed probability (with ``closure_classifier on``, averaged with
+  a small trained lips-closed classifier's, :mod:`.lip_closure`) peaks, rising
+  by ``closure_rise`` or more, and no closed shape is within a frame, the
+  peak's frame is closed: a P, B or M is often heard as another stop or nasal,
+  yet its closure is the most visible lip-sync error when it is missing.
 - ``best_path``: PocketSphinx's allphone search, one best phone sequence, each frame
   the shape of the phone covering most of it.
 """
@@ -27,6 +28,7 @@ from soundsync_tui.model.timing import frames_in
 from . import sphinx, sphinx_model
 from .base import Recognizer, Result
 from .gmm_scoring import Scorer, as_scores, features
+from .lip_closure import closed_probability
 from .phone_loop import LoopSettings, PhoneLoop, bigram
 from .pieces import cut_points
 from .rules import CLOSED, Rules
@@ -83,8 +85,13 @@ def phone_posteriors(pcm: bytes, loop: PhoneLoop, adapt: bool, tick, check) -> n
     """``(frames, phones)`` posteriors of one piece: features, senone scores, and
     (``adapt``) a second scoring with the model adapted to this voice.  ``tick``
     gets the fraction done; ``check`` may raise to cancel."""
+    return posteriors_of(sphinx.cepstra(pcm), loop, adapt, tick, check)
+
+
+def posteriors_of(cepstra: np.ndarray, loop: PhoneLoop, adapt: bool, tick, check) -> np.ndarray:
+    """:func:`phone_posteriors` of one piece's cepstra (``sphinx.cepstra``)."""
     scorer = _scorer()
-    feats = features(sphinx.cepstra(pcm))
+    feats = features(cepstra)
     first = 0.4 if adapt else 0.8
     loglik = scorer.score(feats, tick=lambda f: tick(first * f))
     if adapt and len(feats[0]):
@@ -117,11 +124,14 @@ def shape_probabilities(
     rise = float(settings.get("closure_rise", CLOSURE_RISE))
     out = np.zeros((n, len(SHAPE_SETS[shape_set][1])))
     peaks = []
+    classifier = str(settings.get("closure_classifier", "on")) == "on"
     for a, _b, pcm, tick in _pieces(mono, rate, settings, job, start, span):
-        post = phone_posteriors(pcm, loop, adapt, tick, job.check)
+        cepstra = sphinx.cepstra(pcm)
+        post = posteriors_of(cepstra, loop, adapt, tick, job.check)
         times = a / rate + np.arange(len(post)) * sphinx.FRAME + sphinx.SHIFT
         out += frame_posteriors(post, names, shape_set, times, fps, n)
-        peaks.append(closure_peaks(post, names, times, fps, n, rise))
+        closed = closed_probability(cepstra, post, names) if classifier and rise <= 1 else None
+        peaks.append(closure_peaks(post, names, times, fps, n, rise, closed))
     return out, np.unique(np.concatenate(peaks)) if peaks else np.zeros(0, dtype=np.int64)
 
 

@@ -68,6 +68,7 @@ def closure_peaks(
     fps: float,
     n: int,
     rise: float,
+    closed: np.ndarray | None = None,
 ) -> np.ndarray:
     """The animation frames (sorted, unique) where the summed posterior of the
     bilabial phones (M, B, P) peaks: the highest within ``CLOSURE_WINDOW`` 10 ms
@@ -75,12 +76,16 @@ def closure_peaks(
     ``CLOSURE_SIDE`` frames before it and in those after it (both).  The lips shut
     on a bilabial for a few tens of milliseconds, which the acoustic model often
     hears as a stop or a nasal of another place: the closure then wins no frame of
-    its own although the bilabials' probability rises there.  ``rise`` above 1
-    finds none."""
+    its own although the bilabials' probability rises there.  ``closed``: a second
+    opinion per 10 ms frame, the probability that the lips are closed
+    (:mod:`.lip_closure`); the peaks are then those of the mean of the two.
+    ``rise`` above 1 finds none."""
     if rise > 1 or not len(post):
         return np.zeros(0, dtype=np.int64)
     cols = [i for i, name in enumerate(names) if normalise_phone(name) in BILABIAL_PHONES]
     b = post[:, cols].sum(axis=1) if cols else np.zeros(len(post))
+    if closed is not None:
+        b = 0.5 * (b + np.asarray(closed, dtype=np.float64)[: len(b)])
     view = np.lib.stride_tricks.sliding_window_view
     w, side = CLOSURE_WINDOW, CLOSURE_SIDE
     around = view(np.concatenate([np.full(w, -1.0), b, np.full(w, -1.0)]), 2 * w + 1).max(axis=1)
