@@ -221,3 +221,26 @@ def test_closure_peaks_find_a_bilabial_that_rises_without_winning():
     near[4] = "A"
     assert with_closures(near, [5], "A") == near
     assert with_closures(near, [7], "A")[7] == "A"
+
+
+def test_closure_peaks_average_the_posterior_with_the_classifier():
+    names = ("SIL", "AA", "M", "L")
+    frames = 60
+    post = np.zeros((frames, len(names)))
+    post[:, 1] = 1.0
+    post[20:27, 2] = np.array([0.02, 0.05, 0.1, 0.15, 0.1, 0.05, 0.02])  # a faint M at 23
+    times = np.arange(frames) * 0.01 + 0.005
+    assert len(closure_peaks(post, names, times, 24, 15, 0.2)) == 0  # too faint alone
+    closed = np.zeros(frames)
+    closed[21:26] = [0.2, 0.5, 0.6, 0.5, 0.2]  # the classifier is surer there
+    # mean at 23: (0.15 + 0.6) / 2 = 0.375, a rise of 0.375 from 0 both sides
+    assert list(closure_peaks(post, names, times, 24, 15, 0.2, closed)) == [5]
+    assert len(closure_peaks(post, names, times, 24, 15, 0.38, closed)) == 0
+    assert len(closure_peaks(post, names, times, 24, 15, 1.01, closed)) == 0  # off
+    # the classifier alone, where the phones hear no bilabial at all, needs twice the rise
+    quiet = closed.copy()
+    quiet[21:26] = [0.1, 0.3, 0.45, 0.3, 0.1]
+    lone = post.copy()
+    lone[:, 2] = 0.0
+    assert list(closure_peaks(lone, names, times, 24, 15, 0.2, quiet)) == [5]
+    assert len(closure_peaks(lone, names, times, 24, 15, 0.23, quiet)) == 0
