@@ -231,6 +231,14 @@ def main() -> None:
                 f"rtf {m[name]['rtf']:.1f}",
                 flush=True,
             )
+        made = {name: m[name]["rates"] for name in FAMILY_RUNS}
+        truth, speech = made["phoneme"][1], made["phoneme"][2]
+        print(
+            f"  {family} events per second of speech: "
+            + ", ".join(f"{name} {made[name][0] / speech:.2f}" for name in FAMILY_RUNS)
+            + f" (the truth's shape changes: {truth / speech:.2f})",
+            flush=True,
+        )
         if family == "espeak":
             espeak_report(registry, runs, m, utts, texts, fps, audio)
     print()

@@ -7,7 +7,7 @@ import pytest
 
 from soundsync_dev.evaluation.corpus import HARVARD, VOICES
 from soundsync_dev.evaluation.espeak import synthesize
-from soundsync_dev.evaluation.scoring import Score, score_matches
+from soundsync_dev.evaluation.scoring import Score, bilabial_closures, score_matches
 from soundsync_tui.recognizers.registry import Registry
 
 FPS = 24
@@ -29,9 +29,13 @@ def run(name, utts, settings=None, shape_set="rhubarb", text=lambda u: u.text):
 
 
 def test_phoneme_accuracy_floor(corpus):
+    # 80.4% (exact 69.1%) with the lips-closed classifier, 5 of the 6 bilabials shown
     s = run("phoneme", corpus)
-    assert s.accuracy >= 0.74
-    assert s.exact_accuracy >= 0.60
+    assert s.accuracy >= 0.78
+    assert s.exact_accuracy >= 0.66
+    rec = Registry().load("phoneme")
+    shown = sum(bilabial_closures(u, rec.recognize(u.samples, u.rate, FPS), FPS)[0] for u in corpus)
+    assert shown >= 4
     # the one-best-path decoding stays available, a little less accurate
     best = run("phoneme", corpus, {"decoding": "best_path"})
     assert best.accuracy >= 0.70

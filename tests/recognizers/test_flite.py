@@ -198,9 +198,11 @@ def run(name, utts):
 
 
 def test_phoneme_accuracy_floor_on_flite_speech(corpus):
-    s, _ = run("phoneme", corpus)
-    assert s.accuracy >= 0.82
-    assert s.exact_accuracy >= 0.70
+    # session 5, with the lips-closed classifier: 85.2% (exact 76.0%), 5 of 6 bilabials
+    s, (shown, total) = run("phoneme", corpus)
+    assert s.accuracy >= 0.83
+    assert s.exact_accuracy >= 0.73
+    assert total == 6 and shown >= 4
     # the floor is not reached by a mouth that only rests
     rest = Score()
     for u in corpus:

@@ -74,3 +74,16 @@ def test_the_classifier_hears_the_bb_of_ribbit(demo_piece):
     # averaged with the posterior, the closure rule finds a peak at the bb's frames
     frames = closure_peaks(post, names, times, 24, 100, 0.2, p)
     assert any(4 <= f <= 6 for f in frames)
+
+
+def test_the_classifier_is_a_setting_on_by_default():
+    from soundsync_dev.evaluation.espeak import synthesize
+    from soundsync_tui.recognizers.registry import Registry
+
+    rec = Registry().load("phoneme")
+    assert rec.spec.resolve({})["closure_classifier"] == "on"
+    u = synthesize("Bob paid.")
+    on = rec.recognize(u.samples, u.rate, 24)
+    assert on == rec.recognize(u.samples, u.rate, 24, {"closure_classifier": "on"})
+    off = rec.recognize(u.samples, u.rate, 24, {"closure_classifier": "off"})
+    assert "A" in {m.target for m in on} and "A" in {m.target for m in off}
