@@ -6,7 +6,9 @@ times; computing them is the slow part of the recognizer.  ``evidence`` runs the
 recognizer's own steps once per utterance (the default settings) and keeps, per
 piece, the offset, the cepstra and the phone posteriors; ``replay`` makes the
 recognizer's matches from them with a given decision, exactly as
-``PhonemeRecognizer.run`` does (checked against it by ``check``).
+``PhonemeRecognizer.run`` does.  The cache (``CACHE``, one file per corpus)
+is not invalidated by code changes: delete it after changing the recognizer's
+settings, features or scoring, before training again.
 """
 
 from __future__ import annotations
