@@ -265,19 +265,57 @@ def _run_batch(jobs, args, jobs_n: int) -> int:
         outcomes = batch.run_here(todo)
     else:
         outcomes = batch.run_pool(todo, jobs_n, threads=args.threads)
-    with _Progress(len(todo)) as bar:
-        try:
-            for job, outcome in outcomes:
-                outcome = batch.write(job, outcome, force=args.force)
+    with _Progress(len(todo)) as bar, _Writer(batch.write, args.force) as writer:
+
+        def report(outcomes) -> None:
+            nonlocal done, failures
+            for outcome in outcomes:
                 done += 1
                 failures += not outcome.ok
                 line = f"[{done}/{total}] {outcome.line}"
                 print(line, file=sys.stdout if outcome.ok else sys.stderr, flush=True)
                 bar.advance()
+
+        try:
+            for job, outcome in outcomes:
+                writer.put(job, outcome)
+                report(writer.written())
         except RecognizerError as exc:  # the cluster cannot be used
+            report(writer.written(wait=True))
             print(f"error: {shown(exc)}", file=sys.stderr)
             return 1
+        report(writer.written(wait=True))
     return 1 if failures else 0
+
+
+class _Writer:
+    """Writes the tracks on a thread of its own, in the order they come, while the
+    next sounds are recognized: each write waits about 10 ms for the disk (the
+    track's and its folder's fsync), which ``-j 1`` would otherwise add to every
+    sound.  ``written()`` gives the outcomes of the writes done so far (a failed
+    write is a failed outcome), in order; ``wait=True`` waits for them all."""
+
+    def __init__(self, write, force: bool) -> None:
+        self.write, self.force = write, force
+        self.pending: list = []
+        self.pool = None
+
+    def __enter__(self) -> _Writer:
+        from concurrent.futures import ThreadPoolExecutor
+
+        self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="track-writer")
+        return self
+
+    def put(self, job, outcome) -> None:
+        self.pending.append(self.pool.submit(self.write, job, outcome, force=self.force))
+
+    def written(self, *, wait: bool = False):
+        while self.pending and (wait or self.pending[0].done()):
+            yield self.pending.pop(0).result()
+
+    def __exit__(self, kind, *exc) -> None:
+        # a track being written is finished; on an interrupt, those not begun are not
+        self.pool.shutdown(wait=True, cancel_futures=kind is not None)
 
 
 class _Progress:

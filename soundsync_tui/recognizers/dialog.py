@@ -193,6 +193,14 @@ class _FreeDecoding:
         self.start, self.span = start, span
         self.pieces = cut_points(mono, rate, silence_db=float(settings["silence_db"]))
         self._made: dict[tuple, list[sphinx.PhoneSegment]] = {}
+        self._pcm: dict[tuple[int, int], bytes] = {}
+
+    def pcm(self, a: int, b: int) -> bytes:
+        """``sphinx.prepare`` of samples ``a:b``, made once (the alignment and the
+        free decodings of a piece decode the same sound)."""
+        if (a, b) not in self._pcm:
+            self._pcm[a, b] = sphinx.prepare(self.mono[a:b], self.rate)
+        return self._pcm[a, b]
 
     def _decode(self, beams, lo: float, hi: float) -> list[sphinx.PhoneSegment]:
         """The phones of every piece that may reach into ``lo..hi`` seconds."""
@@ -211,11 +219,13 @@ class _FreeDecoding:
                     self.job.step(start + span * (a + f * (b - a)) / total)
 
                 options = {"lw": float(self.settings["language_weight"]), **dict(beams)}
-                pcm = sphinx.prepare(self.mono[a:b], self.rate)
                 at = a / self.rate
+                phones = sphinx.recognise_phones(
+                    self.pcm(a, b), tick, beside=ALIGN_OPTIONS, **options
+                )
                 self._made[beams, a] = [
                     sphinx.PhoneSegment(seg.phone, seg.start + at, seg.end + at, seg.score)
-                    for seg in sphinx.recognise_phones(pcm, tick, **options)
+                    for seg in phones
                 ]
             out += self._made[beams, a]
         return out
@@ -277,7 +287,7 @@ class DialogRecognizer(PhonemeRecognizer):
             aligned = []
             if words:
                 tick = lambda f, a=a, b=b: job.step(0.1 + 0.5 * (a + f * (b - a)) / total)  # noqa: E731
-                pcm = sphinx.prepare(mono[a:b], rate)
+                pcm = free.pcm(a, b)
                 aligned = sphinx.align_words(pcm, [s for _, s in words], tick, **ALIGN_OPTIONS)
                 aligned = [sphinx.shifted(w, lo) for w in aligned]
             aligned_groups.append((lo, hi, words, aligned))

@@ -22,6 +22,7 @@ from . import sphinx_model
 from .base import RecognizerError
 from .shapes import normalise_phone
 from .signal import resample, to_pcm16
+from .sphinx_search import phone_search
 
 RATE = 16000
 FRAME = 0.01  # PocketSphinx's feature frame (100 per second)
@@ -50,6 +51,7 @@ class WordSegment:
     score: float = 0.0
 
 
+@lru_cache(maxsize=1)
 def _model_path() -> str:
     try:
         from pocketsphinx import get_model_path
@@ -105,11 +107,26 @@ def prepare(mono: np.ndarray, rate: int) -> bytes:
 STEP = RATE  # bytes of PCM fed at a time: half a second (16-bit samples)
 
 
+# A decoder used only for its front end (the cepstral mean, the cepstra) still
+# searches the features when the utterance ends; its result is not used.  These make
+# that search cheap: beams so narrow that hardly any state is kept, one Gaussian per
+# codebook (``topn``) and the full codebook search on one frame in a thousand
+# (``ds``).  Both settings belong to the acoustic scoring only, after the features
+# (and their mean) are made, so the mean and the cepstra are what any decoder
+# computes (tested).
+FRONT_END_ONLY: tuple[tuple[str, object], ...] = (
+    ("beam", 1e-2),
+    ("ds", 1000),
+    ("pbeam", 1e-2),
+    ("topn", 1),
+    ("wbeam", 1e-2),
+)
+
+
 @lru_cache(maxsize=1)
 def _normaliser():
-    """A decoder used only for its feature extraction: a phone loop with beams so
-    narrow that its search costs a few percent of a real decode."""
-    return _decoder("allphone", (("beam", 1e-2), ("pbeam", 1e-2), ("wbeam", 1e-2)))
+    """A decoder used only for its feature extraction (``FRONT_END_ONLY``)."""
+    return _decoder("allphone", FRONT_END_ONLY)
 
 
 @lru_cache(maxsize=4)
@@ -158,7 +175,9 @@ def _decode(decoder, pcm: bytes, tick=None) -> None:
     decoder.end_utt()
 
 
-def recognise_phones(pcm: bytes, tick=None, **options) -> list[PhoneSegment]:
+def recognise_phones(
+    pcm: bytes, tick=None, *, beside: dict | None = None, **options
+) -> list[PhoneSegment]:
     """Phone recognition (allphone search with the phone language model).
 
     Parameters
@@ -167,13 +186,22 @@ def recognise_phones(pcm: bytes, tick=None, **options) -> list[PhoneSegment]:
         From :func:`prepare`.
     tick : callable, optional
         Called with the fraction done; may raise to cancel.
+    beside : dict, optional
+        The options of an alignment (:func:`align_words`): the phone search is then
+        made in that alignment's decoder (:func:`.sphinx_search.phone_search`), which shares its
+        acoustic model; the phones are the same.
     **options
-        PocketSphinx configuration (e.g. ``lw``).
+        PocketSphinx configuration of the search (``lw``, ``beam``, ``pbeam``).
     """
     if not pcm:
         return []
-    decoder = _decoder("allphone", tuple(sorted(options.items())))
+    key = tuple(sorted(options.items()))
     with _lock:
+        if beside is None:
+            decoder = _decoder("allphone", key)
+        else:
+            decoder = _decoder("align", tuple(sorted(beside.items())))
+            decoder.activate_search(phone_search(decoder, key, phone_lm_path()))
         _decode(decoder, pcm, tick)
         segs = [(s.word, s.start_frame, s.end_frame, s.ascore) for s in decoder.seg()]
     return [
@@ -253,8 +281,7 @@ def cepstra(pcm: bytes) -> np.ndarray:
     if not pcm:
         return np.zeros((0, 13))
     folder = _score_dir(os.getpid())
-    options = (("beam", 1e-2), ("mfclogdir", folder), ("pbeam", 1e-2), ("wbeam", 1e-2))
-    decoder = _decoder("allphone", options)
+    decoder = _decoder("allphone", tuple(sorted((*FRONT_END_ONLY, ("mfclogdir", folder)))))
     with _lock, _logging_into(folder):
         decoder.reinit_feat()
         decoder.start_utt()

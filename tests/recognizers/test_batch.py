@@ -85,6 +85,38 @@ def test_a_pool_worker_sizes_its_threads_before_numpy_and_loads_the_recognizer_o
         assert pool.submit(batch.warmed).result() == (1, 1)  # the initializer loaded it
 
 
+def dialog_decoders(sounds) -> tuple[int, int]:
+    """In a pool worker: recognize the sounds with dialog, with their texts and with
+    one word replaced; the PocketSphinx decoders and phone searches this process made."""
+    from soundsync_tui.recognizers import sphinx, sphinx_search
+    from soundsync_tui.recognizers.registry import default_registry
+
+    recognizer = default_registry().load("dialog")
+    for samples, rate, text in sounds:
+        for words in (text, "banana " + text.split(" ", 1)[1]):
+            recognizer.analyse(samples, rate, 24.0, text=words)
+    return sphinx._decoder.cache_info().currsize, sphinx_search.made()
+
+
+def test_a_dialog_worker_holds_two_decoders(lines):
+    """One for the cepstral mean, one for the alignment and the free decodings beside
+    it (each decoder loads the acoustic model: once, not three times)."""
+    sounds = [
+        (*sf.read(lines / f"{stem}.wav", dtype="float32"), text)
+        for stem, (text, _) in LINES.items()
+    ]
+    pool = ProcessPoolExecutor(
+        max_workers=1,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=batch.init_worker,
+        initargs=(1, "dialog", {}),
+    )
+    with pool:
+        decoders, searches = pool.submit(dialog_decoders, sounds).result()
+    assert decoders == 2
+    assert searches >= 1  # a replaced word was decoded freely, in the alignment's decoder
+
+
 @pytest.mark.parametrize("recognizer", ["volume", "dialog"])
 def test_j1_and_j2_write_the_same_tracks_byte_for_byte(lines, keyset, tmp_path, capsys, recognizer):
     one, two = tmp_path / "one", tmp_path / "two"

@@ -62,9 +62,10 @@ def test_the_same_results_as_always_decoding_freely(lines, monkeypatch):
     made = []
     real = sphinx.recognise_phones
 
-    def counted(pcm, tick=None, **options):
+    def counted(pcm, tick=None, *, beside=None, **options):
+        assert beside == dialog.ALIGN_OPTIONS  # in the alignment's decoder
         made.append(tuple(sorted(options)))
-        return real(pcm, tick, **options)
+        return real(pcm, tick, beside=beside, **options)
 
     monkeypatch.setattr(sphinx, "recognise_phones", counted)
     texts = [(u, u.text) for u in lines] + [(u, garbled(u.text)) for u in lines]
@@ -95,3 +96,20 @@ def test_no_free_decoding_at_all_when_the_text_is_trusted(lines, monkeypatch):
     u = lines[0]
     result = rec.analyse(u.samples, u.rate, FPS, {"mismatch": "0"}, text=garbled(u.text))
     assert result.matches and result.marks
+
+
+def test_free_decodings_beside_the_alignment_are_those_of_a_decoder_of_their_own(lines):
+    """dialog's phone searches live in its alignment decoder (one acoustic model per
+    worker): the same phones and scores as decoders of their own, and an alignment
+    made between them is unchanged."""
+    words = [w.strip(".,").lower() for w in lines[1].text.split()]
+    pcm = sphinx.prepare(lines[1].samples, lines[1].rate)
+    first = sphinx.align_words(pcm, words, **dialog.ALIGN_OPTIONS)
+    assert first
+    for beams in (dialog.FULL_BEAMS, dialog.NARROW_BEAMS):
+        options = {"lw": 0.8, **dict(beams)}
+        beside = sphinx.recognise_phones(pcm, beside=dialog.ALIGN_OPTIONS, **options)
+        assert beside and beside == sphinx.recognise_phones(pcm, **options)
+        assert sphinx.align_words(pcm, words, **dialog.ALIGN_OPTIONS) == first
+    with pytest.raises(ValueError, match="topn"):  # the acoustic model is the decoder's
+        sphinx.recognise_phones(pcm, beside=dialog.ALIGN_OPTIONS, topn=2)

@@ -1,0 +1,58 @@
+"""The decoder that only extracts features (the cepstral mean dialog normalises
+with, the cepstra phoneme scores) searches as little as it can: the same mean and
+cepstra as the plain narrow-beam decoder it replaces (issue #14, batch speed)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_tui.recognizers import sphinx, sphinx_model
+
+# the front-end decoder before: a phone loop with narrow beams, every Gaussian scored
+BEFORE = (("beam", 1e-2), ("pbeam", 1e-2), ("wbeam", 1e-2))
+
+
+@pytest.fixture(scope="module")
+def pcms():
+    texts = [("The birch canoe slid on the smooth planks.", "en-us"), ("Bob, map!", "en")]
+    return [sphinx.prepare(u.samples, u.rate) for u in (synthesize(t, voice=v) for t, v in texts)]
+
+
+def mean_of(decoder, pcm: bytes) -> str:
+    """The utterance's cepstral mean as ``sphinx._utterance_cmn`` takes it."""
+    decoder.reinit_feat()
+    decoder.set_cmn(sphinx._initial_cmn[id(decoder)])
+    decoder.start_utt()
+    try:
+        decoder.process_raw(pcm, no_search=True, full_utt=True)
+        return decoder.get_cmn()
+    finally:
+        decoder.end_utt()
+
+
+def test_the_cepstral_mean_is_the_plain_decoders(pcms):
+    before = sphinx._decoder("allphone", BEFORE)
+    assert dict(sphinx.FRONT_END_ONLY)["topn"] == 1  # it does score less
+    for pcm in pcms:
+        with sphinx._lock:
+            mean = sphinx._utterance_cmn.__wrapped__(pcm)
+            assert mean == mean_of(before, pcm)
+        assert len(mean.split(",")) == 13
+
+
+def test_the_cepstra_are_the_plain_decoders(pcms, tmp_path):
+    before = sphinx._decoder("allphone", (*BEFORE, ("mfclogdir", str(tmp_path))))
+    for pcm in pcms:
+        ours = sphinx.cepstra(pcm)
+        with sphinx._lock:
+            before.reinit_feat()
+            before.start_utt()
+            before.process_raw(pcm, no_search=True, full_utt=True)
+            before.end_utt()
+        (log,) = [p for p in tmp_path.iterdir() if p.suffix == ".mfc"]
+        theirs = sphinx_model.read_cepstra(log)
+        log.unlink()
+        assert ours.shape == theirs.shape and ours.shape[0] > 50
+        assert np.array_equal(ours, theirs)
