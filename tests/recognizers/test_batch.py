@@ -255,3 +255,17 @@ def test_j1_runs_one_numeric_thread_set_before_numpy_is_imported(lines, keyset, 
     assert done.returncode == 0, done.stderr
     # threadpoolctl was not asked: the environment alone gave numpy one thread
     assert done.stdout.splitlines()[-1] == "0 ['1'] [1]"
+
+
+def test_a_track_that_cannot_be_written_fails_alone(lines, keyset, tmp_path, capsys):
+    """The tracks are written on a thread of their own while the next sounds are
+    recognized: a write that fails is that sound's failure, reported once, in turn."""
+    out = tmp_path / "out"
+    (out / "frog.track").mkdir(parents=True)  # a folder where the track would go
+    assert recognize(lines, keyset, out, "volume", "--force") == 1
+    captured = capsys.readouterr()
+    errors = [line for line in captured.err.splitlines() if line.startswith("[")]
+    assert len(errors) == 1 and "frog.track: error: cannot write the track" in errors[0]
+    reported = [line for line in (captured.out + captured.err).splitlines() if line.startswith("[")]
+    assert sorted(line.split("]")[0] for line in reported) == ["[1/3", "[2/3", "[3/3"]
+    assert sorted(p.name for p in out.iterdir() if p.is_file()) == ["bob.track", "sing.track"]
