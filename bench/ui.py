@@ -12,7 +12,11 @@ The key's bytes are written to the pty and the output is read until the
 frame that shows the change has arrived ("frame N" in the information bar,
 or the floor app's counter).
 
-    python bench/ui.py [--quick]
+    python bench/ui.py [--quick] [--startup-only] [--runs N]
+
+``--startup-only`` stops after (a) (and skips the graphics-query start-ups);
+``--runs N`` sets the number of interleaved start-up pairs (default 11, 3
+with ``--quick``).
 """
 
 from __future__ import annotations
@@ -208,6 +212,10 @@ def make_large(folder: Path, minutes: float) -> Path:
 
 def main() -> int:
     quick = "--quick" in sys.argv
+    startup_only = "--startup-only" in sys.argv
+    runs = 3 if quick else 11
+    if "--runs" in sys.argv:
+        runs = int(sys.argv[sys.argv.index("--runs") + 1])
     py = sys.executable
     tmp = Path(tempfile.mkdtemp())
     # cells: the Kitty/Sixel query of textual-image waits for an answer that this
@@ -229,7 +237,6 @@ def main() -> int:
         # sets PYTHONDONTWRITEBYTECODE=1, which would have the editor compile each
         # of its modules from source at every start (~30 ms here)
         subprocess.run([py, "-m", "compileall", "-q", str(ROOT / "soundsync_tui")], check=True)
-        runs = 3 if quick else 11
         # interleaved, so a change in the machine's load hits both alike
         bare_t, editor_t = [], []
         for _ in range(runs):
@@ -243,6 +250,13 @@ def main() -> int:
                 )
             )
         bare, editor = statistics.median(bare_t), statistics.median(editor_t)
+        if startup_only:
+            print(f"bare_first_frame_ms {bare * 1000:.0f}")
+            print(f"editor_first_frame_ms {editor * 1000:.0f}")
+            print(f"startup_vs_bare_ratio {editor / bare:.2f}  (goal <= 1.3)")
+            pairs = " ".join(f"{e / b:.2f}" for b, e in zip(bare_t, editor_t, strict=True))
+            print(f"pair_ratios {pairs}")
+            return 0
         auto_env = dict(env, SOUNDSYNC_TUI_GRAPHICS="auto")
         auto = statistics.median(
             startup(

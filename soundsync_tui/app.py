@@ -22,8 +22,10 @@ class SoundSyncApp(App):
     ENABLE_COMMAND_PALETTE = True
 
     # --ascii: plain borders where Textual would draw blocks; the AsciiOnly
-    # filter (widgets/ascii.py) turns whatever else is not ASCII into ASCII
-    CSS = """
+    # filter (widgets/ascii.py) turns whatever else is not ASCII into ASCII.
+    # Only an --ascii app has these rules (parsing them, and matching the last
+    # one against every widget, is start-up time the others do not need)
+    ASCII_CSS = """
     SoundSyncApp.-ascii ModalScreen > Vertical,
     SoundSyncApp.-ascii ModalScreen > VerticalScroll,
     SoundSyncApp.-ascii ModalScreen > Horizontal { border: ascii $accent; }
@@ -42,6 +44,7 @@ class SoundSyncApp(App):
 
             self._ascii_filter = AsciiOnly()
             self.add_class("-ascii")
+            self.CSS = self.ASCII_CSS  # (App reads self.CSS when it starts)
 
     def get_line_filters(self):
         filters = list(super().get_line_filters())

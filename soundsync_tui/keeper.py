@@ -8,14 +8,17 @@ from __future__ import annotations
 
 import contextlib
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .editlog import EditLog, Hunk, as_bytes, as_text, replay, split_lines, unified_diff
 from .external import CHANGED, DELETED, DiskState
-from .journal import Found, Journal, journals_for
-from .lockfile import Holder, TrackLock
 from .model.blockfile import dump_bytes
 from .model.text import shown
 from .tracktext import TrackText
+
+if TYPE_CHECKING:  # the journal and lock (and json) are imported when first used
+    from .journal import Found, Journal
+    from .lockfile import Holder, TrackLock
 
 
 def _named(path: str) -> bool:
@@ -127,6 +130,8 @@ class Keeper:
         if self.journal is None or self.journal.track_path != path:
             if self.journal is not None:
                 self.journal.remove()
+            from .journal import Journal
+
             base = self.disk.digest if self.disk is not None else None
             self.journal = Journal(self.journal_folder, path, base, self.started)
         return self.journal
@@ -193,6 +198,8 @@ class Keeper:
         restore the same text go with it."""
         if self.journal_folder is None or not _named(self.session.track.path):
             return
+        from .journal import journals_for
+
         for found in journals_for(self.journal_folder, self.session.track.path):
             if self._journal_result(found) == copy:
                 with contextlib.suppress(OSError):
@@ -205,6 +212,8 @@ class Keeper:
         path = self.session.track.path
         if self.journal_folder is None or not _named(path):
             return []
+        from .journal import journals_for
+
         out = []
         here = as_bytes(self.text())
         for found in journals_for(self.journal_folder, path):
@@ -248,6 +257,8 @@ class Keeper:
             if self.lock.track == s.track.path:
                 return None
             self.lock.release()
+        from .lockfile import TrackLock
+
         self.lock = TrackLock(s.track.path, self.started)
         return self.lock.acquire()
 

@@ -27,7 +27,6 @@ import threading
 import time
 from pathlib import Path
 
-from .journal import private_dir
 from .model.blockfile import dump_bytes
 from .model.save import atomic_write
 
@@ -135,6 +134,8 @@ class Recovery:
         with self._lock:
             if generation != self._generation or self._closed or number <= self._stored:
                 return None
+            from .journal import private_dir  # (json: not needed for the first frame)
+
             private_dir(path.parent)
             # private from its first byte: the temporary is made 0600 before the rename,
             # so the copy never exists empty or readable by others

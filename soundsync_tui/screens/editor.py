@@ -50,8 +50,7 @@ class EditorScreen(Screen):
                 if not shows_images(self):
                     yield Static(key_list(self.session), id="keys")
         yield from layout.band()
-        yield DiagnosticsPanel(id="diagnostics")
-        yield Footer()
+        yield Footer()  # the problems panel goes above it after the first frame
 
     async def reload(self, services) -> None:
         """Edit another session (an opened file, a restored copy) in this screen."""
@@ -66,7 +65,7 @@ class EditorScreen(Screen):
 
     def on_mount(self) -> None:
         self.timeline.focus()
-        self.refresh_diagnostics()
+        self.call_after_refresh(layout.mount_panel, self)  # then the files are checked
         self.playback.start()
         self._fit_layout(self.size.width, self.size.height)
         self.call_after_refresh(layout.mount_images, self)
@@ -151,7 +150,10 @@ class EditorScreen(Screen):
         self.run_worker(work, thread=True, exclusive=True, group="diagnostics")
 
     def _show_diagnostics(self, found) -> None:
-        panel = self.query_one(DiagnosticsPanel)
+        try:
+            panel = self.query_one(DiagnosticsPanel)
+        except NoMatches:  # not mounted yet (layout.mount_panel checks the files again)
+            return
         had = bool(panel.items)
         panel.show(found)
         if bool(panel.items) != had:  # the panel takes rows, or gives them back

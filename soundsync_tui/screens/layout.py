@@ -63,6 +63,22 @@ def band():
         yield Static("", id="keystrip")
 
 
+async def mount_panel(screen) -> None:
+    """The problems panel, mounted after the first frame (above the footer) and
+    hidden until the files are checked, in a worker: it takes rows only when
+    there are problems (the OptionList's CSS, styles and drawing are not
+    needed for the first frame)."""
+    from textual.widgets import Footer
+
+    from ..widgets.diagnostics_panel import DiagnosticsPanel
+
+    panel = DiagnosticsPanel(id="diagnostics")
+    panel.set_class(True, "-empty")
+    panel.set_class(screen.size.height < 20, "-hidden")
+    await screen.mount(panel, before=screen.query_one(Footer))
+    screen.refresh_diagnostics()
+
+
 def shows_images(screen) -> bool:
     """The side panel shows the palette and the preview (else a key list)."""
     return bool(screen.services.images and screen.session.keysets is not None)
@@ -128,10 +144,14 @@ def fit_layout(screen, width: int, height: int) -> None:
     strip.set_class(pose, "-pose")
     if pose:
         _want_pose(screen)
-    panel = screen.query_one(DiagnosticsPanel)
-    panel.set_class(height < 20, "-hidden")
+    try:
+        panel = screen.query_one(DiagnosticsPanel)
+    except NoMatches:  # before the first frame (mount_panel)
+        panel = None
+    else:
+        panel.set_class(height < 20, "-hidden")
     used = 2 + (0 if not narrow else POSE_SIZE[1] if pose else 1)  # bar, footer, band
-    if height >= 20 and panel.items:
+    if height >= 20 and panel is not None and panel.items:
         used += PANEL_ROWS
     shared = height - used - 3  # less the ruler and the mark lane
     timeline = screen.timeline
