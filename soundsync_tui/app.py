@@ -6,6 +6,7 @@ session, the services and the screens."""
 from __future__ import annotations
 
 import asyncio
+import gc
 from collections.abc import Iterable
 
 from textual.app import App, SystemCommand
@@ -65,6 +66,7 @@ class SoundSyncApp(App):
         editor.action_quit_editor()
 
     def on_mount(self) -> None:
+        self.call_after_refresh(gc.enable)  # off for the start-up (cli.py)
         keymap, problems = load_user_keymap(self.services.keymap_file)
         if keymap:
             self.set_keymap(keymap)

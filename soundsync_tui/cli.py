@@ -12,6 +12,7 @@ no traceback.
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import os
 import sys
@@ -106,4 +107,11 @@ def _main(argv: list[str] | None) -> int:
         return 0
     from soundsync_tui.commands import edit_session
 
-    return edit_session.main(argv)
+    # The editor's start-up (Textual's import, the files, the first frame) makes
+    # hundreds of thousands of objects and frees no cycles worth the collector's
+    # passes (~20 ms of them): it is off until the first frame (app.py turns it on)
+    gc.disable()
+    try:
+        return edit_session.main(argv)
+    finally:
+        gc.enable()

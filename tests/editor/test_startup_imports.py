@@ -4,7 +4,8 @@ driver writes the first frame, and the modules and widgets it has by then are
 checked.  The sound, images, audio, recognizers, file formats, dialogs, the
 journal and the lock, and the problems panel all come after that frame; a
 module-level import that brings one of them back fails here (behaviour, not
-timing: bench/ui.py times the start-up)."""
+timing: bench/ui.py times the start-up).  The garbage collector is off until
+the first frame, and on after it."""
 
 from __future__ import annotations
 
@@ -29,19 +30,26 @@ write = linux_driver.LinuxDriver.write
 
 def first_frame(self, data):
     write(self, data)
-    if "frame 0" in data:
+    if "frame 0" in data and not hasattr(first_frame, "seen"):
+        first_frame.seen = True
         modules = sorted(sys.modules)  # (before this report's own json)
-        import json
+        import gc, json
         from textual._context import active_app
-        screen = active_app.get().screen
+        app = active_app.get()
         report = {
             "modules": modules,
-            "widgets": [type(w).__name__ for w in screen.walk_children(with_self=True)],
+            "widgets": [type(w).__name__ for w in app.screen.walk_children(with_self=True)],
             "text": data,
+            "gc_at_first_frame": gc.isenabled(),
         }
-        with open(os.environ["FIRST_FRAME_REPORT"], "w") as f:
-            json.dump(report, f)
-        os._exit(0)
+
+        def later():
+            report["gc_later"] = gc.isenabled()
+            with open(os.environ["FIRST_FRAME_REPORT"], "w") as f:
+                json.dump(report, f)
+            os._exit(0)
+
+        app.set_timer(0.3, later)
 
 linux_driver.LinuxDriver.write = first_frame
 from soundsync_tui.cli import main
@@ -123,3 +131,5 @@ def test_the_first_frame_comes_before_the_heavy_modules_and_the_problems_panel(t
     assert {"InfoBar", "Timeline", "Footer"} <= set(widgets)
     assert "DiagnosticsPanel" not in widgets  # mounted (hidden) after the first frame
     assert "reading the sound" in found["text"]
+    # the collector is off for the start-up (cli.py) and on again after the first frame
+    assert (found["gc_at_first_frame"], found["gc_later"]) == (False, True)
