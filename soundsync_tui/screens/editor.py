@@ -150,14 +150,14 @@ class EditorScreen(Screen):
         self.run_worker(work, thread=True, exclusive=True, group="diagnostics")
 
     def _show_diagnostics(self, found) -> None:
-        try:
+        try:  # (the screen may be going, or recomposed: its next check shows)
             panel = self.query_one(DiagnosticsPanel)
-        except NoMatches:  # not mounted yet (layout.mount_panel checks the files again)
+            had = bool(panel.items)
+            panel.show(found)
+            if bool(panel.items) != had:  # the panel takes rows, or gives them back
+                self._fit_layout(self.size.width, self.size.height)
+        except NoMatches:
             return
-        had = bool(panel.items)
-        panel.show(found)
-        if bool(panel.items) != had:  # the panel takes rows, or gives them back
-            self._fit_layout(self.size.width, self.size.height)
 
     def _ring(self, before: int) -> None:
         if self.session.bells > before:

@@ -67,7 +67,8 @@ async def mount_panel(screen) -> None:
     """The problems panel, mounted after the first frame (above the footer) and
     hidden until the files are checked, in a worker: it takes rows only when
     there are problems (the OptionList's CSS, styles and drawing are not
-    needed for the first frame)."""
+    needed for the first frame).  The check starts first (the panel is in the
+    screen at once, so the result finds it, mounted or about to be)."""
     from textual.widgets import Footer
 
     from ..widgets.diagnostics_panel import DiagnosticsPanel
@@ -75,8 +76,9 @@ async def mount_panel(screen) -> None:
     panel = DiagnosticsPanel(id="diagnostics")
     panel.set_class(True, "-empty")
     panel.set_class(screen.size.height < 20, "-hidden")
-    await screen.mount(panel, before=screen.query_one(Footer))
+    mounted = screen.mount(panel, before=screen.query_one(Footer))
     screen.refresh_diagnostics()
+    await mounted
 
 
 def shows_images(screen) -> bool:

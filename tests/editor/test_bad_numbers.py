@@ -33,6 +33,16 @@ CASES = {
 }
 
 
+async def _checked(pilot) -> DiagnosticsPanel:
+    """The problems panel once the files' check (a worker, after the first frame) is in."""
+    deadline = time.monotonic() + 10
+    while True:
+        await pilot.pause(0.05)
+        panel = pilot.app.screen.query(DiagnosticsPanel)
+        if (panel and panel.first().items) or time.monotonic() > deadline:
+            return pilot.app.screen.query_one(DiagnosticsPanel)
+
+
 @pytest.mark.parametrize("case", list(CASES))
 async def test_editor_reports_and_survives(tones, case):
     (old, new), code, line = CASES[case]
@@ -44,9 +54,8 @@ async def test_editor_reports_and_survives(tones, case):
 
     async def drive():
         async with app.run_test(size=(100, 34)) as pilot:
-            await pilot.pause(0.3)
+            panel = await _checked(pilot)
             s = services.session
-            panel = app.screen.query_one(DiagnosticsPanel)
             found = [d for d in panel.items if d.code == code]
             assert found and found[0].line == line and found[0].column > 1
             assert s.playhead == 0
@@ -89,8 +98,7 @@ async def test_a_sound_name_too_long_for_any_file_system(tones):
     track.write_text(text)
     app, services = make(track)
     async with app.run_test(size=(100, 34)) as pilot:
-        await pilot.pause(0.3)
-        panel = app.screen.query_one(DiagnosticsPanel)
+        panel = await _checked(pilot)
         found = [d for d in panel.items if d.code == "name-too-long"]
         assert found and (found[0].line, found[0].column) == (1, 7)
         await pilot.press("right")
