@@ -14,7 +14,10 @@ or the floor app's counter).
 
     python bench/ui.py [--quick] [--startup-only] [--runs N]
 
-``--startup-only`` stops after (a) (and skips the graphics-query start-ups);
+``--startup-only`` stops after (a) (and skips the graphics-query start-ups),
+and prints each pair's ratio and the CPU time of both processes when they were
+killed at their first frame (``startup_cpu_vs_bare_ratio``: steadier than the
+wall clock on a loaded machine);
 ``--runs N`` sets the number of interleaved start-up pairs (default 11, 3
 with ``--quick``).
 """
@@ -132,12 +135,22 @@ class Pty:
         os.close(self.master)
 
 
-def startup(argv, marker: bytes, cwd=None, env=None) -> float:
+def startup(argv, marker: bytes, cwd=None, env=None, cpu: list | None = None) -> float:
+    """Seconds from the process's start to ``marker`` on its terminal; with
+    ``cpu``, the CPU seconds (user + system) the process had used when it was
+    killed, just after, are appended to it."""
     p = Pty(argv, cwd=cwd, env=env)
     try:
         return p.read_until(marker) - p.t0
     finally:
-        p.close()
+        if cpu is None:
+            p.close()
+        else:
+            p.proc.kill()
+            _, status, usage = os.wait4(p.proc.pid, 0)
+            p.proc.returncode = status
+            os.close(p.master)
+            cpu.append(usage.ru_utime + usage.ru_stime)
 
 
 def key_latency(
@@ -239,23 +252,31 @@ def main() -> int:
         subprocess.run([py, "-m", "compileall", "-q", str(ROOT / "soundsync_tui")], check=True)
         # interleaved, so a change in the machine's load hits both alike
         bare_t, editor_t = [], []
+        bare_cpu, editor_cpu = [], []  # CPU seconds until killed at the first frame
         for _ in range(runs):
-            bare_t.append(startup([py, str(tmp / "bare.py")], b"READY-0"))
+            bare_t.append(startup([py, str(tmp / "bare.py")], b"READY-0", cpu=bare_cpu))
             editor_t.append(
                 startup(
                     [py, "-m", "soundsync_tui", "frog.track", "--no-audio"],
                     b"frame 0",
                     cwd=demo,
                     env=env,
+                    cpu=editor_cpu,
                 )
             )
         bare, editor = statistics.median(bare_t), statistics.median(editor_t)
         if startup_only:
+            # the CPU time is less at the mercy of other processes on a shared
+            # machine; the editor's includes what it did between its first frame
+            # and the kill (a few ms of the work that follows the frame)
+            bare_c, editor_c = statistics.median(bare_cpu), statistics.median(editor_cpu)
             print(f"bare_first_frame_ms {bare * 1000:.0f}")
             print(f"editor_first_frame_ms {editor * 1000:.0f}")
             print(f"startup_vs_bare_ratio {editor / bare:.2f}  (goal <= 1.3)")
             pairs = " ".join(f"{e / b:.2f}" for b, e in zip(bare_t, editor_t, strict=True))
             print(f"pair_ratios {pairs}")
+            print(f"bare_cpu_ms {bare_c * 1000:.0f}  editor_cpu_ms {editor_c * 1000:.0f}")
+            print(f"startup_cpu_vs_bare_ratio {editor_c / bare_c:.2f}")
             return 0
         auto_env = dict(env, SOUNDSYNC_TUI_GRAPHICS="auto")
         auto = statistics.median(
