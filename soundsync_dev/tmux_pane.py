@@ -26,9 +26,15 @@ def wait(predicate, timeout: float = 20.0):
 
 
 class Pane:
-    def __init__(self, cwd, args: list[str], width: int = 120, height: int = 40):
+    def __init__(
+        self, cwd, args: list[str], width: int = 120, height: int = 40, env: dict | None = None
+    ):
+        """``env``: variables set on the editor's command line (a tmux server that
+        is already running gives a new session its own environment, not ours)."""
         self.name = f"sstui-{uuid.uuid4().hex[:8]}"
         editor = " ".join(shlex.quote(a) for a in [sys.executable, "-m", "soundsync_tui", *args])
+        if env:
+            editor = " ".join(f"{k}={shlex.quote(str(v))}" for k, v in env.items()) + " " + editor
         cmd = f"cd {shlex.quote(str(cwd))} && {editor}; echo EDITOR-EXIT $?; sleep 30"
         subprocess.run(
             ["tmux", "new-session", "-d", "-s", self.name, "-x", str(width), "-y", str(height)]

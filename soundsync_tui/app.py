@@ -149,15 +149,12 @@ class SoundSyncApp(App):
         )
 
     def replace_editor(self, services: Services) -> None:
-        """A new editor screen (another file, a restored copy), once the dialog
-        that asked for it is gone."""
-
-        async def swap() -> None:
-            self.services = services
-            editor = next(s for s in self.screen_stack if isinstance(s, EditorScreen))
-            await editor.reload(services)
-
-        self.call_after_refresh(swap)
+        """The editor edits another session (another file, a restored copy) from
+        now on: its widgets take it at once (no recompose), so the next key,
+        typed as the dialog that asked for it goes, reaches the new session."""
+        self.services = services
+        editor = next(s for s in self.screen_stack if isinstance(s, EditorScreen))
+        editor.reload(services)
 
     def _ask_fps(self) -> None:
         from .screens.dialogs import Choice

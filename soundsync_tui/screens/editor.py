@@ -53,23 +53,31 @@ class EditorScreen(Screen):
         yield DiagnosticsPanel(id="diagnostics")
         yield Footer()
 
-    async def reload(self, services) -> None:
-        """Edit another session (an opened file, a restored copy) in this screen."""
-        self.playback.close()
+    def reload(self, services) -> None:
+        """Edit another session (an opened file, a restored copy) in this screen.
+        The widgets take it in place (``layout.take_session``), never recomposed:
+        a key typed right after reaches the new session."""
+        self.playback.close()  # a closed playback never touches the screen again
         self.services = services
         self.session = services.session
         self.view = services.viewport
         self.playback = Playback(services, self)
-        self.images_mounted = False
-        await self.recompose()
-        self.on_mount()
+        self.pending_mark, self._before = False, None
+        layout.take_session(self)
+        self._start()
 
     def on_mount(self) -> None:
+        self._start(mount=True)
+
+    def _start(self, mount: bool = False) -> None:
+        """A session starts in this screen: at mount, and at each reload (which
+        mounts the images itself)."""
         self.timeline.focus()
         self.refresh_diagnostics()
         self.playback.start()
         self._fit_layout(self.size.width, self.size.height)
-        self.call_after_refresh(layout.mount_images, self)
+        if mount:
+            self.call_after_refresh(layout.mount_images, self)
         self.call_after_refresh(self.app.guard_files, self)  # lock, journals, changes on disk
 
     def on_resize(self, event: events.Resize) -> None:
@@ -138,7 +146,7 @@ class EditorScreen(Screen):
         """Check the files as they are now: the text is taken here, read and
         checked again in a worker (a long track takes a while)."""
         self._diag_timer = None
-        snapshot = self.session.snapshot(self.services.keeper.text())  # not a whole dump
+        self._diag_of = snapshot = self.session.snapshot(self.services.keeper.text())
         project = self.session.project
         app = self.app
 
@@ -146,11 +154,13 @@ class EditorScreen(Screen):
             from ..session import diagnostics_of
 
             found = diagnostics_of(snapshot, project)
-            app.call_from_thread(self._show_diagnostics, found)
+            app.call_from_thread(self._show_diagnostics, found, snapshot)
 
         self.run_worker(work, thread=True, exclusive=True, group="diagnostics")
 
-    def _show_diagnostics(self, found) -> None:
+    def _show_diagnostics(self, found, snapshot) -> None:
+        if snapshot is not self._diag_of:  # an older check (of another session, say)
+            return
         panel = self.query_one(DiagnosticsPanel)
         had = bool(panel.items)
         panel.show(found)

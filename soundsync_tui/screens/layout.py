@@ -85,6 +85,38 @@ def mount_images(screen) -> None:
     screen.call_after_refresh(show_pose, screen, screen.session, screen.session.playhead)
 
 
+def take_session(screen) -> None:
+    """The screen's widgets take its new session and view (EditorScreen.reload)
+    without a recompose, so that the focused timeline and the key bindings stay
+    and a key typed meanwhile reaches the new session: the information bar and
+    the timeline in place; the side panel's and the band's widgets of the old
+    session go, and the key list or the images (``mount_images``) come for the
+    new one once they are gone (the same ids are mounted again)."""
+    from ..widgets.infobar import InfoBar
+    from .side import key_list
+
+    info = screen.query_one(InfoBar)
+    info.session, info.view = screen.session, screen.view
+    screen.timeline.show_session(screen.session, screen.view)
+    screen.images_mounted = False
+    screen.sessions_taken = taken = getattr(screen, "sessions_taken", 0) + 1
+    side = screen.query_one("#side")
+    side.remove_class("-images")
+    gone = [side.remove_children(), screen.query_one("#pose-box").remove_children()]
+
+    async def remount() -> None:
+        for removal in gone:
+            await removal
+        if taken != screen.sessions_taken or screen._pruning:  # a newer one, or the app ends
+            return
+        if shows_images(screen):
+            mount_images(screen)
+        else:
+            await side.mount(Static(key_list(screen.session), id="keys"))
+
+    screen.call_next(remount)
+
+
 def _want_pose(screen) -> None:
     """Mount the narrow layout's pose picture, once, when it is wanted."""
     box = screen.query_one("#pose-box")

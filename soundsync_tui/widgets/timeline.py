@@ -120,6 +120,16 @@ class Timeline(Widget, can_focus=True):
         self._frame: _Frame | None = None
         self._drag_from: tuple[int, int | None, bool, bool] | None = None
 
+    def show_session(self, session, viewport) -> None:
+        """Draw another session (EditorScreen.reload: an opened file, a restored
+        copy) in this widget, fitted to its width; the waveform comes with its playback."""
+        self.session, self.view = session, viewport
+        self.wave_columns, self.wave_status, self._rows = None, "no sound", None
+        self._last = (None, None, None)
+        viewport.resize(self.time_width(), session.length)
+        self.refresh_all()
+        self.refresh(layout=True)
+
     # -- layout --------------------------------------------------------------
     def rows(self) -> list[RowKind]:
         key = (self.wave_height, self.curve_rows, len(self.session.lane_names))

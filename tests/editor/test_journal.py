@@ -151,8 +151,7 @@ async def test_a_gone_editors_journal_is_offered_and_restored(demo):
         assert services.session.dirty and demo.read_bytes() == original
         assert not left.exists()  # this editor's now (in its own journal)
         assert len(read_journal(services.keeper.journal.path).hunks) == 2
-        await pilot.pause(0.2)
-        await pilot.press("ctrl+s")
+        await pilot.press("ctrl+s")  # at once (test_reload_keys.py)
         assert await _until(pilot, lambda: b"event 1 closed" in demo.read_bytes())
     data = demo.read_bytes()
     assert b"event 1 closed flat 1.0" in data and b"event 3 closed flat 1.0" in data

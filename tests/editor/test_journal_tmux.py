@@ -49,13 +49,6 @@ def _kill_9(name):
     return pid
 
 
-def _settled(name, quiet=0.5):
-    """The screen has not changed for ``quiet`` seconds."""
-    before = _screen(name)
-    time.sleep(quiet)
-    return _screen(name) == before
-
-
 def _restore_journal_and_save(track, state, count):
     name = _start(track, state)
     try:
@@ -64,10 +57,7 @@ def _restore_journal_and_save(track, state, count):
         _keys(name, "Enter")  # Restore
         restored = f"restored {count} edit{'s' if count != 1 else ''} "
         assert _wait(lambda: restored in _screen(name)), _screen(name)
-        # the restore recomposes the editor; a key sent while it does can be lost
-        # (a known gap, see the closing note): save once the screen has settled
-        assert _wait(lambda: _settled(name)), _screen(name)
-        _keys(name, "C-s")
+        _keys(name, "C-s")  # at once: the editor takes the restored session in place
         assert _wait(lambda: "saved frog.track" in _screen(name)), _screen(name)
     finally:
         subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True)

@@ -164,7 +164,7 @@ async def test_a_closed_playback_never_touches_the_screen_again(demo):
         editor = app.screen
         old = editor.playback
         source, pyramid, samples = old.source, old.pyramid, old._samples
-        await editor.reload(services)
+        editor.reload(services)
         await _ready(pilot)
         assert editor.playback is not old
         old.status.wave_status = "stale"
