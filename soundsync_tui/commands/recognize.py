@@ -111,12 +111,16 @@ def add_arguments(parser) -> None:
 
 
 def _text_for(sound: Path, text: str | None, many: bool) -> str | None:
+    """The transcript file of ``sound`` (read in the batch by the editor's reader,
+    recognizers/transcript.py): --text, a file of --text's folder, or SOUND-STEM.txt."""
+    from soundsync_tui.recognizers.transcript import beside
+
     if text is None:
-        candidate = sound.with_suffix(".txt")
+        candidate = beside(sound)
         return str(candidate) if candidate.is_file() else None
     p = Path(text)
     if p.is_dir():
-        return str(p / (sound.stem + ".txt"))
+        return str(p / beside(sound).name)
     if many:
         raise UsageError("with several sounds, --text must be a folder of SOUND-STEM.txt files")
     return str(p)

@@ -168,6 +168,7 @@ def _run(job: BatchJob) -> Outcome:
 
     from .base import RecognizerError
     from .request import Request
+    from .transcript import TranscriptError, read_transcript
 
     name = Path(job.sound).name
     if not name.isprintable() or any(c.isspace() for c in name):
@@ -178,12 +179,10 @@ def _run(job: BatchJob) -> Outcome:
         )
     text = None
     if job.text_path is not None:
-        try:
-            text = Path(job.text_path).read_text(encoding="utf-8", errors="replace")
-        except OSError as exc:
-            return Outcome(
-                False, f"{shown(job.text_path)}: error: cannot read the text: {shown(exc.strerror)}"
-            )
+        try:  # the editor's reader too: the same messages
+            text = read_transcript(job.text_path)
+        except TranscriptError as exc:
+            return Outcome(False, f"{shown(job.sound)}: error: {exc}")
     t0 = time.perf_counter()
     request = Request(job.name, job.settings, job.links, job.sound, None, job.fps, text)
     try:

@@ -18,7 +18,6 @@ replaced.
 from __future__ import annotations
 
 import math
-import os
 import threading
 
 from rich.text import Text
@@ -40,7 +39,7 @@ from ..recognizers.request import Request, RequestError
 from . import transcript
 from .links import LinkDialog, target_image
 from .recognize_settings import RecognizerState, SettingsPane, load_state
-from .transcript import NotText, TranscriptPrompt, read_transcript
+from .transcript import TranscriptError, TranscriptPrompt, offer_to_keep, read_beside
 
 MODES = ("replace", "merge")
 
@@ -89,6 +88,8 @@ class RecognizeScreen(ModalScreen):
         self.worker: Worker | None = None
         self.job: Request | None = None  # the run going on (or last started)
         self.texts: dict[str, str] = {}  # its settings as the keyset file keeps them
+        self.raw_text: dict[str, str] = {}  # the spoken text as shown -> as the file has it
+        self.beside_text: str | None = None  # the words of SOUND-STEM.txt, when offered
         self.cancel_event = threading.Event()
         self.fraction = 0.0
         self.message_text = Text()
@@ -173,17 +174,29 @@ class RecognizeScreen(ModalScreen):
         return 0, max(self.sound_frames - 1, 0)
 
     def _default_text(self) -> str:
-        """The text last given for the sound in this editor, else the transcript
-        beside it (SOUND-STEM.txt), when there is one."""
+        """The text last given for the sound in this editor (typed or picked, here
+        or in the prompt), else the transcript beside it (SOUND-STEM.txt), when
+        there is one; as the field shows it (:meth:`spoken_text` gives it raw)."""
         path = self.services.sound_path
         if path is None:
             return ""
-        if os.path.abspath(path) in transcript.given:
-            return transcript.given[os.path.abspath(path)]
-        try:
-            return read_transcript(path.with_suffix(".txt"))
-        except NotText:
-            return ""
+        text = transcript.remembered(path)
+        if text is None:
+            try:
+                text = self.beside_text = read_beside(path)
+            except TranscriptError:
+                return ""
+        return self._shown_text(text)
+
+    def _shown_text(self, text: str) -> str:
+        self.raw_text[shown(text)] = text
+        return shown(text)
+
+    def spoken_text(self) -> str | None:
+        """The spoken-text field's words for the recognizer: a file's raw text
+        while the field shows it unchanged (escaped only for display)."""
+        value = " ".join(self.query_one("#text", Input).value.split())
+        return self.raw_text.get(value, value) or None
 
     def _notes_text(self) -> Text:
         return Text("\n".join(shown(n) for n in self.not_installed))
@@ -378,7 +391,7 @@ class RecognizeScreen(ModalScreen):
             self.services.sound_path,
             self.frame_range(),
             self.session.fps,
-            self.query_one("#text", Input).value or None,
+            self.spoken_text(),
             str(self.query_one("#mode", Select).value),
             registry=self.registry,
         )
@@ -399,6 +412,8 @@ class RecognizeScreen(ModalScreen):
             return
         _, self.texts, _ = self.settings()  # what the keyset file keeps of the run
         request = self.job = self.request()
+        if request.text != self.beside_text:  # typed or picked, here or in the prompt
+            transcript.remember(self.services.sound_path, request.text or "")
         start, end = request.span
         cancel = self.cancel_event = threading.Event()
         self.fraction = 0.0
@@ -473,7 +488,9 @@ class RecognizeScreen(ModalScreen):
         except (RecognizerError, ValueError) as exc:  # EditError is a ValueError
             self.say(str(exc))
             return
-        self.dismiss((Compound([config, events], label=label), True))
+        result = (Compound([config, events], label=label), True)
+        # a typed or picked text: offer to keep it beside the sound (asked)
+        offer_to_keep(self, self.services.sound_path, request.text, lambda: self.dismiss(result))
 
     def ask_text(self) -> None:
         """The chosen recognizer needs the spoken text: ask for it (typed or a
@@ -485,7 +502,7 @@ class RecognizeScreen(ModalScreen):
                 self.say("no spoken text: nothing was run")
                 self.query_one("#run", Button).focus()
                 return
-            field.value = text
+            field.value = self._shown_text(text)
             field.cursor_position = 0
             self.action_run()
 

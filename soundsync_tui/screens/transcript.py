@@ -4,9 +4,12 @@ transcript file (the ctrl+o file picker, every file shown); Enter runs, Escape
 goes back to the recognizer screen with nothing run.
 
 It dismisses with the text (one line, its words separated by single spaces) or
-None; the text is kept in :data:`given` for the sound's next runs.  File text is untrusted: it is read through :func:`read_transcript`
-(control characters escaped by :func:`~soundsync_tui.model.text.shown`) and
-shown as plain Rich ``Text``.
+None; the recognizer screen runs it, and keeps a text typed or picked (there or
+in its own field) in :data:`given` for the sound's next runs.  File text
+is untrusted: it is read by the core's
+:func:`~soundsync_tui.recognizers.transcript.read_transcript` (the same reader
+and messages as the command line's), shown escaped (``shown``) as plain Rich
+``Text``, and handed to the recognizer raw (:attr:`TranscriptPrompt.raw`).
 """
 
 from __future__ import annotations
@@ -22,39 +25,29 @@ from textual.screen import ModalScreen
 from textual.widgets import Button, Input, Label, Static
 
 from ..model.text import shown
+from ..recognizers.transcript import LONGEST, TranscriptError, beside, read_transcript
 from .file_picker import FilePicker
 
-LONGEST = 65536  # characters read of a transcript: a transcript, not a book
-
-# the text given in the prompt for each sound (by absolute path), while the editor
-# runs: the spoken text of the next runs on that sound, before its SOUND-STEM.txt
+# the text given for each sound (by absolute path), typed or picked, in the prompt
+# or the recognizer screen's field, while the editor runs: the spoken text of the
+# next runs on that sound, before its SOUND-STEM.txt
 given: dict[str, str] = {}
 
 
-class NotText(ValueError):
-    """A file that is not a transcript (binary, unreadable)."""
+def remember(sound: Path | None, text: str) -> None:
+    """``text`` is the spoken text of the next runs on ``sound`` (while the editor runs)."""
+    if sound is not None and text:
+        given[os.path.abspath(sound)] = text
 
 
-def read_transcript(path: str | os.PathLike) -> str:
-    """The words of the text file ``path`` on one line, single-spaced (the first
-    :data:`LONGEST` characters, undecodable bytes replaced, control characters
-    escaped).
+def remembered(sound: Path | None) -> str | None:
+    return given.get(os.path.abspath(sound)) if sound is not None else None
 
-    Raises
-    ------
-    NotText
-        When the file cannot be read or holds NUL bytes (a sound, an image...).
-    """
-    try:
-        with open(path, "rb") as f:
-            data = f.read(LONGEST * 4)
-    except OSError as exc:
-        raise NotText(
-            f"cannot read {shown(Path(path).name)}: {shown(exc.strerror or exc)}"
-        ) from exc
-    if b"\0" in data:
-        raise NotText(f"{shown(Path(path).name)} is not a text file")
-    return shown(" ".join(data.decode("utf-8", errors="replace")[:LONGEST].split()))
+
+def read_beside(sound: Path) -> str:
+    """SOUND-STEM.txt's words (raw), named by its file name in the messages."""
+    path = beside(sound)
+    return read_transcript(path, name=path.name, longest=LONGEST)
 
 
 class TranscriptPrompt(ModalScreen):
@@ -82,23 +75,33 @@ class TranscriptPrompt(ModalScreen):
         super().__init__()
         self.recognizer, self.sound, self.ascii = recognizer, sound, ascii_only
         self.value = ""  # the field's first text: the transcript beside the sound
+        self.raw: dict[str, str] = {}  # the text shown in the field -> the file's own
         self.why = self._why()
 
     def _why(self) -> str:
         """What was looked for beside the sound (and what was found there)."""
         if self.sound is None:
             return "Type the words, or pick a transcript file."
-        beside = self.sound.with_suffix(".txt")
-        names = (shown(self.sound.name, 30), shown(beside.name, 30))
-        if not beside.exists():
+        names = (shown(self.sound.name, 30), shown(beside(self.sound).name, 30))
+        if not beside(self.sound).exists():
             return f"{names[0]} has no {names[1]} beside it. Type the words, or pick a file."
         try:
-            self.value = read_transcript(beside)
-        except NotText as exc:
+            self.value = self._shown(read_beside(self.sound))
+        except TranscriptError as exc:
             return f"{exc}. Type the words, or pick a file."
         if self.value:
             return f"The words of {names[1]} beside the sound: edit them, or pick a file."
         return f"{names[1]} beside {names[0]} is empty. Type the words, or pick a file."
+
+    def _shown(self, text: str) -> str:
+        """``text`` (a file's) as the field shows it; :meth:`spoken` gives it back raw."""
+        self.raw[shown(text)] = text
+        return shown(text)
+
+    def spoken(self) -> str:
+        """The field's words: a file's raw text while the field shows it unchanged."""
+        value = " ".join(self.query_one("#transcript", Input).value.split())
+        return self.raw.get(value, value)
 
     def compose(self) -> ComposeResult:
         dots = "..." if self.ascii else "…"
@@ -123,13 +126,11 @@ class TranscriptPrompt(ModalScreen):
 
     # -- actions -----------------------------------------------------------------------
     def action_run(self) -> None:
-        text = " ".join(self.query_one("#transcript", Input).value.split())
+        text = self.spoken()
         if not text:
             self.say("type the words first, or pick a transcript file (ctrl+o)")
             return
-        if self.sound is not None:
-            given[os.path.abspath(self.sound)] = text
-        self.dismiss(text)
+        self.dismiss(text)  # remembered by the recognizer screen's run (``remember``)
 
     def action_cancel(self) -> None:
         self.dismiss(None)
@@ -152,14 +153,14 @@ class TranscriptPrompt(ModalScreen):
             return
         name = shown(Path(path).name, 40)
         try:
-            text = read_transcript(path)
-        except NotText as exc:
+            text = read_transcript(path, name=Path(path).name, longest=LONGEST)
+        except TranscriptError as exc:
             self.say(str(exc))
             return
         if not text:
             self.say(f"{name} is empty")
             return
-        field.value = text
+        field.value = self._shown(text)
         field.cursor_position = 0
         n = len(text.split())
         self.say(f"read {n} word{'s' if n != 1 else ''} from {name}: enter runs")
@@ -174,3 +175,53 @@ class TranscriptPrompt(ModalScreen):
         if action is not None:
             event.stop()
             action()
+
+
+def offer_to_keep(screen, sound: Path | None, text: str | None, then) -> None:
+    """A run on a text typed or picked (not the words of SOUND-STEM.txt beside the
+    sound): ask whether to save it there, where the command line and the editor
+    look for it; a file there is replaced only when the answer says so.  ``then()``
+    runs after the answer (at once when there is nothing to ask)."""
+    from .dialogs import Choice
+
+    if not text or sound is None:
+        then()
+        return
+    path = beside(sound)
+    exists = os.path.lexists(path)
+    if exists:
+        try:
+            if read_beside(sound) == text:
+                then()
+                return
+        except TranscriptError:
+            pass  # not a transcript: other words all the same
+    name, of = shown(path.name, 30), shown(Path(sound).name, 30)
+    if exists:
+        question = f"{name} beside {of} holds other words. Replace it with this run's spoken text?"
+        choices = [("keep", f"Keep {name}"), ("save", f"Replace {name}")]
+    else:
+        question = (
+            f"Save this run's spoken text as {name} beside {of}? The command line and "
+            "the editor read it from there."
+        )
+        choices = [("save", f"Save {name}"), ("keep", "Don't save")]
+
+    def done(choice) -> None:
+        if choice == "save":
+            _save(screen, path, text)
+        then()
+
+    screen.app.push_screen(Choice(question, choices), done)
+
+
+def _save(screen, path: Path, text: str) -> None:
+    from ..model.save import atomic_write
+
+    try:
+        atomic_write(path, (text + "\n").encode("utf-8"))
+    except OSError as exc:  # SaveRefused (read-only) is an OSError
+        message = f"{path.name} not saved: {exc.strerror or exc}"
+        screen.app.notify(shown(message), severity="error", markup=False)
+        return
+    screen.app.notify(shown(f"saved the spoken text as {path.name}"), markup=False)

@@ -9,7 +9,7 @@ from __future__ import annotations
 from textual.widgets import Input
 
 from soundsync_tui.screens.file_picker import FilePicker
-from soundsync_tui.screens.transcript import TranscriptPrompt, read_transcript
+from soundsync_tui.screens.transcript import TranscriptPrompt
 from tests.editor.conftest import make
 from tests.editor.test_recognize_screen import events, open_screen
 
@@ -57,6 +57,12 @@ def _check_applied(app, s, before):
     assert len(marks) >= 6 and marks[0][1] == "R" and marks[-1][0] > 40
 
 
+def _offered(app, question):
+    """The question that offers to keep the run's text beside the sound."""
+    assert type(app.screen).__name__ == "Choice", type(app.screen).__name__
+    assert question in str(app.screen.query_one("Label").render())
+
+
 async def _beside(shipped):
     """What the screen proposes with frog.txt beside the sound (no prompt)."""
     app, services = make(shipped / "frog.track", "--no-images")
@@ -85,6 +91,12 @@ async def test_typed_text_runs_the_dialog_recognizer(shipped):
         assert app.screen is prompt and "type the words first" in _screen_text(app)
         await pilot.press(*[KEYS.get(c, c) for c in LINE], "enter")
         await _settle(pilot)
+        beside = shipped / "sound" / "frog.txt"
+        _offered(app, "Save this run's spoken text as frog.txt beside frog.wav?")
+        assert not beside.exists()  # asked first
+        await pilot.press("enter")  # Save frog.txt
+        await _settle(pilot)
+        assert beside.read_text() == LINE + "\n"  # where the command line looks
         _check_applied(app, s, before)
         assert _result(s.track) == expected  # the same run as with frog.txt beside it
         await pilot.press("u")  # one undo
@@ -122,8 +134,15 @@ async def test_picked_file_runs_the_dialog_recognizer(shipped, tmp_path):
         assert _result(s.track) == before
         await pilot.press("enter")
         await _settle(pilot)
+        _offered(app, "Save this run's spoken text as frog.txt beside frog.wav?")
+        await pilot.click("#keep")  # Don't save
+        await _settle(pilot)
+        assert not (shipped / "sound" / "frog.txt").exists()
         _check_applied(app, s, before)
         assert _result(s.track) == expected
+        # the picked text is the spoken text of the next run on this sound
+        again = await open_screen(pilot, "dialog")
+        assert again.query_one("#text", Input).value == LINE
 
 
 async def test_escape_runs_nothing_and_a_sound_picked_is_refused(shipped):
@@ -178,10 +197,48 @@ async def test_the_transcript_beside_the_sound_is_offered_in_the_prompt(shipped)
             assert app.screen is screen and not services.session.dirty
 
 
-def test_read_transcript_is_one_escaped_line(tmp_path):
-    p = tmp_path / "t.txt"
-    p.write_bytes(b"  Ribbit.\r\n I am\tthe \x1b]2;frog\x07\xff\n")
-    assert read_transcript(p) == "Ribbit. I am the \\x1b]2;frog\\x07\ufffd"
+HOSTILE = "Ribbit. I am the \x1b]2;frog\x07 frog"  # a title-setting escape in the words
+
+
+async def test_the_recognizer_gets_the_raw_text_and_the_field_shows_it_escaped(shipped):
+    """frog.txt's words go to the recognizer as the file has them (the reader is
+    tests/recognizers/test_transcript_reader.py's); the field shows them escaped.
+    Text typed over them is what is run."""
+    (shipped / "sound" / "frog.txt").write_bytes(b"  Ribbit. I am\tthe \x1b]2;frog\x07 frog\n")
+    app, _ = make(shipped / "frog.track", "--no-images")
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(pilot)
+        screen = await open_screen(pilot, "dialog")
+        field = screen.query_one("#text", Input)
+        assert field.value == "Ribbit. I am the \\x1b]2;frog\\x07 frog"  # shown escaped
+        assert "\x1b" not in _screen_text(app)
+        assert screen.request().text == HOSTILE  # raw to the recognizer
+        field.value = "Ribbit x1b"  # typed: taken as typed
+        assert screen.request().text == "Ribbit x1b"
+
+
+async def test_a_picked_file_that_is_not_utf8_is_named_with_line_and_column(shipped, tmp_path):
+    (shipped / "sound" / "frog.txt").unlink()
+    bad = tmp_path / "words.txt"
+    bad.write_bytes(b"Ribbit.\nI am \xff the frog\n")
+    good = tmp_path / "good.txt"
+    good.write_bytes(HOSTILE.encode() + b"\n")
+    app, _ = make(shipped / "frog.track", "--no-images")
+    async with app.run_test(size=(120, 40)) as pilot:
+        _, prompt = await _run_to_prompt(pilot)
+        prompt._picked(str(bad))
+        await pilot.pause()
+        message = "words.txt:2:6: bytes that are not UTF-8 (ff); save it as UTF-8"
+        assert message in str(prompt.query_one("#status").render())
+        assert prompt.spoken() == ""
+        prompt._picked(str(good))
+        await pilot.pause()
+        assert prompt.query_one("#transcript", Input).value == HOSTILE.replace(
+            "\x1b", "\\x1b"
+        ).replace("\x07", "\\x07")
+        assert prompt.spoken() == HOSTILE  # what Run hands on
+        await pilot.press("escape")
+        await _settle(pilot)
 
 
 # -- snapshots (stored under tests/snapshots/editor/ by tests/editor/conftest.py) -----
@@ -245,3 +302,31 @@ async def test_ascii_one_line_fields_show_their_text(demo):
         assert f"spoken text {LINE}" in text
         assert "silence_db      -38" in text and "language_weight 0.8" in text
         assert screen.query_one("#text", Input).size.height == 1
+
+
+async def test_text_typed_in_the_field_is_remembered_and_replaces_frog_txt_only_if_asked(
+    shipped,
+):
+    """The recognizer screen's own spoken-text field: the text typed there is the
+    next runs' text (as the prompt's is), and frog.txt with other words beside
+    the sound is replaced only when the answer says so."""
+    beside = shipped / "sound" / "frog.txt"
+    beside.write_text("Ribbit.\n")
+    app, services = make(shipped / "frog.track", "--no-images")
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(pilot)
+        screen = await open_screen(pilot, "dialog")
+        field = screen.query_one("#text", Input)
+        assert field.value == "Ribbit."
+        field.value = LINE  # typed over frog.txt's words
+        await pilot.press("ctrl+r")
+        await _settle(pilot)
+        _offered(app, "frog.txt beside frog.wav holds other words. Replace it")
+        assert beside.read_text() == "Ribbit.\n"  # never replaced without asking
+        await pilot.click("#save")  # Replace frog.txt
+        await _settle(pilot)
+        assert beside.read_text() == LINE + "\n"
+        assert type(app.screen).__name__ == "EditorScreen" and services.session.dirty
+        beside.write_text("Ribbit.\n")  # changed again behind the editor's back
+        again = await open_screen(pilot, "dialog")
+        assert again.query_one("#text", Input).value == LINE  # the text typed, remembered

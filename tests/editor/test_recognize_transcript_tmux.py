@@ -1,7 +1,7 @@
 """End to end in a real terminal: the dialog recognizer run in the editor on the
 demo's sound with no transcript beside it asks for the words; they are typed
-into the prompt, the run is applied, saved, and on disk (tmux send-keys and
-capture-pane, the real dialog recognizer)."""
+into the prompt, the run is applied, saved, and on disk, and the words saved
+as frog.txt when asked (tmux send-keys and capture-pane, the real dialog recognizer)."""
 
 from __future__ import annotations
 
@@ -38,7 +38,11 @@ def test_type_the_transcript_in_the_prompt_in_tmux(shipped):
         keys(LINE, literal=True)
         assert wait(lambda: "night long." in screen()), screen()
         keys("Enter")
-        assert wait(lambda: "recognize dialog" in screen(), 120), screen()
+        # the run done, the typed words are offered a place beside the sound
+        assert wait(lambda: "Save frog.txt" in screen(), 120), screen()
+        assert not (shipped / "sound" / "frog.txt").exists()
+        keys("Enter")  # Save frog.txt
+        assert wait(lambda: "recognize dialog" in screen(), 20), screen()
         assert "[+]" in screen()
         keys("C-s")
         assert wait(lambda: "saved frog.track" in screen()), screen()
@@ -51,3 +55,4 @@ def test_type_the_transcript_in_the_prompt_in_tmux(shipped):
     initials = iter("RIatfaIsanl")
     assert len(marks) >= 6 and marks[0] == ("0", "R")
     assert all(ch in initials for _, ch in marks)  # the typed words' initials, in order
+    assert (shipped / "sound" / "frog.txt").read_text() == LINE + "\n"
