@@ -43,12 +43,24 @@ class Pane:
             env=dict(os.environ, TERM="xterm-256color"),
         )
 
+    @classmethod
+    def of(cls, name: str) -> Pane:
+        """The pane of the tmux session ``name``, started otherwise (a shell, say)."""
+        pane = cls.__new__(cls)
+        pane.name = name
+        return pane
+
     def screen(self, escapes: bool = False) -> str:
         args = ["tmux", "capture-pane", "-p", "-t", self.name] + (["-e"] if escapes else [])
         return subprocess.run(args, capture_output=True, text=True).stdout
 
     def lines(self, escapes: bool = False) -> list[str]:
         return self.screen(escapes).splitlines()
+
+    def display(self, fmt: str) -> str:
+        """A tmux format of the pane (``#{pane_title}``), as tmux prints it."""
+        args = ["tmux", "display-message", "-p", "-t", self.name, fmt]
+        return subprocess.run(args, capture_output=True, text=True).stdout
 
     def keys(self, *k: str, literal: bool = False) -> None:
         flags = ["-l"] if literal else []

@@ -20,14 +20,9 @@ The last test runs the editor in tmux: the window title stays the pane's own.
 from __future__ import annotations
 
 import io
-import os
 import re
-import shlex
 import shutil
-import subprocess
-import sys
 import time
-import uuid
 from importlib.metadata import EntryPoint
 
 import pytest
@@ -36,6 +31,7 @@ from textual import events
 from textual.app import _character_to_key
 from textual.widgets import OptionList
 
+from soundsync_dev.tmux_pane import Pane, wait
 from soundsync_tui.model.text import shown
 from soundsync_tui.recognizers.base import FloatSetting, OptionSetting, Spec, Target
 from soundsync_tui.recognizers.registry import GROUP, Registry
@@ -304,16 +300,6 @@ async def test_the_m_key_refuses_a_combining_accent_with_the_models_message(demo
 # -- a real terminal -------------------------------------------------------------------
 
 
-def _wait(predicate, timeout=20.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    return predicate()
-
-
 @pytest.mark.skipif(shutil.which("tmux") is None, reason="tmux is not installed")
 def test_a_hostile_sound_line_does_not_retitle_the_terminal(tmp_path, monkeypatch):
     """In tmux, the track whose sound line sets the window title: the pane keeps
@@ -321,39 +307,19 @@ def test_a_hostile_sound_line_does_not_retitle_the_terminal(tmp_path, monkeypatc
     images: the graphics-protocol probe retitles a tmux pane by itself, issue 10.)"""
     track = copy_demo(tmp_path / "frog")
     track.write_text(CLASSIC_TRACK.read_text().replace("sound frog.wav", f"sound {TITLE}.aiff"))
-    session = f"sstui-{uuid.uuid4().hex[:8]}"
-    env = dict(
-        os.environ,
-        TERM="xterm-256color",
-        SOUNDSYNC_TUI_STATE=str(tmp_path / "state"),
-        XDG_CONFIG_HOME=str(tmp_path / "config"),
-        XDG_CACHE_HOME=str(tmp_path / "cache"),
-    )
-    cmd = (
-        f"cd {shlex.quote(str(track.parent))} && {shlex.quote(sys.executable)} -m soundsync_tui "
-        f"frog.track --no-audio --no-images; echo EDITOR-EXIT $?; sleep 30"
-    )
-    subprocess.run(
-        ["tmux", "new-session", "-d", "-s", session, "-x", "160", "-y", "45", cmd],
-        check=True,
-        env=env,
-    )
-
-    def tmux(*args):
-        return subprocess.run(["tmux", *args], capture_output=True, text=True).stdout
-
-    def screen():
-        return tmux("capture-pane", "-p", "-t", session)
-
-    try:
-        title = tmux("display", "-p", "-t", session, "#{pane_title}")
+    env = {
+        "SOUNDSYNC_TUI_STATE": tmp_path / "state",
+        "XDG_CONFIG_HOME": tmp_path / "config",
+        "XDG_CACHE_HOME": tmp_path / "cache",
+    }
+    args = ["frog.track", "--no-audio", "--no-images"]
+    with Pane(track.parent, args, 160, 45, env=env) as pane:
+        title = pane.display("#{pane_title}")
         status = f"sound file {shown(TITLE)}.aiff not found"
-        assert _wait(lambda: status in screen() and "frame 0" in screen()), screen()
+        assert wait(lambda: status in pane.screen() and "frame 0" in pane.screen()), pane.screen()
         time.sleep(0.5)  # anything the editor still writes reaches the pane
-        after = tmux("display", "-p", "-t", session, "#{pane_title}")
+        after = pane.display("#{pane_title}")
         assert "PWNED" not in after and after == title
-        subprocess.run(["tmux", "send-keys", "-t", session, "q"], check=True)
-        assert _wait(lambda: "EDITOR-EXIT 0" in screen()), screen()
-        assert "PWNED" not in tmux("display", "-p", "-t", session, "#{pane_title}")
-    finally:
-        subprocess.run(["tmux", "kill-session", "-t", session], capture_output=True)
+        pane.keys("q")
+        assert wait(lambda: "EDITOR-EXIT 0" in pane.screen()), pane.screen()
+        assert "PWNED" not in pane.display("#{pane_title}")

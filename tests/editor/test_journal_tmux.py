@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import os
 import signal
-import subprocess
 import time
 
 import pytest
@@ -42,25 +41,25 @@ def _edits(count):
     return f"{count} unsaved edit{'s' if count != 1 else ''} of frog.track"
 
 
-def _kill_9(name):
-    pid = _editor_pid(name)
+def _kill_9(pane):
+    pid = _editor_pid(pane)
     os.kill(pid, signal.SIGKILL)
     assert _wait(lambda: _gone(pid), 10)
     return pid
 
 
 def _restore_journal_and_save(track, state, count):
-    name = _start(track, state)
+    pane = _start(track, state)
     try:
-        assert _wait(lambda: "from an editor that stopped at" in _screen(name)), _screen(name)
-        assert _edits(count) in _screen(name)
-        _keys(name, "Enter")  # Restore
+        assert _wait(lambda: "from an editor that stopped at" in _screen(pane)), _screen(pane)
+        assert _edits(count) in _screen(pane)
+        _keys(pane, "Enter")  # Restore
         restored = f"restored {count} edit{'s' if count != 1 else ''} "
-        assert _wait(lambda: restored in _screen(name)), _screen(name)
-        _keys(name, "C-s")  # at once: the editor takes the restored session in place
-        assert _wait(lambda: "saved frog.track" in _screen(name)), _screen(name)
+        assert _wait(lambda: restored in _screen(pane)), _screen(pane)
+        _keys(pane, "C-s")  # at once: the editor takes the restored session in place
+        assert _wait(lambda: "saved frog.track" in _screen(pane)), _screen(pane)
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True)
+        pane.close()
 
 
 def test_kill_9_after_40_edits_loses_at_most_the_last_second(demo, tmp_path):
@@ -69,17 +68,17 @@ def test_kill_9_after_40_edits_loses_at_most_the_last_second(demo, tmp_path):
     original = demo.read_bytes()
     expected, changed = _expected_on(original, tmp_path / "expected", range(1, EDITS + 1))
     assert changed == EDITS - 2  # frames 9 and 40 hold that key already
-    name = _start(demo, state)
+    pane = _start(demo, state)
     try:
-        assert _wait(lambda: "frame 0" in _screen(name)), _screen(name)
+        assert _wait(lambda: "frame 0" in _screen(pane)), _screen(pane)
         for _ in range(EDITS):  # frame 1, 2, ... 40: insert the 2nd key at each
-            _keys(name, "l", "2")
+            _keys(pane, "l", "2")
             time.sleep(0.25)
-        assert _wait(lambda: f"frame {EDITS}" in _screen(name)), _screen(name)
+        assert _wait(lambda: f"frame {EDITS}" in _screen(pane)), _screen(pane)
         time.sleep(1.0)  # the editor has had every key for a second
-        _kill_9(name)
+        _kill_9(pane)
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True)
+        pane.close()
     assert demo.read_bytes() == original
     [left] = journals_for(recovery_dir(), str(demo))
     assert len(left.hunks) == changed  # every edit is in the journal
@@ -124,9 +123,9 @@ def test_two_editors_keep_their_own_journals(demo, tmp_path):
         second_pid = _kill_9(second)
         assert left.pid == second_pid
     finally:
-        for name in (first, second):
-            if name:
-                subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True)
+        for pane in (first, second):
+            if pane:
+                pane.close()
     assert demo.read_bytes() != original and b"event 1 closed flat 1.0" in demo.read_bytes()
     _restore_journal_and_save(demo, state, 1)
     data = demo.read_bytes()

@@ -11,43 +11,32 @@ import shlex
 import signal
 import subprocess
 import sys
-import time
 import uuid
 
 import pytest
 
+from soundsync_dev.tmux_pane import Pane, wait
 from soundsync_tui.recovery import IDLE_DELAY, recovery_file
 
 pytestmark = pytest.mark.usefixtures("tmux")  # tests/conftest.py: fails under CI without it
 
 
 def _wait(predicate, timeout=20.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        time.sleep(0.1)
-    return bool(predicate())
+    return bool(wait(predicate, timeout))
 
 
-def _start(track, state):
-    name = f"sstui-{uuid.uuid4().hex[:8]}"
-    cmd = (
-        f"cd {shlex.quote(str(track.parent))} && SOUNDSYNC_TUI_STATE={shlex.quote(str(state))} "
-        f"{shlex.quote(sys.executable)} -m soundsync_tui {track.name} --no-audio; sleep 30"
-    )
-    subprocess.run(
-        ["tmux", "new-session", "-d", "-s", name, "-x", "120", "-y", "40", cmd],
-        check=True,
-        env=dict(os.environ, TERM="xterm-256color"),
-    )
-    return name
+def _start(track, state) -> Pane:
+    """The editor on ``track`` in tmux, its recovery copies and journals in ``state``."""
+    return Pane(track.parent, [track.name, "--no-audio"], env={"SOUNDSYNC_TUI_STATE": state})
 
 
-def _screen(name):
-    return subprocess.run(
-        ["tmux", "capture-pane", "-p", "-t", name], capture_output=True, text=True
-    ).stdout
+def _pane(target) -> Pane:
+    """A Pane, or one for the tmux session named ``target`` (the SIGTERM test's shell)."""
+    return target if isinstance(target, Pane) else Pane.of(target)
+
+
+def _screen(target) -> str:
+    return _pane(target).screen()
 
 
 def test_sighup_writes_recovery_and_next_start_restores(demo, tmp_path):
@@ -55,39 +44,39 @@ def test_sighup_writes_recovery_and_next_start_restores(demo, tmp_path):
     original = demo.read_bytes()
     os.environ["SOUNDSYNC_TUI_STATE"] = str(state)
     rec = recovery_file(str(demo))
-    name = _start(demo, state)
+    pane = _start(demo, state)
     try:
-        assert _wait(lambda: "frame 0" in _screen(name)), _screen(name)
-        subprocess.run(["tmux", "send-keys", "-t", name, "l", "l", "2"], check=True)
-        assert _wait(lambda: "[+]" in _screen(name)), _screen(name)
+        assert _wait(lambda: "frame 0" in _screen(pane)), _screen(pane)
+        _keys(pane, "l", "l", "2")
+        assert _wait(lambda: "[+]" in _screen(pane)), _screen(pane)
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True)
+        pane.close()
     assert _wait(rec.exists, 10), "no recovery copy after SIGHUP"
     assert demo.read_bytes() == original  # the file itself is untouched
     assert b"event 2 closed flat 1.0" in rec.read_bytes()
 
-    name = _start(demo, state)
+    pane = _start(demo, state)
     try:
-        assert _wait(lambda: "recovery copy" in _screen(name)), _screen(name)
-        subprocess.run(["tmux", "send-keys", "-t", name, "Enter"], check=True)  # Restore
-        assert _wait(lambda: "restored the recovery copy" in _screen(name)), _screen(name)
-        subprocess.run(["tmux", "send-keys", "-t", name, "C-s"], check=True)
-        assert _wait(lambda: "saved frog.track" in _screen(name)), _screen(name)
+        assert _wait(lambda: "recovery copy" in _screen(pane)), _screen(pane)
+        _keys(pane, "Enter")  # Restore
+        assert _wait(lambda: "restored the recovery copy" in _screen(pane)), _screen(pane)
+        _keys(pane, "C-s")
+        assert _wait(lambda: "saved frog.track" in _screen(pane)), _screen(pane)
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True)
+        pane.close()
     assert b"event 2 closed flat 1.0" in demo.read_bytes()
     assert not rec.exists()  # saving discards the recovery copy
 
 
-def _keys(name, *keys):
-    subprocess.run(["tmux", "send-keys", "-t", name, *keys], check=True)
+def _keys(target, *keys):
+    _pane(target).keys(*keys)
 
 
-def _editor_pid(name):
+def _editor_pid(target):
     """The editor process: the child of the pane's shell running soundsync_tui."""
     shell = int(
         subprocess.run(
-            ["tmux", "display-message", "-p", "-t", name, "#{pane_pid}"],
+            ["tmux", "display-message", "-p", "-t", _pane(target).name, "#{pane_pid}"],
             capture_output=True,
             text=True,
             check=True,
@@ -113,16 +102,16 @@ def _gone(pid):
 
 def _restore_and_save(demo, state, rec):
     """A new start offers the copy; Restore, save: the edit reaches the track."""
-    name = _start(demo, state)
+    pane = _start(demo, state)
     try:
-        assert _wait(lambda: "recovery copy" in _screen(name)), _screen(name)
-        _keys(name, "Enter")  # Restore
-        assert _wait(lambda: "restored the recovery copy" in _screen(name)), _screen(name)
-        assert "[+]" in _screen(name)
-        _keys(name, "C-s")
-        assert _wait(lambda: "saved frog.track" in _screen(name)), _screen(name)
+        assert _wait(lambda: "recovery copy" in _screen(pane)), _screen(pane)
+        _keys(pane, "Enter")  # Restore
+        assert _wait(lambda: "restored the recovery copy" in _screen(pane)), _screen(pane)
+        assert "[+]" in _screen(pane)
+        _keys(pane, "C-s")
+        assert _wait(lambda: "saved frog.track" in _screen(pane)), _screen(pane)
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True)
+        pane.close()
     assert b"event 2 closed flat 1.0" in demo.read_bytes()
     assert not rec.exists()
 
@@ -131,19 +120,19 @@ def test_kill_9_after_the_idle_delay_keeps_the_edit(demo, tmp_path):
     state = tmp_path / "state"
     original = demo.read_bytes()
     rec = recovery_file(str(demo))
-    name = _start(demo, state)
+    pane = _start(demo, state)
     try:
-        assert _wait(lambda: "frame 0" in _screen(name)), _screen(name)
-        _keys(name, "l", "l", "2")
-        assert _wait(lambda: "[+]" in _screen(name)), _screen(name)
+        assert _wait(lambda: "frame 0" in _screen(pane)), _screen(pane)
+        _keys(pane, "l", "l", "2")
+        assert _wait(lambda: "[+]" in _screen(pane)), _screen(pane)
         # the real delay (no hook in the command line): the copy appears once the keys stop
         assert _wait(rec.exists, IDLE_DELAY + 15), "no recovery copy after the idle delay"
         assert b"event 2 closed flat 1.0" in rec.read_bytes()
-        pid = _editor_pid(name)
+        pid = _editor_pid(pane)
         os.kill(pid, signal.SIGKILL)  # no handler runs: only the periodic copy is left
         assert _wait(lambda: _gone(pid), 10)
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True)
+        pane.close()
     assert demo.read_bytes() == original
     _restore_and_save(demo, state, rec)
 
