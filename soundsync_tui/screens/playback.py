@@ -292,6 +292,9 @@ class Playback:
     def close(self) -> None:
         self._cancel.set()
         self.status.show = None  # a closed playback never touches the screen again
+        if self._timer is not None:  # nor does its playing's tick
+            self._timer.stop()
+            self._timer = None
         if self.player is not None:
             try:
                 self.player.stop()

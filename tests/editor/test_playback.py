@@ -164,7 +164,10 @@ async def test_a_closed_playback_never_touches_the_screen_again(demo):
         editor = app.screen
         old = editor.playback
         source, pyramid, samples = old.source, old.pyramid, old._samples
+        await pilot.press("space")  # playing: the old playback's tick runs
+        assert old._timer is not None
         editor.reload(services)
+        assert old._timer is None  # its tick stopped with it
         await _ready(pilot)
         assert editor.playback is not old
         old.status.wave_status = "stale"
