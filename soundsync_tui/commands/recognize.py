@@ -238,6 +238,7 @@ def run(args) -> int:
 def _run_batch(jobs, args, jobs_n: int) -> int:
     """Run the jobs whose track may be written (the others are refused or skipped),
     report a line each (and a progress bar on a terminal), write the tracks."""
+    from soundsync_tui.commands.batch_output import ProgressBar, Writer
     from soundsync_tui.recognizers import batch
     from soundsync_tui.recognizers.base import RecognizerError
 
@@ -269,7 +270,7 @@ def _run_batch(jobs, args, jobs_n: int) -> int:
         outcomes = batch.run_here(todo)
     else:
         outcomes = batch.run_pool(todo, jobs_n, threads=args.threads)
-    with _Progress(len(todo)) as bar, _Writer(batch.write, args.force) as writer:
+    with ProgressBar(len(todo)) as bar, Writer(batch.write, args.force) as writer:
 
         def report(outcomes) -> None:
             nonlocal done, failures
@@ -290,82 +291,6 @@ def _run_batch(jobs, args, jobs_n: int) -> int:
             return 1
         report(writer.written(wait=True))
     return 1 if failures else 0
-
-
-class _Writer:
-    """Writes the tracks on a thread of its own, in the order they come, while the
-    next sounds are recognized: each write waits about 10 ms for the disk (the
-    track's and its folder's fsync), which ``-j 1`` would otherwise add to every
-    sound.  ``written()`` gives the outcomes of the writes done so far (a failed
-    write is a failed outcome), in order; ``wait=True`` waits for them all."""
-
-    def __init__(self, write, force: bool) -> None:
-        self.write, self.force = write, force
-        self.pending: list = []
-        self.pool = None
-
-    def __enter__(self) -> _Writer:
-        from concurrent.futures import ThreadPoolExecutor
-
-        self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="track-writer")
-        return self
-
-    def put(self, job, outcome) -> None:
-        self.pending.append(self.pool.submit(self.write, job, outcome, force=self.force))
-
-    def written(self, *, wait: bool = False):
-        while self.pending and (wait or self.pending[0].done()):
-            yield self.pending.pop(0).result()
-
-    def __exit__(self, kind, *exc) -> None:
-        # a track being written is finished; on an interrupt, those not begun are not
-        self.pool.shutdown(wait=True, cancel_futures=kind is not None)
-
-
-class _Progress:
-    """A progress bar with the ETA on stderr when it is a terminal (Rich's progress;
-    the report lines print above it); nothing otherwise (the lines say it)."""
-
-    def __init__(self, total: int) -> None:
-        self.total = total
-        self.progress = None
-        self.task = None
-
-    def __enter__(self) -> _Progress:
-        if self.total > 1 and sys.stderr.isatty():
-            from rich.console import Console
-            from rich.progress import (
-                BarColumn,
-                MofNCompleteColumn,
-                Progress,
-                TextColumn,
-                TimeElapsedColumn,
-                TimeRemainingColumn,
-            )
-
-            self.progress = Progress(
-                TextColumn("recognizing"),
-                BarColumn(),
-                MofNCompleteColumn(),
-                TimeElapsedColumn(),
-                TextColumn("ETA"),
-                TimeRemainingColumn(),
-                console=Console(file=sys.stderr),
-                redirect_stdout=sys.stdout.isatty(),
-                redirect_stderr=True,
-                transient=False,
-            )
-            self.progress.start()
-            self.task = self.progress.add_task("recognizing", total=self.total)
-        return self
-
-    def advance(self) -> None:
-        if self.progress is not None:
-            self.progress.advance(self.task)
-
-    def __exit__(self, *exc) -> None:
-        if self.progress is not None:
-            self.progress.stop()
 
 
 def _list(registry) -> int:
