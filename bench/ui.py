@@ -12,7 +12,9 @@ The key's bytes are written to the pty and the output is read until the
 frame that shows the change has arrived ("frame N" in the information bar,
 or the floor app's counter).
 
-    python bench/ui.py [--quick]
+    python bench/ui.py [--quick] [--keys-only]
+
+``--keys-only`` skips (a) and measures the key latencies (b) alone.
 """
 
 from __future__ import annotations
@@ -206,8 +208,42 @@ def make_large(folder: Path, minutes: float) -> Path:
     return folder / "large.track"
 
 
+def key_latencies(py: str, tmp: Path, env: dict, quick: bool) -> int:
+    """(b): the key latencies on the large document against the floor app."""
+    large = make_large(tmp, 6 if quick else 60)
+    n = 10 if quick else 30
+    floor = key_latency(
+        [py, str(tmp / "floor.py")], tmp, b"\x1b[C", lambda i: f"frame {i} row 0".encode(), n
+    )
+    cmd = [py, "-m", "soundsync_tui", str(large), "--no-audio", "--no-images"]
+    right = key_latency(cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env)
+    # zoomed in to the closest zoom, every step moves the playhead's columns
+    step = (cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n)
+    right_zoomed = key_latency(*step, env=env, setup=b"+" * 40, shows=b"zoom 16 col/fr")
+    # and at 4 columns a frame (session 1's closest zoom): in to 16, out twice
+    right_zoomed4 = key_latency(*step, env=env, setup=b"+" * 40 + b"--", shows=b"zoom 4 col/fr")
+    # insert: step one frame (not timed), then time '1' until the info bar
+    # says that the event was inserted on that frame
+    insert = insert_latency(cmd, tmp, 5 if quick else 15, env=env)
+    print(f"floor_key_ms {floor * 1000:.1f}")
+    print(f"editor_right_ms {right * 1000:.1f} (whole file in view)")
+    print(
+        f"editor_right_zoomed_ms {right_zoomed * 1000:.1f} (the closest zoom, 16 columns a frame)"
+    )
+    print(f"editor_right_zoomed4_ms {right_zoomed4 * 1000:.1f} (4 columns a frame)")
+    print(f"editor_insert_ms {insert * 1000:.1f}")
+    print(
+        f"key_latency_vs_floor_ratio {right / floor:.2f} (right), "
+        f"{right_zoomed / floor:.2f} (right, zoomed in), "
+        f"{right_zoomed4 / floor:.2f} (right, 4 col/fr), "
+        f"{insert / floor:.2f} (insert)  (goal <= 2)"
+    )
+    return 0
+
+
 def main() -> int:
     quick = "--quick" in sys.argv
+    keys_only = "--keys-only" in sys.argv
     py = sys.executable
     tmp = Path(tempfile.mkdtemp())
     # cells: the Kitty/Sixel query of textual-image waits for an answer that this
@@ -229,6 +265,8 @@ def main() -> int:
         # sets PYTHONDONTWRITEBYTECODE=1, which would have the editor compile each
         # of its modules from source at every start (~30 ms here)
         subprocess.run([py, "-m", "compileall", "-q", str(ROOT / "soundsync_tui")], check=True)
+        if keys_only:
+            return key_latencies(py, tmp, env, quick)
         runs = 3 if quick else 11
         # interleaved, so a change in the machine's load hits both alike
         bare_t, editor_t = [], []
@@ -258,34 +296,7 @@ def main() -> int:
         print(f"editor_first_frame_ms {editor * 1000:.0f}")
         print(f"startup_vs_bare_ratio {editor / bare:.2f}  (goal <= 1.3)")
 
-        large = make_large(tmp, 6 if quick else 60)
-        n = 10 if quick else 30
-        floor = key_latency(
-            [py, str(tmp / "floor.py")], tmp, b"\x1b[C", lambda i: f"frame {i} row 0".encode(), n
-        )
-        cmd = [py, "-m", "soundsync_tui", str(large), "--no-audio", "--no-images"]
-        right = key_latency(cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env)
-        # zoomed in to the closest zoom, every step moves the playhead's columns
-        step = (cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n)
-        right_zoomed = key_latency(*step, env=env, setup=b"+" * 40, shows=b"zoom 16 col/fr")
-        # and at 4 columns a frame (session 1's closest zoom): in to 16, out twice
-        right_zoomed4 = key_latency(*step, env=env, setup=b"+" * 40 + b"--", shows=b"zoom 4 col/fr")
-        # insert: step one frame (not timed), then time '1' until the info bar
-        # says that the event was inserted on that frame
-        insert = insert_latency(cmd, tmp, 5 if quick else 15, env=env)
-        print(f"floor_key_ms {floor * 1000:.1f}")
-        print(f"editor_right_ms {right * 1000:.1f} (whole file in view)")
-        print(
-            f"editor_right_zoomed_ms {right_zoomed * 1000:.1f} (the closest zoom, 16 columns a frame)"
-        )
-        print(f"editor_right_zoomed4_ms {right_zoomed4 * 1000:.1f} (4 columns a frame)")
-        print(f"editor_insert_ms {insert * 1000:.1f}")
-        print(
-            f"key_latency_vs_floor_ratio {right / floor:.2f} (right), "
-            f"{right_zoomed / floor:.2f} (right, zoomed in), "
-            f"{right_zoomed4 / floor:.2f} (right, 4 col/fr), "
-            f"{insert / floor:.2f} (insert)  (goal <= 2)"
-        )
+        return key_latencies(py, tmp, env, quick)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return 0

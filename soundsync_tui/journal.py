@@ -3,6 +3,12 @@
 made, so a ``kill -9`` loses nothing that reached the editor.  No Textual
 import.
 
+The line is written on the editing thread, as the edit is made (in the
+kernel then: a ``kill -9`` right after keeps it); its ``fsync`` (on the disk
+then: a power cut keeps it) runs in the journal's own thread right after, so
+that a key does not wait for the disk (one fsync may cover the lines written
+while it ran).  An fsync that failed is raised by the next write (after that line is written).
+
 One journal per editor instance, in the recovery folder (mode 0700, files
 0600): ``KEY.PID.STARTMS.journal``, KEY from the track's absolute path.  Its
 first line names the track, the editor (pid, host, start time) and the hash
@@ -20,6 +26,7 @@ import hashlib
 import json
 import os
 import socket
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -53,6 +60,13 @@ class Journal:
             f"{track_key(track_path)}.{os.getpid()}.{int(started * 1000)}{SUFFIX}"
         )
         self._fd: int | None = None
+        # the fsync thread: writes made / fsynced, the error of a failed fsync
+        self._cond = threading.Condition()
+        self._written = self._synced = 0
+        self._error: OSError | None = None
+        self._syncing = False  # an fsync of the descriptor is running
+        self._thread: threading.Thread | None = None
+        self._opened = 0  # which opening of the file the thread serves
 
     def _write(self, records: list[dict]) -> None:
         if self._fd is None:
@@ -62,7 +76,48 @@ class Journal:
             records = [self._header(), *records]
         data = "".join(json.dumps(r) + "\n" for r in records).encode()
         os.write(self._fd, data)  # one write: a reader sees whole lines
-        os.fsync(self._fd)
+        with self._cond:
+            self._written += 1
+            if self._thread is None:
+                self._opened += 1
+                self._thread = threading.Thread(
+                    target=self._sync_loop,
+                    args=(self._fd, self._opened),
+                    name="journal-fsync",
+                    daemon=True,
+                )
+                self._thread.start()
+            self._cond.notify_all()
+            error, self._error = self._error, None
+        if error is not None:
+            raise error  # an earlier line may not be on the disk (this one is written)
+
+    def _sync_loop(self, fd: int, opened: int) -> None:
+        """fsync ``fd`` after each write, until the journal is closed."""
+        cond = self._cond
+        while True:
+            with cond:
+                while self._synced == self._written and self._opened == opened:
+                    cond.wait()
+                if self._opened != opened:  # closed (the number may be another file's now)
+                    return
+                target, self._syncing = self._written, True
+            try:
+                os.fsync(fd)
+                error = None
+            except OSError as exc:
+                error = exc
+            with cond:
+                self._syncing = False
+                self._synced = target
+                if error is not None:
+                    self._error = error
+                cond.notify_all()
+
+    def synced(self, timeout: float | None = None) -> bool:
+        """Wait until every line written is fsynced (True), at most ``timeout`` s."""
+        with self._cond:
+            return self._cond.wait_for(lambda: self._synced == self._written, timeout)
 
     def _header(self) -> dict:
         return {
@@ -91,9 +146,14 @@ class Journal:
     def remove(self) -> None:
         """Saved (or quit): the journal is gone; the next edit starts a new one."""
         if self._fd is not None:
+            with self._cond:  # the fsync thread stops; a running fsync ends first
+                fd, self._fd, self._thread = self._fd, None, None
+                self._opened += 1
+                self._cond.notify_all()
+                self._cond.wait_for(lambda: not self._syncing)
+                self._synced, self._error = self._written, None  # the file is gone
             with contextlib.suppress(OSError):
-                os.close(self._fd)
-            self._fd = None
+                os.close(fd)
         with contextlib.suppress(OSError):
             self.path.unlink()
 

@@ -12,6 +12,8 @@ import sys
 import textwrap
 import time
 
+import pytest
+
 from soundsync_tui.editlog import EditLog, Hunk, replay, split_lines
 from soundsync_tui.journal import journals_for, read_journal
 from soundsync_tui.recovery import Recovery, recovery_dir
@@ -232,3 +234,63 @@ def test_hunks_are_the_changed_whole_lines(monkeypatch):
             assert (hunk.at, hunk.old, hunk.new, hunk.before, hunk.after) == by_lines(old, new)
             lines, applied, conflicts = replay(split_lines(old), [hunk])
             assert "".join(lines) == new and not conflicts
+
+
+def test_each_line_is_fsynced_by_the_journals_thread_not_the_keys(tmp_path, monkeypatch):
+    """The line is in the file when the edit returns (a kill -9 keeps it); its
+    fsync runs in the journal's thread, covers every line, and stops with remove."""
+    import os
+    import threading
+
+    from soundsync_tui.journal import Journal
+
+    real, calls, gate, entered = os.fsync, [], threading.Event(), threading.Event()
+    gate.set()
+
+    def spy(fd):
+        entered.set()
+        gate.wait(5)
+        calls.append((threading.current_thread().name, os.fstat(fd).st_size))
+        real(fd)
+
+    monkeypatch.setattr(os, "fsync", spy)
+    journal = Journal(tmp_path / "recovery", "x.track", None, 1.0)
+    one, two = Hunk(0, [], ["a\n"], label="one"), Hunk(1, [], ["b\n"], label="two")
+    gate.clear()  # the disk is slow: the edits do not wait for it
+    journal.added(one)
+    journal.added(two)
+    journal.popped()
+    assert [h.label for h in read_journal(journal.path).hunks] == ["one"]
+    assert not journal.synced(0.05)
+    gate.set()
+    assert journal.synced(5)
+    assert {name for name, _ in calls} == {"journal-fsync"}
+    assert calls[-1][1] == journal.path.stat().st_size  # the last fsync saw every line
+    gate.clear()
+    entered.clear()
+    journal.added(two)
+    assert entered.wait(5)
+    threading.Timer(0.1, gate.set).start()
+    journal.remove()  # waits for the running fsync before closing the descriptor
+    assert not journal.path.exists() and gate.is_set()
+    journal.added(one)  # a new file, a new thread
+    assert journal.synced(5) and calls[-1][1] == journal.path.stat().st_size
+    journal.remove()
+
+
+def test_a_failed_fsync_is_raised_by_the_next_write(tmp_path, monkeypatch):
+    import os
+
+    from soundsync_tui.journal import Journal
+
+    def broken(fd):
+        raise OSError(5, "Input/output error")
+
+    monkeypatch.setattr(os, "fsync", broken)
+    journal = Journal(tmp_path / "recovery", "x.track", None, 1.0)
+    journal.added(Hunk(0, [], ["a\n"]))
+    assert journal.synced(5)
+    with pytest.raises(OSError, match="Input/output"):
+        journal.added(Hunk(1, [], ["b\n"], label="two"))
+    assert [h.label for h in read_journal(journal.path).hunks] == ["edit", "two"]  # written
+    journal.remove()
