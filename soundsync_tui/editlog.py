@@ -83,11 +83,11 @@ def hunk_between(old: list[str], new: list[str], label: str = "edit") -> Hunk | 
 _CHUNK = 1 << 14
 
 
-def _prefix(a: str, b: str, limit: int) -> int:
+def _prefix(a: str, b: str, limit: int, i: int = 0) -> int:
     """The length of the common start of ``a`` and ``b`` (at most ``limit``),
     compared a chunk at a time, then in halving chunks (C speed: a long file
-    costs little)."""
-    i, size = 0, _CHUNK
+    costs little); their first ``i`` characters are known to be the same."""
+    size = _CHUNK
     while size:
         while i + size <= limit and a[i : i + size] == b[i : i + size]:
             i += size
@@ -95,9 +95,10 @@ def _prefix(a: str, b: str, limit: int) -> int:
     return i
 
 
-def _suffix(a: str, b: str, limit: int) -> int:
-    """The length of the common end of ``a`` and ``b`` (at most ``limit``)."""
-    la, lb, i, size = len(a), len(b), 0, _CHUNK
+def _suffix(a: str, b: str, limit: int, i: int = 0) -> int:
+    """The length of the common end of ``a`` and ``b`` (at most ``limit``; the
+    last ``i`` characters are known to be the same)."""
+    la, lb, size = len(a), len(b), _CHUNK
     while size:
         while i + size <= limit and a[la - i - size : la - i] == b[lb - i - size : lb - i]:
             i += size
@@ -105,14 +106,17 @@ def _suffix(a: str, b: str, limit: int) -> int:
     return i
 
 
-def hunk_of(old: str, new: str, label: str = "edit") -> Hunk | None:
+def hunk_of(old: str, new: str, label: str = "edit", same: tuple[int, int] = (0, 0)) -> Hunk | None:
     """The one hunk of whole lines that turns the text ``old`` into ``new``
-    (the common first and last lines cut off), or None when they are the same."""
+    (the common first and last lines cut off), or None when they are the same.
+    ``same``: how many first and last characters are known to be the same in
+    both (the comparison starts there; the hunk is the same)."""
     if old == new:
         return None
-    p = _prefix(old, new, min(len(old), len(new)))
+    limit = min(len(old), len(new))
+    p = _prefix(old, new, limit, min(same[0], limit))
     start = old.rfind("\n", 0, p) + 1  # the first line that differs
-    s = _suffix(old, new, min(len(old), len(new)) - start)
+    s = _suffix(old, new, limit - start, min(same[1], limit - start))
     end_old = len(old) - s
     while True:  # the common end from a line start in both texts on
         end_new = len(new) - (len(old) - end_old)
@@ -157,10 +161,17 @@ class EditLog:
         """The document as last recorded."""
         return self._text
 
-    def record(self, text: str, label: str) -> tuple[str, Hunk | None]:
+    def record(
+        self, text: str, label: str, unchanged: tuple[str, int, int] | None = None
+    ) -> tuple[str, Hunk | None]:
         """The document is now ``text``: ``("add", hunk)``, ``("pop", last)`` (an
-        undo of the last hunk) or ``("none", None)``."""
-        hunk = hunk_of(self._text, text, label)
+        undo of the last hunk) or ``("none", None)``.  ``unchanged``: (a text,
+        how many of its first and last characters ``text`` keeps), used when
+        that text is the one last recorded (the track text keeper's)."""
+        same = (0, 0)
+        if unchanged is not None and unchanged[0] is self._text:
+            same = unchanged[1:]
+        hunk = hunk_of(self._text, text, label, same)
         self._text = text
         if hunk is None:
             return "none", None

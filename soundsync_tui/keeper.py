@@ -90,7 +90,9 @@ class Keeper:
         """After a change of the document: log (and journal) its effect.  Returns
         a problem to show, or None."""
         s = self.session
-        op, hunk = self.log.record(self.text(), shown(label or s.message or "edit", 60))
+        text = self.text()
+        label = shown(label or s.message or "edit", 60)
+        op, hunk = self.log.record(text, label, self.tracked.unchanged)
         return self._journal_op(op, hunk)
 
     def verify(self, data: bytes) -> str | None:

@@ -80,13 +80,15 @@ class _Body:
 
     __slots__ = ("kids", "doc", "_snap", "_pieces", "_text", "_rewritten", "_dirty")
 
-    def __init__(self, kids: list, doc):
+    def __init__(self, kids: list, doc, text: str | None = None):
+        """``text``: the children's text, known already (the block's text when it
+        was not read into lines yet): the pieces are made at its first change."""
         self.kids, self.doc = kids, doc
         self._snap: list = []
         self._pieces: list[str] | None = None
-        self._text: str | None = None
+        self._text: str | None = text
         self._rewritten: list = []
-        self._dirty = True
+        self._dirty = text is None
 
     def changed(self, rewritten: list) -> None:
         self._dirty = True
@@ -148,7 +150,15 @@ class TrackText:
         self._done: list = []  # the history's done edits when last seen
         self._nodes: list = []  # the top-level nodes when last seen
         self._children: dict[int, _Body] = {}  # id(block) -> its children's text
+        # id(block) -> its text, for the blocks kept as text (not read into lines)
+        # at the last call and not changed since: their children's text when read
+        self._seeds: dict[int, str] = {}
         self._text: str | None = None
+        self._hot: set[int] | None = None  # the top-level nodes changed (ids)
+        self._span = (0, 0)  # characters before the first, after the last of them
+        # (the text before, how many first and last characters surely did not
+        # change): for the edit log's comparison (EditLog.record)
+        self.unchanged: tuple[str, int, int] | None = None
         self.full_dumps = 0  # how often the whole file was dumped (for the tests)
 
     def text(self) -> str:
@@ -161,18 +171,24 @@ class TrackText:
         same = same and _same(doc.children, self._nodes)
         if same and self._text is not None and _same(done, self._done):
             return self._text  # nothing was done or undone since
+        before, self._hot = self._text, set()
         try:
             if not same:
                 raise _Unsure
             self._forget(self._touched(doc))
             text = self._join(doc)
-        except _Unsure:
+        except _Unsure:  # (a first call, another document: joined from fresh parts)
             self._children.clear()
-            text = None
+            self._seeds.clear()
+            self._hot = None
+            text = self._join(doc)
         if text is None:
             self.full_dumps += 1
             text = dump(doc)
             self._children.clear()
+            self._seeds.clear()
+            self._hot = None
+        self.unchanged = None if self._hot is None or before is None else (before, *self._span)
         self._key, self._done, self._nodes = key, list(done), list(doc.children)
         self._text = text
         return text
@@ -228,10 +244,12 @@ class TrackText:
             return
         found_blocks: set[int] = set()
         found_lists: set[int] = set()
+        hot = self._hot
         for node in self._nodes:
             if node.__class__ is not Block:
                 if any(line is node for line in lines):
                     lines = [x for x in lines if x is not node]
+                    hot.add(id(node))
                 continue
             kids = node._children
             hit = id(node) in blocks or (kids is not None and id(kids) in lists)
@@ -242,6 +260,7 @@ class TrackText:
             rest, inside = [], []
             for line in lines:
                 if line is node.begin or line is node.end:
+                    hot.add(id(node))
                     continue
                 if kids is not None and line in kids:  # identity: lines have no __eq__
                     inside.append(line)
@@ -249,6 +268,8 @@ class TrackText:
                 rest.append(line)
             lines = rest
             if hit or inside:
+                hot.add(id(node))
+                self._seeds.pop(id(node), None)
                 body = self._children.get(id(node))
                 if body is not None:
                     body.changed(inside)
@@ -258,12 +279,17 @@ class TrackText:
     # -- the text --------------------------------------------------------------------
     def _join(self, doc) -> str | None:
         """The text from the parts (None: a line ending that :func:`dump` would
-        rewrite comes before another line: left to the whole dump)."""
+        rewrite comes before another line: left to the whole dump).  Sets
+        ``_span``: how many first and last characters come before the first and
+        after the last node ``_hot`` names."""
         parts = [doc.bom]
         append = parts.append
         open_end = False
-        cache = self._children
+        cache, seeds, hot = self._children, self._seeds, self._hot
+        size, first, last = len(doc.bom), None, None
         for node in doc.children:
+            if hot is not None and first is None and id(node) in hot:
+                first = size
             if node.__class__ is Line:
                 pieces = (node.raw + node.eol,)
                 ends = (node.eol,)
@@ -272,10 +298,11 @@ class TrackText:
                 kids = node._children
                 if kids is None:
                     body = node._lazy[0]
+                    seeds[id(node)] = body
                 else:
                     got = cache.get(id(node))
                     if got is None or got.kids is not kids:
-                        got = cache[id(node)] = _Body(kids, doc)
+                        got = cache[id(node)] = _Body(kids, doc, seeds.pop(id(node), None))
                     body = got.text()
                 pieces = (begin.raw + begin.eol, body)
                 ends = (begin.eol, "\n" if body.endswith("\n") else "")
@@ -288,5 +315,11 @@ class TrackText:
                 if open_end:
                     return None
                 append(piece)
+                size += len(piece)
                 open_end = eol == "" or eol == "\r"
+            if hot is not None and id(node) in hot:
+                last = size
+        if first is None:  # nothing placed changed: the same text
+            first = last = size
+        self._span = (first, size - last if last is not None else 0)
         return "".join(parts)

@@ -232,6 +232,16 @@ def test_hunks_are_the_changed_whole_lines(monkeypatch):
                 assert hunk is None
                 continue
             assert (hunk.at, hunk.old, hunk.new, hunk.before, hunk.after) == by_lines(old, new)
+            # told how much surely did not change (any true part): the same hunk
+            top = min(len(old), len(new))
+            head = next(i for i in range(top + 1) if i == top or old[i] != new[i])
+            tail = next(
+                i
+                for i in range(top + 1)
+                if i == top or old[len(old) - 1 - i] != new[len(new) - 1 - i]
+            )
+            same = (rnd.randint(0, head), rnd.randint(0, tail))
+            assert editlog.hunk_of(old, new, "edit", same) == hunk
             lines, applied, conflicts = replay(split_lines(old), [hunk])
             assert "".join(lines) == new and not conflicts
 

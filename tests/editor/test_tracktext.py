@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import random
 
-from soundsync_tui.editlog import replay, split_lines
+from soundsync_tui.editlog import EditLog, replay, split_lines
 from soundsync_tui.loading import load_session
 from soundsync_tui.model import edit_base as EB
 from soundsync_tui.model import edits as E
@@ -20,15 +20,29 @@ def _services(track):
     return load_session([str(track), "--no-audio"])
 
 
+_SHADOWS: dict = {}  # services -> an edit log fed whole dumps, without the keeper's hints
+
+
+def _hunks(log) -> list:
+    return [(h.at, h.old, h.new, h.before, h.after) for h in log.hunks]
+
+
 def _check(services):
-    """The kept text, the edit log's text and the whole dump agree."""
+    """The kept text, the edit log's text and the whole dump agree; the log's
+    hunks are those of a log that compares whole dumps (no hint of what did
+    not change)."""
     s, keeper = services.session, services.keeper
+    shadow = _SHADOWS.get(id(services))
+    if shadow is None or shadow[0] is not services:
+        shadow = _SHADOWS[id(services)] = (services, EditLog(keeper.log.text))
     services.on_change()
     whole = dump(s.track.doc)
     assert keeper.tracked.text() == whole
     assert keeper.log.text == whole
     # the log's hunks turn the loaded text into this one
     assert "".join(replay(split_lines(keeper.log.base), keeper.log.hunks)[0]) == whole
+    shadow[1].record(whole, "edit")
+    assert _hunks(keeper.log) == _hunks(shadow[1])
 
 
 def test_every_kind_of_edit_undo_and_redo_keeps_the_whole_text(demo):
@@ -221,3 +235,35 @@ def test_the_files_check_after_an_edit_takes_the_kept_text_not_a_whole_dump(demo
     assert snapshot[0][1] == real(s.track.doc)
     assert s.snapshot()[0][1] == snapshot[0][1]  # without the kept text: the same bytes
     assert s.track.doc in dumped
+
+
+def test_blocks_read_into_lines_after_the_first_text_are_not_written_again(demo, monkeypatch):
+    """The first text is taken while the blocks are kept as text; the lanes are
+    drawn (read into lines) after it; the first edit then writes only its own
+    block's lines again (not every lane's: a whole dump on a long track)."""
+    from soundsync_tui import tracktext
+
+    services = _services(demo)
+    s, tracked = services.session, services.keeper.tracked
+    blocks = [kt.block for kt in s.track.keytracks]
+    assert len(blocks) > 1 and all(b._children is None for b in blocks)  # kept as text
+    for b in blocks:
+        assert b.children  # the lanes drawn
+    written = []
+    real = tracktext._pieces
+    monkeypatch.setattr(
+        tracktext, "_pieces", lambda nodes, last: written.extend(nodes) or real(nodes, last)
+    )
+    s.set_lane(1)  # the first keytrack lane
+    s.move_to(3)
+    assert s.insert_key(1)
+    _check(services)
+    edited = s.keytrack().block
+    assert written and all(any(line is x for x in edited.children) for line in written)
+    rng = random.Random(7)
+    for _ in range(40):
+        s.set_lane(rng.randrange(s.lane_count()))
+        s.move_to(rng.randrange(0, 60))
+        rng.choice((lambda: s.insert_key(rng.randrange(1, 4)), s.delete, s.undo, s.redo))()
+        _check(services)
+    assert tracked.full_dumps == 0
