@@ -17,6 +17,7 @@ from textual.widget import Widget
 from ..model.text import cells
 from ..session import MARK_LANE
 from . import timeline_draw as D
+from . import timeline_lines
 from .lane_curve import curve_rows
 from .timeline_draw import GUTTER, PLAYHEAD, SELECTION, STYLES  # noqa: F401 - used by others
 
@@ -287,7 +288,7 @@ class Timeline(Widget, can_focus=True):
         """What every line depends on is worked out once per render, not per line."""
         self._frame = _Frame(self)
         try:
-            return super().render_lines(crop)
+            return timeline_lines.lines(self, crop)  # Widget.render_lines, less per line
         finally:
             self._frame = None
 
