@@ -138,11 +138,33 @@ def startup(argv, marker: bytes, cwd=None, env=None) -> float:
         p.close()
 
 
+CPU = {}  # name -> the process's CPU seconds a key (all its threads; see cpu_seconds)
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU seconds of process ``pid`` so far (Linux /proc): a key's
+    cost that the machine's load does not change, unlike the wall clock."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return float("nan")
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def key_latency(
-    argv, cwd, keys: bytes, expect, n: int, env=None, setup: bytes = b"", shows: bytes = b""
+    argv,
+    cwd,
+    keys: bytes,
+    expect,
+    n: int,
+    env=None,
+    setup: bytes = b"",
+    shows: bytes = b"",
+    name: str = "",
 ) -> float:
     """Median seconds from writing ``keys`` to reading the frame ``expect(i)``
-    (after writing ``setup``, e.g. zoom keys, whose last frame shows ``shows``)."""
+    (after writing ``setup``, e.g. zoom keys, whose last frame shows ``shows``);
+    the CPU a key goes to ``CPU[name]``."""
     p = Pty(argv, cwd=cwd, env=env)
     try:
         p.read_until(expect(0))
@@ -153,10 +175,12 @@ def key_latency(
                 p.read_until(shows)
             p.drain(0.2)
         times = []
+        cpu = cpu_seconds(p.proc.pid)
         for i in range(1, n + 1):
             t = p.send(keys)
             times.append(p.read_until(expect(i)) - t)
             p.drain(0.05)
+        CPU[name] = (cpu_seconds(p.proc.pid) - cpu) / n
         return statistics.median(times)
     finally:
         p.close()
@@ -168,6 +192,7 @@ def insert_latency(argv, cwd, n: int, env=None) -> float:
         p.read_until(b"frame 0")
         p.drain(1.0)
         times = []
+        cpu = cpu_seconds(p.proc.pid)
         for i in range(1, n + 1):
             p.send(b"\x1b[C")
             p.read_until(f"frame {i} ".encode())
@@ -175,6 +200,7 @@ def insert_latency(argv, cwd, n: int, env=None) -> float:
             t = p.send(b"1")
             times.append(p.read_until(f"insert a at {i}".encode()) - t)
             p.drain(0.05)
+        CPU["insert"] = (cpu_seconds(p.proc.pid) - cpu) / n  # with its step right
         return statistics.median(times)
     finally:
         p.close()
@@ -213,15 +239,26 @@ def key_latencies(py: str, tmp: Path, env: dict, quick: bool) -> int:
     large = make_large(tmp, 6 if quick else 60)
     n = 10 if quick else 30
     floor = key_latency(
-        [py, str(tmp / "floor.py")], tmp, b"\x1b[C", lambda i: f"frame {i} row 0".encode(), n
+        [py, str(tmp / "floor.py")],
+        tmp,
+        b"\x1b[C",
+        lambda i: f"frame {i} row 0".encode(),
+        n,
+        name="floor",
     )
     cmd = [py, "-m", "soundsync_tui", str(large), "--no-audio", "--no-images"]
-    right = key_latency(cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env)
+    right = key_latency(
+        cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env, name="right"
+    )
     # zoomed in to the closest zoom, every step moves the playhead's columns
     step = (cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n)
-    right_zoomed = key_latency(*step, env=env, setup=b"+" * 40, shows=b"zoom 16 col/fr")
+    right_zoomed = key_latency(
+        *step, env=env, setup=b"+" * 40, shows=b"zoom 16 col/fr", name="right_zoomed"
+    )
     # and at 4 columns a frame (session 1's closest zoom): in to 16, out twice
-    right_zoomed4 = key_latency(*step, env=env, setup=b"+" * 40 + b"--", shows=b"zoom 4 col/fr")
+    right_zoomed4 = key_latency(
+        *step, env=env, setup=b"+" * 40 + b"--", shows=b"zoom 4 col/fr", name="right_zoomed4"
+    )
     # insert: step one frame (not timed), then time '1' until the info bar
     # says that the event was inserted on that frame
     insert = insert_latency(cmd, tmp, 5 if quick else 15, env=env)
@@ -238,6 +275,9 @@ def key_latencies(py: str, tmp: Path, env: dict, quick: bool) -> int:
         f"{right_zoomed4 / floor:.2f} (right, 4 col/fr), "
         f"{insert / floor:.2f} (insert)  (goal <= 2)"
     )
+    # CPU a key (every thread of the process, the frame's output included): what
+    # the wall clock means on a loaded machine; insert's includes its step right
+    print("cpu_per_key_ms " + ", ".join(f"{k} {v * 1000:.1f}" for k, v in CPU.items()))
     return 0
 
 
