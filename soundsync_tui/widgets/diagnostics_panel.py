@@ -26,9 +26,16 @@ class DiagnosticsPanel(OptionList):
     def __init__(self, *, id: str | None = None):
         super().__init__(id=id)
         self.items = []
+        self._shown = False
 
     def show(self, diagnostics) -> None:
-        self.items = list(diagnostics)
+        """Show ``diagnostics``; the same problems as shown already leave the list
+        as it is (the re-check after each pause of the keys: no rebuild, no
+        layout, the highlighted problem kept)."""
+        items = list(diagnostics)
+        if self._shown and items == self.items:
+            return
+        self.items, self._shown = items, True
         self.clear_options()
         self.set_class(not self.items, "-empty")
         if not self.items:
