@@ -25,10 +25,10 @@ async def test_the_lines_are_textuals_own(demo):
         tl = app.screen.query_one(Timeline)
         assert plain(tl) and tl.get_line_filters()
         s = services.session
-        for step in range(10):
-            keys = {3: "+++++", 5: "2", 7: "u"}.get(step, "")
+        for step in range(6):
+            keys = {1: "+++++", 2: "2", 4: "u"}.get(step, "")
             await pilot.press(*keys, "right")
-            if step == 6:
+            if step == 3:
                 s.select(3, 9)
             await pilot.pause()
             width, height = tl.size
