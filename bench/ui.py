@@ -12,8 +12,9 @@ The key's bytes are written to the pty and the output is read until the
 frame that shows the change has arrived ("frame N" in the information bar,
 or the floor app's counter).
 
-    python bench/ui.py [--quick] [--startup-only] [--runs N]
+    python bench/ui.py [--quick] [--startup-only] [--runs N] [--keys-only]
 
+``--keys-only`` skips (a) and measures the key latencies (b) alone;
 ``--startup-only`` stops after (a) (and skips the graphics-query start-ups),
 and prints each pair's ratio and the CPU time of both processes when they were
 killed at their first frame (``startup_cpu_vs_bare_ratio``: steadier than the
@@ -153,11 +154,33 @@ def startup(argv, marker: bytes, cwd=None, env=None, cpu: list | None = None) ->
             cpu.append(usage.ru_utime + usage.ru_stime)
 
 
+CPU = {}  # name -> the process's CPU seconds a key (all its threads; see cpu_seconds)
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU seconds of process ``pid`` so far (Linux /proc): a key's
+    cost that the machine's load does not change, unlike the wall clock."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return float("nan")
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def key_latency(
-    argv, cwd, keys: bytes, expect, n: int, env=None, setup: bytes = b"", shows: bytes = b""
+    argv,
+    cwd,
+    keys: bytes,
+    expect,
+    n: int,
+    env=None,
+    setup: bytes = b"",
+    shows: bytes = b"",
+    name: str = "",
 ) -> float:
     """Median seconds from writing ``keys`` to reading the frame ``expect(i)``
-    (after writing ``setup``, e.g. zoom keys, whose last frame shows ``shows``)."""
+    (after writing ``setup``, e.g. zoom keys, whose last frame shows ``shows``);
+    the CPU a key goes to ``CPU[name]``."""
     p = Pty(argv, cwd=cwd, env=env)
     try:
         p.read_until(expect(0))
@@ -168,10 +191,12 @@ def key_latency(
                 p.read_until(shows)
             p.drain(0.2)
         times = []
+        cpu = cpu_seconds(p.proc.pid)
         for i in range(1, n + 1):
             t = p.send(keys)
             times.append(p.read_until(expect(i)) - t)
             p.drain(0.05)
+        CPU[name] = (cpu_seconds(p.proc.pid) - cpu) / n
         return statistics.median(times)
     finally:
         p.close()
@@ -183,6 +208,7 @@ def insert_latency(argv, cwd, n: int, env=None) -> float:
         p.read_until(b"frame 0")
         p.drain(1.0)
         times = []
+        cpu = cpu_seconds(p.proc.pid)
         for i in range(1, n + 1):
             p.send(b"\x1b[C")
             p.read_until(f"frame {i} ".encode())
@@ -190,6 +216,7 @@ def insert_latency(argv, cwd, n: int, env=None) -> float:
             t = p.send(b"1")
             times.append(p.read_until(f"insert a at {i}".encode()) - t)
             p.drain(0.05)
+        CPU["insert"] = (cpu_seconds(p.proc.pid) - cpu) / n  # with its step right
         return statistics.median(times)
     finally:
         p.close()
@@ -223,12 +250,60 @@ def make_large(folder: Path, minutes: float) -> Path:
     return folder / "large.track"
 
 
+def key_latencies(py: str, tmp: Path, env: dict, quick: bool) -> int:
+    """(b): the key latencies on the large document against the floor app."""
+    large = make_large(tmp, 6 if quick else 60)
+    n = 10 if quick else 30
+    floor = key_latency(
+        [py, str(tmp / "floor.py")],
+        tmp,
+        b"\x1b[C",
+        lambda i: f"frame {i} row 0".encode(),
+        n,
+        name="floor",
+    )
+    cmd = [py, "-m", "soundsync_tui", str(large), "--no-audio", "--no-images"]
+    right = key_latency(
+        cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env, name="right"
+    )
+    # zoomed in to the closest zoom, every step moves the playhead's columns
+    step = (cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n)
+    right_zoomed = key_latency(
+        *step, env=env, setup=b"+" * 40, shows=b"zoom 16 col/fr", name="right_zoomed"
+    )
+    # and at 4 columns a frame (session 1's closest zoom): in to 16, out twice
+    right_zoomed4 = key_latency(
+        *step, env=env, setup=b"+" * 40 + b"--", shows=b"zoom 4 col/fr", name="right_zoomed4"
+    )
+    # insert: step one frame (not timed), then time '1' until the info bar
+    # says that the event was inserted on that frame
+    insert = insert_latency(cmd, tmp, 5 if quick else 15, env=env)
+    print(f"floor_key_ms {floor * 1000:.1f}")
+    print(f"editor_right_ms {right * 1000:.1f} (whole file in view)")
+    print(
+        f"editor_right_zoomed_ms {right_zoomed * 1000:.1f} (the closest zoom, 16 columns a frame)"
+    )
+    print(f"editor_right_zoomed4_ms {right_zoomed4 * 1000:.1f} (4 columns a frame)")
+    print(f"editor_insert_ms {insert * 1000:.1f}")
+    print(
+        f"key_latency_vs_floor_ratio {right / floor:.2f} (right), "
+        f"{right_zoomed / floor:.2f} (right, zoomed in), "
+        f"{right_zoomed4 / floor:.2f} (right, 4 col/fr), "
+        f"{insert / floor:.2f} (insert)  (goal <= 2)"
+    )
+    # CPU a key (every thread of the process, the frame's output included): what
+    # the wall clock means on a loaded machine; insert's includes its step right
+    print("cpu_per_key_ms " + ", ".join(f"{k} {v * 1000:.1f}" for k, v in CPU.items()))
+    return 0
+
+
 def main() -> int:
     quick = "--quick" in sys.argv
     startup_only = "--startup-only" in sys.argv
     runs = 3 if quick else 11
     if "--runs" in sys.argv:
         runs = int(sys.argv[sys.argv.index("--runs") + 1])
+    keys_only = "--keys-only" in sys.argv
     py = sys.executable
     tmp = Path(tempfile.mkdtemp())
     # cells: the Kitty/Sixel query of textual-image waits for an answer that this
@@ -250,6 +325,8 @@ def main() -> int:
         # sets PYTHONDONTWRITEBYTECODE=1, which would have the editor compile each
         # of its modules from source at every start (~30 ms here)
         subprocess.run([py, "-m", "compileall", "-q", str(ROOT / "soundsync_tui")], check=True)
+        if keys_only:
+            return key_latencies(py, tmp, env, quick)
         # interleaved, so a change in the machine's load hits both alike
         bare_t, editor_t = [], []
         bare_cpu, editor_cpu = [], []  # CPU seconds until killed at the first frame
@@ -293,34 +370,7 @@ def main() -> int:
         print(f"editor_first_frame_ms {editor * 1000:.0f}")
         print(f"startup_vs_bare_ratio {editor / bare:.2f}  (goal <= 1.3)")
 
-        large = make_large(tmp, 6 if quick else 60)
-        n = 10 if quick else 30
-        floor = key_latency(
-            [py, str(tmp / "floor.py")], tmp, b"\x1b[C", lambda i: f"frame {i} row 0".encode(), n
-        )
-        cmd = [py, "-m", "soundsync_tui", str(large), "--no-audio", "--no-images"]
-        right = key_latency(cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n, env=env)
-        # zoomed in to the closest zoom, every step moves the playhead's columns
-        step = (cmd, tmp, b"\x1b[C", lambda i: f"frame {i} ".encode(), n)
-        right_zoomed = key_latency(*step, env=env, setup=b"+" * 40, shows=b"zoom 16 col/fr")
-        # and at 4 columns a frame (session 1's closest zoom): in to 16, out twice
-        right_zoomed4 = key_latency(*step, env=env, setup=b"+" * 40 + b"--", shows=b"zoom 4 col/fr")
-        # insert: step one frame (not timed), then time '1' until the info bar
-        # says that the event was inserted on that frame
-        insert = insert_latency(cmd, tmp, 5 if quick else 15, env=env)
-        print(f"floor_key_ms {floor * 1000:.1f}")
-        print(f"editor_right_ms {right * 1000:.1f} (whole file in view)")
-        print(
-            f"editor_right_zoomed_ms {right_zoomed * 1000:.1f} (the closest zoom, 16 columns a frame)"
-        )
-        print(f"editor_right_zoomed4_ms {right_zoomed4 * 1000:.1f} (4 columns a frame)")
-        print(f"editor_insert_ms {insert * 1000:.1f}")
-        print(
-            f"key_latency_vs_floor_ratio {right / floor:.2f} (right), "
-            f"{right_zoomed / floor:.2f} (right, zoomed in), "
-            f"{right_zoomed4 / floor:.2f} (right, 4 col/fr), "
-            f"{insert / floor:.2f} (insert)  (goal <= 2)"
-        )
+        return key_latencies(py, tmp, env, quick)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return 0
