@@ -65,8 +65,17 @@ class SoundSyncApp(App):
             return
         editor.action_quit_editor()
 
+    def _collector_on(self) -> None:
+        """After the first frame: what the start-up made (Textual, the parsed
+        files) is moved out of the collector's passes (``gc.freeze``), then it runs
+        again; once more 2 s later, when the lanes' text and the images are made.
+        On a long track a full pass over them took ~330 ms, which paused the keys."""
+        gc.freeze()
+        gc.enable()
+        self.set_timer(2.0, gc.freeze)
+
     def on_mount(self) -> None:
-        self.call_after_refresh(gc.enable)  # off for the start-up (cli.py)
+        self.call_after_refresh(self._collector_on)  # off for the start-up (cli.py)
         keymap, problems = load_user_keymap(self.services.keymap_file)
         if keymap:
             self.set_keymap(keymap)

@@ -45,6 +45,7 @@ def first_frame(self, data):
 
         def later():
             report["gc_later"] = gc.isenabled()
+            report["frozen_later"] = gc.get_freeze_count()
             with open(os.environ["FIRST_FRAME_REPORT"], "w") as f:
                 json.dump(report, f)
             os._exit(0)
@@ -133,3 +134,6 @@ def test_the_first_frame_comes_before_the_heavy_modules_and_the_problems_panel(t
     assert "reading the sound" in found["text"]
     # the collector is off for the start-up (cli.py) and on again after the first frame
     assert (found["gc_at_first_frame"], found["gc_later"]) == (False, True)
+    # and what the start-up made is out of its passes (a full pass over a long
+    # track's objects paused the keys)
+    assert found["frozen_later"] > 30_000
