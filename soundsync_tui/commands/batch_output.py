@@ -14,7 +14,11 @@ class Writer:
     sound.  ``written()`` gives the outcomes of the writes done so far (a failed
     write is a failed outcome), in order; ``wait=True`` waits for them all."""
 
-    def __init__(self, write, force: bool) -> None:
+    def __init__(self, write, force: bool, outputs=()) -> None:
+        from soundsync_tui.model.stale_temporaries import clean_stale_temporaries_of
+
+        # the stale temporaries of every track, one listing a folder (not one a track)
+        clean_stale_temporaries_of(outputs)
         self.write, self.force = write, force
         self.pending: list = []
         self.pool = None
@@ -26,7 +30,9 @@ class Writer:
         return self
 
     def put(self, job, outcome) -> None:
-        self.pending.append(self.pool.submit(self.write, job, outcome, force=self.force))
+        self.pending.append(
+            self.pool.submit(self.write, job, outcome, force=self.force, clean=False)
+        )
 
     def written(self, *, wait: bool = False):
         while self.pending and (wait or self.pending[0].done()):

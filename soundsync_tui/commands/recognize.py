@@ -270,7 +270,10 @@ def _run_batch(jobs, args, jobs_n: int) -> int:
         outcomes = batch.run_here(todo)
     else:
         outcomes = batch.run_pool(todo, jobs_n, threads=args.threads)
-    with ProgressBar(len(todo)) as bar, Writer(batch.write, args.force) as writer:
+    with (
+        ProgressBar(len(todo)) as bar,
+        Writer(batch.write, args.force, [job.output for job in todo]) as writer,
+    ):
 
         def report(outcomes) -> None:
             nonlocal done, failures

@@ -18,15 +18,20 @@ from __future__ import annotations
 import contextlib
 import errno
 import os
-import re
 import stat
 import tempfile
-import time
 from pathlib import Path
 
 from .blockfile import dump_bytes
+from .stale_temporaries import clean_stale_temporaries, process_alive
 
-__all__ = ["SaveRefused", "atomic_write", "save", "clean_stale_temporaries"]
+__all__ = [
+    "SaveRefused",
+    "atomic_write",
+    "save",
+    "clean_stale_temporaries",
+    "process_alive",
+]
 
 # temporaries of the format before the pid was in the name (tempfile's 8
 # random characters) are removed when they are this old
@@ -81,7 +86,9 @@ def _read_umask_once() -> int:
 _UMASK_AT_IMPORT = _read_umask_once()  # the main thread, at import: no other thread yet
 
 
-def atomic_write(path, data: bytes, *, force: bool = False, mode: int | None = None) -> None:
+def atomic_write(
+    path, data: bytes, *, force: bool = False, mode: int | None = None, clean: bool = True
+) -> None:
     """Write ``data`` to ``path`` so that readers see the old or the new file.
 
     Parameters
@@ -94,6 +101,10 @@ def atomic_write(path, data: bytes, *, force: bool = False, mode: int | None = N
     mode : int, optional
         The new file's permission bits (e.g. ``0o600`` for a private file);
         default: the old file's, or for a new file those the umask allows.
+    clean : bool
+        Remove the file's stale temporaries first (a folder listing); a batch
+        that writes many files of one folder does it once for them all
+        (:func:`~.stale_temporaries.clean_stale_temporaries_of`) and passes False.
 
     Raises
     ------
@@ -114,7 +125,8 @@ def atomic_write(path, data: bytes, *, force: bool = False, mode: int | None = N
     """
     target = Path(os.path.realpath(path))
     folder = target.parent
-    clean_stale_temporaries(target)
+    if clean:
+        clean_stale_temporaries(target)
     try:
         st = os.stat(target)
     except FileNotFoundError:
@@ -250,96 +262,6 @@ def _fsync_folder(folder: Path) -> None:
         pass
     finally:
         os.close(dir_fd)
-
-
-def process_alive(pid: int) -> bool:
-    """Whether process ``pid`` (on this host) still runs: the one rule for
-    stale temporaries here and stale locks and journals of the editor."""
-    if pid == os.getpid():
-        return True
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except OSError:  # it exists, owned by someone else
-        return True
-    return True
-
-
-def clean_stale_temporaries(path) -> list[Path]:
-    """Remove the temporaries that saves of ``path`` left behind when they were
-    killed (``.NAME.<pid>.<random>.tmp`` whose process is gone; those of the
-    older ``.NAME.<random>.tmp`` form when over an hour old).
-
-    A backup of an in-place save (``….bak``) whose process is gone is removed
-    when the file holds the same bytes, or when the backup was not finished (it
-    is still writable and holds the start of the file: the save died writing
-    it, before touching the file); otherwise (the save died while overwriting)
-    it is kept: it holds the file's old content.
-
-    Returns
-    -------
-    list of Path
-        The backups kept (for the caller to report), usually none.  Call it when
-        opening a file; every save calls it.  Never raises.
-    """
-    target = Path(os.path.realpath(path))
-    name = re.escape(target.name)
-    ours = re.compile(rf"\.{name}\.(\d+)\.[A-Za-z0-9_]+\.(tmp|bak)")
-    older = re.compile(rf"\.{name}\.[a-z0-9_]{{8}}\.tmp")
-    kept: list[Path] = []
-    try:
-        entries = list(os.scandir(target.parent))
-    except OSError:
-        return kept
-    now = time.time()
-    for entry in entries:
-        if not entry.name.startswith("." + target.name + "."):
-            continue
-        try:
-            m = ours.fullmatch(entry.name)
-            if m:
-                if process_alive(int(m.group(1))):
-                    continue
-                if m.group(2) == "bak" and not _same_bytes(entry.path, target):
-                    if not (_unfinished(entry) and _is_prefix(entry.path, target)):
-                        kept.append(Path(entry.path))
-                        continue
-                    # killed while writing the backup: the file was not touched yet
-            elif not (
-                older.fullmatch(entry.name)
-                and now - entry.stat(follow_symlinks=False).st_mtime > _OLD_TEMPORARY_AGE
-            ):
-                continue
-            if entry.is_file(follow_symlinks=False):
-                os.unlink(entry.path)
-        except (OSError, ValueError, OverflowError):
-            continue
-    return kept
-
-
-def _unfinished(entry: os.DirEntry) -> bool:
-    """A backup still writable was not finished (a finished one is made
-    read-only once it reads back)."""
-    return bool(entry.stat(follow_symlinks=False).st_mode & stat.S_IWUSR)
-
-
-def _is_prefix(a, b) -> bool:
-    """The bytes of file ``a`` begin the bytes of file ``b``."""
-    try:
-        with open(a, "rb") as fa, open(b, "rb") as fb:
-            head = fa.read()
-            return fb.read(len(head)) == head
-    except OSError:
-        return False
-
-
-def _same_bytes(a, b) -> bool:
-    try:
-        with open(a, "rb") as fa, open(b, "rb") as fb:
-            return fa.read() == fb.read()
-    except OSError:
-        return False
 
 
 def save(file, path=None, *, force: bool = False) -> Path:

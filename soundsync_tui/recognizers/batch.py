@@ -206,17 +206,18 @@ def _run(job: BatchJob) -> Outcome:
     return Outcome(True, line, data, plan.seconds)
 
 
-def write(job: BatchJob, outcome: Outcome, *, force: bool = False) -> Outcome:
+def write(job: BatchJob, outcome: Outcome, *, force: bool = False, clean: bool = True) -> Outcome:
     """Write a successful outcome's track to ``job.output`` (atomically; ``force``
-    replaces a read-only track); a write that fails becomes a failed outcome
-    naming the file."""
+    replaces a read-only track; ``clean=False`` when the batch has removed the
+    stale temporaries of all its tracks at once); a write that fails becomes a
+    failed outcome naming the file."""
     from soundsync_tui.model import atomic_write
     from soundsync_tui.model.text import shown
 
     if not outcome.ok or outcome.data is None:
         return outcome
     try:
-        atomic_write(job.output, outcome.data, force=force)
+        atomic_write(job.output, outcome.data, force=force, clean=clean)
     except OSError as exc:
         return Outcome(
             False,

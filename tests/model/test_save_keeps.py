@@ -337,3 +337,34 @@ def test_a_new_file_follows_the_umask_without_changing_it(tmp_path, monkeypatch)
         assert _stat.S_IMODE(target.stat().st_mode) == 0o640
     finally:
         os.umask(old)
+
+
+def test_many_files_are_cleaned_with_one_listing_of_their_folder(tmp_path, monkeypatch):
+    """A batch writing thousands of tracks into one folder cleans their stale
+    temporaries with one listing, and removes what one-by-one cleaning removes."""
+    from soundsync_tui.model import stale_temporaries
+
+    dead = 999_999_999  # no such process
+    names = ["a.track", "b.c.track", "line 7.track"]
+    made = {}
+    for name in names:
+        (tmp_path / name).write_bytes(b"fps 24\n")
+        made[name] = [
+            tmp_path / f".{name}.{dead}.abcdefgh.tmp",  # a killed save's
+            tmp_path / f".{name}.{os.getpid()}.abcdefgh.tmp",  # this live process's
+        ]
+    old_style = tmp_path / ".b.c.track.k2j4_x9q.tmp"
+    hour_ago = time.time() - 7200
+    other = tmp_path / f".d.track.{dead}.abcdefgh.tmp"  # a file not in the batch
+    for p in [*sum(made.values(), []), old_style, other]:
+        p.write_bytes(b"x")
+    os.utime(old_style, (hour_ago, hour_ago))
+    listings = []
+    real_scandir = os.scandir
+    monkeypatch.setattr(
+        stale_temporaries.os, "scandir", lambda f: listings.append(f) or real_scandir(f)
+    )
+    assert stale_temporaries.clean_stale_temporaries_of([tmp_path / n for n in names]) == []
+    assert len(listings) == 1
+    left = set(temporaries(tmp_path))
+    assert left == {made[n][1].name for n in names} | {other.name}
