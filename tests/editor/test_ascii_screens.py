@@ -6,13 +6,8 @@ from __future__ import annotations
 
 import pytest
 
+from soundsync_dev.settle import started
 from tests.editor.conftest import make
-
-
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 def _not_ascii(app) -> list[str]:
@@ -52,10 +47,10 @@ async def test_every_screen_is_ascii(demo, size):
     for what, keys, screen in WALK:
         app, _ = make(demo, "--ascii")
         async with app.run_test(size=size) as pilot:
-            await _ready(pilot)
+            await started(pilot)
             for key in keys:
                 await pilot.press(key)
-                await _ready(pilot)
+                await started(pilot)
             assert type(app.screen).__name__ == screen, what
             problems += [f"{what}: {p}" for p in _not_ascii(app)]
     assert not problems, "\n".join(problems)
@@ -66,10 +61,10 @@ async def test_the_problems_panel_and_the_fps_question_are_ascii(demo):
     demo.write_text(text)
     app, _ = make(demo, "--ascii", "-fps", "25")
     async with app.run_test(size=(100, 34)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         assert type(app.screen).__name__ == "Choice"  # the -fps question
         problems = _not_ascii(app)
         await pilot.press("escape")
-        await _ready(pilot)
+        await started(pilot)
         problems += _not_ascii(app)
     assert not problems, "\n".join(problems)

@@ -5,16 +5,11 @@ number; the command palette's key names as the footer's."""
 
 from __future__ import annotations
 
+from soundsync_dev.settle import started
 from soundsync_tui.viewport import Viewport
 from soundsync_tui.widgets import timeline_draw as D
 from soundsync_tui.widgets.infobar import InfoBar
 from tests.editor.conftest import make
-
-
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 def _bar(app) -> str:
@@ -24,7 +19,7 @@ def _bar(app) -> str:
 async def test_smoothing_value_and_moves_say_what_they_set(demo):
     app, services = make(demo, "--no-images")
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         s = services.session
         await pilot.press("w")  # the head event at frame 4: open flat 1.0
         assert s.playhead == 4
@@ -52,7 +47,7 @@ async def test_smoothing_value_and_moves_say_what_they_set(demo):
 async def test_an_old_message_goes_with_the_next_action(demo):
     app, services = make(demo, "--no-images")
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         s = services.session
         await pilot.press("l", "x")
         assert s.message == "no event here"
@@ -67,7 +62,7 @@ async def test_an_old_message_goes_with_the_next_action(demo):
 async def test_the_playback_modes_stay_on_the_bar(demo):
     app, services = make(demo, "--no-images")
     async with app.run_test(size=(160, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("o", "r", "s", "l", "l")  # loop, reverse, scrub; then moves
         bar = _bar(app)
         assert "[loop rev scrub]" in bar, bar
@@ -78,7 +73,7 @@ async def test_the_playback_modes_stay_on_the_bar(demo):
 async def test_save_names_every_file_it_wrote(demo):
     app, services = make(demo, "--no-images")
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         s = services.session
         await pilot.press("2", "ctrl+s")
         assert s.message == "saved frog.track"
@@ -106,7 +101,7 @@ def test_a_label_is_never_cut_into_a_wrong_number():
 async def test_the_command_palette_spells_keys_as_the_footer(demo):
     app, _ = make(demo, "--no-images")
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         commands = {c.title: c.help for c in app.get_system_commands(app.screen)}
         assert commands["Fit all"] == "="
         assert commands["Save"] == "^s"

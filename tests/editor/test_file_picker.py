@@ -5,18 +5,13 @@ from __future__ import annotations
 
 import os
 
+from soundsync_dev.settle import opened, started
 from soundsync_tui.model.blockfile import dump_bytes
 from soundsync_tui.screens.dialogs import Choice
 from soundsync_tui.screens.file_picker import FilePicker, read_folder
 from tests.editor.conftest import make
 
 OTHER = "fps 24\nbegin keytrack head\n\tevent 7 wide flat 1.0\nend\n"
-
-
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 def screen_segments(app) -> list[str]:
@@ -32,7 +27,7 @@ def screen_text(app) -> str:
 
 async def _open_picker(pilot) -> FilePicker:
     await pilot.press("ctrl+o")
-    await _ready(pilot)
+    await started(pilot)
     picker = pilot.app.screen
     assert isinstance(picker, FilePicker)
     return picker
@@ -47,9 +42,9 @@ async def test_keys_only_into_a_folder_and_open_a_track(demo):
     scenes.mkdir()
     (scenes / "other.track").write_text(OTHER)
     (scenes / "notes.txt").write_text("not a track")
-    app, _ = make(demo)
+    app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         picker = await _open_picker(pilot)
         assert _names(picker) == ["..", "pix", "scenes", "sound", "frog.keyset", "frog.track"]
         assert picker.entries.current.name == "frog.track"  # starts on the opened track
@@ -58,12 +53,12 @@ async def test_keys_only_into_a_folder_and_open_a_track(demo):
         await pilot.press("up", "up", "up")
         assert picker.entries.current.name == "scenes"
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         assert picker.folder == scenes
         assert _names(picker) == ["..", "other.track"]  # notes.txt hidden
         assert picker.entries.current.name == "other.track"
         await pilot.press("enter")
-        await _ready(pilot)
+        await opened(pilot, instead_of=services)
         s = app.services.session
         assert s.track.path == str(scenes / "other.track")
         assert s.track.keytrack("head").frames == [7.0]
@@ -73,23 +68,23 @@ async def test_backspace_and_dotdot_go_up_and_ctrl_t_shows_all(demo):
     (demo.parent / "notes.txt").write_text("x")
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         picker = await _open_picker(pilot)
         assert "notes.txt" not in _names(picker)
         await pilot.press("ctrl+t")
-        await _ready(pilot)
+        await started(pilot)
         assert "notes.txt" in _names(picker)
         assert picker.entries.current.name == "frog.track"  # the highlight stays
         await pilot.press("backspace")
-        await _ready(pilot)
+        await started(pilot)
         assert picker.folder == demo.parent.parent
         assert picker.entries.current.name == "frog"  # the folder it came from
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         assert picker.folder == demo.parent
         picker.entries.cursor = 0  # ".."
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         assert picker.folder == demo.parent.parent
         assert services.session.track.path == str(demo)  # nothing opened
 
@@ -101,9 +96,9 @@ async def test_hostile_file_names_are_listed_literally(demo):
     (folder / "[b]x[" / "b]\x1b[31m.track").write_text(OTHER)
     (folder / "[b]x[red]y\x1b[31m.track").write_text(OTHER)
     (folder / "[@click=app.quit]x.track").write_text(OTHER)
-    app, _ = make(demo)
+    app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         picker = await _open_picker(pilot)
         text = screen_text(app)
         assert "[@click=app.quit]x.track" in text
@@ -114,7 +109,7 @@ async def test_hostile_file_names_are_listed_literally(demo):
         row = _names(picker).index("[@click=app.quit]x.track")
         await pilot.click("#entries", offset=(5, row))
         await pilot.click("#entries", offset=(5, row))
-        await _ready(pilot)
+        await opened(pilot, instead_of=services)
         assert app.is_running and app.return_code is None
         assert app.services.session.track.path == str(folder / "[@click=app.quit]x.track")
         picker = await _open_picker(pilot)
@@ -122,7 +117,7 @@ async def test_hostile_file_names_are_listed_literally(demo):
         while picker.entries.current.name != "[b]x[":
             await pilot.press("up")
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         text = screen_text(app)
         assert "[b]x[" in text and "b]\\x1b[31m.track" in text
         assert not any("\x1b" in seg for seg in screen_segments(app))
@@ -133,7 +128,7 @@ async def test_hostile_file_names_are_listed_literally(demo):
         assert picker.entries.current.name == "b]\x1b[31m.track"
         assert not any("\x1b" in seg for seg in screen_segments(app))
         await pilot.press("enter")
-        await _ready(pilot)
+        await opened(pilot, instead_of=services)
         assert app.services.session.track.path == str(folder / "[b]x[" / "b]\x1b[31m.track")
 
 
@@ -143,26 +138,26 @@ async def test_a_folder_of_10000_files_opens(demo):
     for i in range(10_000):
         (big / f"f{i:05d}.track").touch()
     (big / "f09999.track").write_text("wire 2\nbegin keyset mouth\nend\n")
-    app, _ = make(demo)
+    app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         picker = await _open_picker(pilot)
         for ch in "big":
             await pilot.press(ch)
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         assert picker.folder == big
         assert len(picker.entries.entries) == 10_001
         assert "f00000.track" in screen_text(app)
         for ch in "f09999":  # typing highlights the first name that starts so
             await pilot.press(ch)
-        await _ready(pilot)
+        await started(pilot)
         assert picker.entries.current.name == "f09999.track"
         await pilot.pause()
         row = [line for line in screen_text(app).splitlines() if "f09999.track" in line]
         assert row and "keyset" in row[0]  # read as a keyset, by its head
         await pilot.press("enter")
-        await _ready(pilot)
+        await opened(pilot, instead_of=services)
         assert app.services.session.keysets is not None
         assert app.services.session.keysets.path == str(big / "f09999.track")
 
@@ -170,17 +165,17 @@ async def test_a_folder_of_10000_files_opens(demo):
 async def test_escape_leaves_the_document_untouched(demo):
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         s = services.session
         await pilot.press("l", "l", "2")  # an unsaved edit
         before = dump_bytes(s.track.doc)
         assert s.dirty
         picker = await _open_picker(pilot)
         await pilot.press("up", "up", "enter")  # into sound/
-        await _ready(pilot)
+        await started(pilot)
         assert picker.folder == demo.parent / "sound"
         await pilot.press("escape")
-        await _ready(pilot)
+        await started(pilot)
         assert not isinstance(app.screen, FilePicker)
         assert app.services.session is s and s.track.path == str(demo)
         assert s.dirty and dump_bytes(s.track.doc) == before
@@ -190,17 +185,17 @@ async def test_unsaved_changes_are_not_given_up(demo):
     (demo.parent / "other.track").write_text(OTHER)
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         s = services.session
         await pilot.press("l", "2")
         picker = await _open_picker(pilot)
         picker.entries.cursor = _names(picker).index("other.track")
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         # not opened: a Save / Discard / Cancel question first (test_open_alone.py)
         assert isinstance(app.screen, Choice)
         await pilot.press("escape")
-        await _ready(pilot)
+        await started(pilot)
         assert app.services.session is s and s.track.path == str(demo)
         assert "save first" in s.message
 
@@ -209,9 +204,9 @@ async def test_typed_relative_path_with_tab_completion(demo):
     scenes = demo.parent / "scenes"
     scenes.mkdir()
     (scenes / "other.track").write_text(OTHER)
-    app, _ = make(demo)
+    app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         picker = await _open_picker(pilot)
         field = picker.query_one("#path")
         await pilot.press("s", "c", "tab")
@@ -219,19 +214,19 @@ async def test_typed_relative_path_with_tab_completion(demo):
         await pilot.press("o", "tab")
         assert field.value == "scenes/other.track"
         await pilot.press("enter")
-        await _ready(pilot)
+        await opened(pilot, instead_of=services)
         assert app.services.session.track.path == str(scenes / "other.track")
 
 
 async def test_typed_missing_path_says_so(demo):
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         picker = await _open_picker(pilot)
         for ch in "zz.track":
             await pilot.press(ch)
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         assert app.screen is picker
         assert "no such file" in screen_text(app)
         assert services.session.track.path == str(demo)
@@ -250,15 +245,15 @@ async def test_unreadable_folder_gives_a_message(demo, monkeypatch):
     monkeypatch.setattr(os, "scandir", scandir)
     app, _ = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         picker = await _open_picker(pilot)
         picker.entries.cursor = _names(picker).index("locked")
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         assert picker.folder == locked
         assert "cannot read this folder: Permission denied" in screen_text(app)
         await pilot.press("backspace")
-        await _ready(pilot)
+        await started(pilot)
         assert picker.folder == demo.parent and "frog.track" in _names(picker)
 
 
@@ -307,9 +302,9 @@ def test_snapshot_of_the_picker(tmp_path, monkeypatch, snap_compare):
     app, _ = make(scene / "a.track")
 
     async def run(pilot):
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("ctrl+o")
-        await _ready(pilot)
+        await started(pilot)
         await pilot.pause()
 
     assert snap_compare(app, terminal_size=(100, 30), run_before=run)
@@ -319,14 +314,14 @@ async def test_a_fifo_is_named_and_not_opened(demo):
     os.mkfifo(demo.parent / "pipe.track")  # reading it would block
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         picker = await _open_picker(pilot)
         picker.entries.cursor = _names(picker).index("pipe.track")
-        await _ready(pilot)
+        await started(pilot)
         row = [line for line in screen_text(app).splitlines() if "pipe.track" in line]
         assert "not a file" in row[0]
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         assert app.screen is picker and "not a regular file" in screen_text(app)
         assert services.session.track.path == str(demo)
 
@@ -340,9 +335,9 @@ async def test_each_track_says_what_it_reads_as_and_odd_ones_are_refused(demo):
     (folder / "noise.track").write_bytes(bytes(range(256)) * 4)
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         picker = await _open_picker(pilot)
-        await _ready(pilot)
+        await started(pilot)
         rows = {
             name: line
             for line in screen_text(app).splitlines()
@@ -355,7 +350,7 @@ async def test_each_track_says_what_it_reads_as_and_odd_ones_are_refused(demo):
         before = sorted(p.name for p in folder.iterdir())
         picker.entries.cursor = _names(picker).index("noise.track")
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         s = services.session
         assert s.track.path == str(demo)  # nothing else opened
         assert s.message == f"{folder / 'noise.track'}: not a track, keyset or sound file"
@@ -367,7 +362,7 @@ async def test_the_list_is_an_option_list_moved_from_the_path_field(demo):
 
     app, _ = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         picker = await _open_picker(pilot)
         view = picker.entries
         assert isinstance(view, OptionList) and view.option_count == len(view.entries)

@@ -8,17 +8,12 @@ from __future__ import annotations
 from rich.cells import cell_len
 from textual.widgets import Input
 
+from soundsync_dev.settle import started
 from soundsync_tui.app import make_app
 from soundsync_tui.loading import load_session
 from soundsync_tui.widgets.infobar import InfoBar
 
 BAD_TEXT = "n" * 88  # what the goto prompt is given: its error message is 150 characters
-
-
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 def _app(track, *extra):
@@ -51,7 +46,7 @@ def _below(app):
 async def test_a_long_message_is_shown_whole_on_a_wide_screen(demo):
     app, services = _app(demo)
     async with app.run_test(size=(200, 50)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await _goto_error(pilot)
         message = services.session.message
         assert message.startswith(repr(BAD_TEXT)) and len(message) == 150
@@ -66,7 +61,7 @@ async def test_a_long_message_is_shown_whole_on_a_wide_screen(demo):
 async def test_a_long_message_is_cut_with_an_ellipsis_on_a_narrow_screen(demo):
     app, services = _app(demo)
     async with app.run_test(size=(100, 30)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await _goto_error(pilot)
         message = services.session.message
         text, strip = _bar(app)
@@ -84,23 +79,23 @@ async def test_a_long_message_is_cut_with_an_ellipsis_on_a_narrow_screen(demo):
 async def test_the_bar_follows_a_resize(demo):
     app, services = _app(demo)
     async with app.run_test(size=(200, 50)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await _goto_error(pilot)
         message = services.session.message
         assert _bar(app)[0].rstrip().endswith(message)
         await pilot.resize_terminal(120, 40)
-        await _ready(pilot)
+        await started(pilot)
         text, strip = _bar(app)
         assert strip.cell_length == 120 and text.endswith("…")
         await pilot.resize_terminal(200, 50)
-        await _ready(pilot)
+        await started(pilot)
         assert _bar(app)[0].rstrip().endswith(message)
 
 
 async def test_a_short_message_leaves_the_whole_status(demo):
     app, services = _app(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("l", "l", "delete")  # nothing there: a message
         await pilot.pause()
         text = _bar(app)[0]
@@ -112,7 +107,7 @@ async def test_a_short_message_leaves_the_whole_status(demo):
 async def test_ascii_mode_cuts_with_three_dots(demo):
     app, services = _app(demo, "--ascii", "--no-images")
     async with app.run_test(size=(100, 30)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await _goto_error(pilot)
         text, strip = _bar(app)
         assert strip.cell_length == 100
@@ -129,7 +124,7 @@ async def test_a_hostile_message_is_shown_literally(demo):
     app, services = _app(demo)
     hostile = "frog.track:3:7: key '[/]' [@click=quit] [b]x\x1b[31mred\x07 \u202eevil\ntail"
     async with app.run_test(size=(160, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         services.session.message = hostile
         app.screen.changed(follow=False)
         await pilot.pause()
@@ -160,7 +155,7 @@ async def test_no_width_is_ever_overrun(demo):
     is cut."""
     app, services = _app(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         bar = app.screen.query_one(InfoBar)
         for message in ("", "ok", "口笛 e\u0301" * 30, "x" * 300):
             services.session.message = message

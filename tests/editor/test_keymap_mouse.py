@@ -1,16 +1,11 @@
 """The user's keymap file remaps bindings by id; the mouse sets the playhead and
 lane, drags select, and the wheel pans and zooms."""
 
+from soundsync_dev.settle import started
 from soundsync_tui.app import make_app
 from soundsync_tui.loading import load_session
 from soundsync_tui.screens.keymap import KEYMAP, load_user_keymap
 from soundsync_tui.widgets.timeline import GUTTER
-
-
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 def test_keymap_file_problems_are_reported(tmp_path):
@@ -32,7 +27,7 @@ async def test_remapped_key_moves_the_playhead(demo, tmp_path, monkeypatch):
     services = load_session([str(demo), "--no-audio"])
     app = make_app(services)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("n", "n")
         assert services.session.playhead == 2
         await pilot.press("l")  # no longer bound to frame.next
@@ -43,7 +38,7 @@ async def test_click_drag_and_wheel(demo):
     services = load_session([str(demo), "--no-audio", "--no-images"])
     app = make_app(services)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         s, v = services.session, services.viewport
         tl = app.screen.timeline
         rows = tl.rows()

@@ -2,16 +2,11 @@
 a sound alone (marks only); -fps against a track's own rate; ctrl+o; small and
 resized terminals; text from files shown literally."""
 
+from soundsync_dev.settle import opened, started
 from soundsync_tui.app import make_app
 from soundsync_tui.loading import load_session
 from soundsync_tui.widgets.infobar import InfoBar
 from soundsync_tui.widgets.timeline import GUTTER, PLAYHEAD
-
-
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 async def test_keyset_alone_starts_a_new_track(demo):
@@ -22,7 +17,7 @@ async def test_keyset_alone_starts_a_new_track(demo):
     assert s.fps == 24 and s.dirty
     app = make_app(services)
     async with app.run_test(size=(100, 30)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("2", "ctrl+s")
         await pilot.pause()
     saved = (demo.parent / "frog-2.track").read_text()  # frog.track exists already
@@ -42,7 +37,7 @@ async def test_sound_alone_starts_with_marks(demo):
     assert s.lane_names == [] and s.lane == -1 and s.fps == 30
     app = make_app(services)
     async with app.run_test(size=(100, 30)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         assert s.sound_frames > 60  # the sound was read
         await pilot.press("L", "m", "a", "ctrl+s")
         await pilot.pause()
@@ -61,7 +56,7 @@ async def test_fps_differs_asks_and_retimes(demo):
     services = load_session([str(demo), "--no-audio", "-fps", "30"])
     app = make_app(services)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         assert app.screen.__class__.__name__ == "Choice"
         await pilot.click("#time")
         await pilot.pause()
@@ -76,13 +71,13 @@ async def test_ctrl_o_opens_another_file(demo, tmp_path):
     services = load_session([str(demo), "--no-audio"])
     app = make_app(services)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("ctrl+o")
         await pilot.pause()
         for ch in str(other):
             await pilot.press(ch if ch != "/" else "slash")
         await pilot.press("enter")
-        await _ready(pilot)
+        await opened(pilot, instead_of=services)
         s = app.services.session
         assert s.track.path == str(other)
         assert s.track.keytrack("head").frames == [7.0]
@@ -130,7 +125,7 @@ async def test_tiny_and_resized_terminal(demo):
     app = make_app(services)
     head_before = list(s.track.keytrack("head").frames)
     async with app.run_test(size=(20, 6)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         bar, _, _ = _assert_fits(app, 20)
         assert bar.startswith(" frog.track") and bar.endswith("…")  # cut, not wrapped
         assert app.screen.query_one("#side").has_class("-hidden")
@@ -187,7 +182,7 @@ async def test_hostile_names_are_shown_literally(demo):
     services = load_session([str(track), "--no-audio"])
     app = make_app(services)
     async with app.run_test(size=(160, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         tl = app.screen.timeline
         rows = "".join(tl.render_line(y).text for y in range(len(tl.rows())))
         assert "[b]x[/b]" in rows  # markup shown as text, not interpreted
@@ -208,7 +203,7 @@ async def test_wide_and_combining_names_keep_the_columns(demo):
     services = load_session([str(demo), "--no-audio", "--no-images"])
     app = make_app(services)
     async with app.run_test(size=(100, 30)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         tl = app.screen.timeline
         for y in range(len(tl.rows())):
             strip = tl.render_line(y)
@@ -227,7 +222,7 @@ async def test_reference_sequence_and_window_toggles(demo):
     services = load_session([str(demo), "--no-audio"])
     app = make_app(services)
     async with app.run_test(size=(200, 50)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("alt+f")
         await pilot.pause()
         for ch in "ref 1 10":
@@ -250,7 +245,7 @@ async def test_diagnostics_follow_edits_and_jump(demo):
     services = load_session([str(demo), "--no-audio", "--no-images"])
     app = make_app(services)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         panel = app.screen.query_one(DiagnosticsPanel)
         assert [d.code for d in panel.items] == ["unknown-key"]
         await pilot.press("2")  # an edit above it: line numbers below do not move (1 line changed)
@@ -272,7 +267,7 @@ async def test_waveform_fits_the_width_after_the_side_panel_arrives(demo):
     services = load_session([str(demo), "--no-audio"])
     app = make_app(services)
     async with app.run_test(size=(200, 50)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.pause(0.2)
         tl = app.screen.timeline
         assert tl.wave_status is None

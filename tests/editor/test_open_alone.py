@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import shutil
 
+from soundsync_dev.settle import opened, started
 from soundsync_tui.app import make_app
 from soundsync_tui.loading import DEFAULT_SPAN_SECONDS, load_session
 from soundsync_tui.model.blockfile import dump_bytes
@@ -16,12 +17,6 @@ from soundsync_tui.widgets.infobar import InfoBar
 from soundsync_tui.widgets.timeline import Timeline
 
 OTHER = "fps 24\nbegin keytrack head\n\tevent 7 wide flat 1.0\nend\n"
-
-
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 def _screen_text(app) -> str:
@@ -41,7 +36,7 @@ async def test_a_sound_alone_is_drawn_and_fitted_on_every_start(demo, tmp_path):
         services = load_session([str(wav), "--no-audio"])
         app = make_app(services)
         async with app.run_test(size=sizes[start % 3]) as pilot:
-            await _ready(pilot)
+            await started(pilot)
             await pilot.pause(0.05)
             s, v = services.session, services.viewport
             tl = app.screen.query_one(Timeline)
@@ -63,7 +58,7 @@ async def test_the_info_bar_zoom_follows_the_side_panel(demo):
 
     app, services = make(demo)
     async with app.run_test(size=(200, 50)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.pause(0.1)
         v = services.viewport
         assert v.width == app.screen.query_one(Timeline).time_width()
@@ -79,7 +74,7 @@ async def test_a_keyset_alone_has_a_span_to_edit_in_that_grows(demo):
     assert s.length == span
     app = make_app(services)
     async with app.run_test(size=(100, 30)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         assert services.viewport.length == span
         await pilot.press("right", "right", "2")
         assert s.playhead == 2 and s.keytrack().frames == [2]
@@ -98,7 +93,7 @@ async def test_a_keyset_alone_with_a_sound_takes_the_sound_length(demo):
     services = load_session([str(ks), "--no-audio", "-fps", "24", "--sound", str(wav)])
     app = make_app(services)
     async with app.run_test(size=(100, 30)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         s = services.session
         assert s.sound_frames > 0 and s.length == s.sound_frames
         await pilot.press("end", "right")
@@ -107,12 +102,12 @@ async def test_a_keyset_alone_with_a_sound_takes_the_sound_length(demo):
 
 async def _pick_other(pilot, demo):
     await pilot.press("ctrl+o")
-    await _ready(pilot)
+    await started(pilot)
     picker = pilot.app.screen
     assert isinstance(picker, FilePicker)
     picker.entries.cursor = [e.name for e in picker.entries.entries].index("other.track")
     await pilot.press("enter")
-    await _ready(pilot)
+    await started(pilot)
 
 
 async def test_ctrl_o_with_unsaved_changes_asks_save_discard_cancel(demo):
@@ -123,7 +118,7 @@ async def test_ctrl_o_with_unsaved_changes_asks_save_discard_cancel(demo):
     # Cancel: nothing changes
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         s = services.session
         await pilot.press("l", "2")
         before = dump_bytes(s.track.doc)
@@ -131,29 +126,29 @@ async def test_ctrl_o_with_unsaved_changes_asks_save_discard_cancel(demo):
         assert isinstance(app.screen, Choice)
         assert "unsaved changes" in _screen_text(app)
         await pilot.click("#cancel")
-        await _ready(pilot)
+        await started(pilot)
         assert app.services.session is s and s.dirty and dump_bytes(s.track.doc) == before
         assert "save first" in s.message
     assert demo.read_bytes() == original
     # Discard: the other file opens, this one is left as it was on disk
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("l", "2")
         await _pick_other(pilot, demo)
         await pilot.click("#discard")
-        await _ready(pilot)
+        await opened(pilot, instead_of=services)
         assert app.services.session.track.path == str(demo.parent / "other.track")
     assert demo.read_bytes() == original
     # Save: saved, then the other file opens
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("l", "2")
         edited = dump_bytes(services.session.track.doc)
         await _pick_other(pilot, demo)
         await pilot.click("#save")
-        await _ready(pilot)
+        await opened(pilot, instead_of=services)
         assert app.services.session.track.path == str(demo.parent / "other.track")
     assert demo.read_bytes() == edited
 

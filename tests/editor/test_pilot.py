@@ -1,5 +1,6 @@
 """Drive the editor with key presses and check the document and the saved bytes."""
 
+from soundsync_dev.settle import started
 from tests.editor.conftest import make
 
 
@@ -126,8 +127,7 @@ async def test_quit_asks_when_unsaved(demo):
 async def test_zoom(demo):
     app, services = make(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await app.workers.wait_for_complete()  # the sound sets the length
-        await pilot.pause()
+        await started(pilot)  # the sound sets the length, the view fits it
         v = services.viewport
         whole = v.fpc
         await pilot.press("plus")

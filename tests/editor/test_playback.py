@@ -4,6 +4,7 @@
 import soundfile as sf
 
 from soundsync_dev.fake_player import FakePlayer
+from soundsync_dev.settle import started
 from soundsync_tui.app import make_app
 from soundsync_tui.loading import load_session
 from soundsync_tui.model import timing
@@ -20,17 +21,11 @@ def _app(track, *extra):
     return make_app(services), services, players
 
 
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
-
-
 async def test_space_plays_the_selection_with_loop_fast_reverse(demo):
     app, services, players = _app(demo)
     rate = sf.info(str(demo.parent / "sound" / "frog.wav")).samplerate
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         player = players[0]
         assert player.calls[0][0] == "load"
         await pilot.press("v", "L", "v")  # frames 0..10
@@ -45,7 +40,7 @@ async def test_space_plays_the_selection_with_loop_fast_reverse(demo):
 async def test_space_without_selection_plays_the_visible_part(demo):
     app, services, players = _app(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("space")
         play = [c for c in players[0].calls if c[0] == "play"][-1]
         first, last = services.viewport.visible_frames()
@@ -58,7 +53,7 @@ async def test_space_without_selection_plays_the_visible_part(demo):
 async def test_scrub_plays_each_step(demo):
     app, services, players = _app(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("right")  # scrub off: nothing
         assert not [c for c in players[0].calls if c[0] == "scrub"]
         await pilot.press("s", "right", "right", "left")
@@ -72,7 +67,7 @@ async def test_no_audio_says_why_and_editing_works(demo):
     services = load_session([str(demo), "--no-audio"])
     app = make_app(services)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         assert "audio off: --no-audio" in app.screen.query_one(InfoBar).audio
         await pilot.press("1")
         assert services.session.track.keytrack("head").event_at(0).key == "open"
@@ -142,7 +137,7 @@ async def test_the_widgets_show_the_playback_status(demo):
 
     app, services, players = _app(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         status = app.screen.playback.status
         info, tl = app.screen.query_one(InfoBar), app.screen.timeline
         assert info.audio == status.audio == "audio on"
@@ -160,12 +155,12 @@ async def test_a_closed_playback_never_touches_the_screen_again(demo):
     it opens late is closed, and the status shown is the new playback's."""
     app, services, players = _app(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         editor = app.screen
         old = editor.playback
         source, pyramid, samples = old.source, old.pyramid, old._samples
         await editor.reload(services)
-        await _ready(pilot)
+        await started(pilot)
         assert editor.playback is not old
         old.status.wave_status = "stale"
         old.status.refresh()  # shown nowhere
@@ -185,7 +180,7 @@ async def test_a_closed_playback_never_touches_the_screen_again(demo):
 async def test_the_playback_status_waits_while_the_screen_is_recomposed(demo):
     app, services, players = _app(demo)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         editor = app.screen
         await editor.timeline.remove()  # as during a recompose
         editor.show_playback()  # no NoMatches: nothing to show it on yet

@@ -1,15 +1,9 @@
 """Quitting with unsaved changes asks first, whichever way the quit comes: the
 editor's quit key, ctrl+q (Textual's own quit binding) or the command palette."""
 
-from conftest import make
-
+from soundsync_dev.settle import started
 from soundsync_tui.screens.dialogs import Choice
-
-
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
+from tests.editor.conftest import make
 
 
 async def _edit(pilot, services):
@@ -22,7 +16,7 @@ async def test_ctrl_q_with_unsaved_changes_asks(demo):
     before = demo.read_bytes()
     app, services = make(demo)
     async with app.run_test(size=(100, 30)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await _edit(pilot, services)
         await pilot.press("ctrl+q")
         await pilot.pause()
@@ -43,7 +37,7 @@ async def test_ctrl_q_with_unsaved_changes_asks(demo):
 async def test_ctrl_q_on_a_saved_document_quits_at_once(demo):
     app, _ = make(demo)
     async with app.run_test(size=(100, 30)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("ctrl+q")
         await pilot.pause()
         assert not app.is_running
@@ -52,7 +46,7 @@ async def test_ctrl_q_on_a_saved_document_quits_at_once(demo):
 async def test_the_command_palette_quit_asks_too(demo):
     app, services = make(demo)
     async with app.run_test(size=(100, 30)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await _edit(pilot, services)
         await app.run_action("quit")
         await pilot.pause()

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import time
 
+from soundsync_dev.settle import opened, started
 from soundsync_tui.app import make_app
 from soundsync_tui.journal import SUFFIX, track_key
 from soundsync_tui.loading import load_session
@@ -30,12 +31,6 @@ async def _until(pilot, predicate, timeout=10.0):
     return predicate()
 
 
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
-
-
 def _journals(track) -> list:
     return sorted(recovery_dir().glob(f"{track_key(str(track))}.*{SUFFIX}"))
 
@@ -46,26 +41,26 @@ async def test_discard_and_open_another_file_drops_the_old_copy_and_journal(demo
     old_copy, new_copy = Recovery(str(demo)).path, Recovery(str(other)).path
     app, services = _app(demo, idle=0.05)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         await pilot.press("l", "l", "2")
         assert await _until(pilot, old_copy.exists), "no recovery copy after the idle delay"
         assert EDIT in old_copy.read_bytes() and _journals(demo)
         await pilot.press("ctrl+o")
-        await _ready(pilot)
+        await started(pilot)
         picker = app.screen
         assert isinstance(picker, FilePicker)
         picker.entries.cursor = [e.name for e in picker.entries.entries].index("other.track")
         await pilot.press("enter")
-        await _ready(pilot)
+        await started(pilot)
         await pilot.click("#discard")
-        await _ready(pilot)
+        await opened(pilot, instead_of=services)
         assert app.services.session.track.path == str(other)
         assert not old_copy.exists(), "the discarded edits' recovery copy is still there"
         assert not _journals(demo)
         # the opened file's copy is its own, under its own name
         await pilot.press("l", "3")
         assert await _until(pilot, new_copy.exists)
-        await _ready(pilot)
+        await started(pilot)
         assert not old_copy.exists() and not _journals(demo)
         assert b"event 7 wide" in new_copy.read_bytes()
     # the editor ends without a clean quit (as a kill would): the next start on
@@ -73,6 +68,6 @@ async def test_discard_and_open_another_file_drops_the_old_copy_and_journal(demo
     assert not old_copy.exists() and new_copy.exists()
     app, services = _app(demo, idle=0.05)
     async with app.run_test(size=(120, 40)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         assert type(app.screen).__name__ == "EditorScreen"
         assert services.recovery.pending() is None and services.pending_journals() == []

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import pytest
 
+from soundsync_dev.settle import started
+
 
 @pytest.fixture
 def project(tones):
@@ -24,9 +26,7 @@ def app_for(track, *extra):
 
 
 async def settle(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
+    await started(pilot)
     await pilot.pause()
 
 
