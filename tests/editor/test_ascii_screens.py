@@ -41,18 +41,32 @@ WALK = [
 ]
 
 
+async def _back_to_the_editor(pilot) -> None:
+    """Escape out of the screen the walk reached (dialogs, prompts in the bar)."""
+    app = pilot.app
+    for _ in range(4):
+        await pilot.press("escape")
+        await started(pilot)
+        if type(app.screen).__name__ == "EditorScreen" and len(app.screen_stack) == 1:
+            return
+    raise AssertionError(f"escape does not leave {type(app.screen).__name__}")
+
+
 @pytest.mark.parametrize("size", [(80, 24), (120, 40)])
 async def test_every_screen_is_ascii(demo, size):
+    """One editor walks to each screen and escapes back (one start a size:
+    every start of the editor costs a second under load)."""
     problems = []
-    for what, keys, screen in WALK:
-        app, _ = make(demo, "--ascii")
-        async with app.run_test(size=size) as pilot:
-            await started(pilot)
+    app, _ = make(demo, "--ascii")
+    async with app.run_test(size=size) as pilot:
+        await started(pilot)
+        for what, keys, screen in WALK:
             for key in keys:
                 await pilot.press(key)
                 await started(pilot)
             assert type(app.screen).__name__ == screen, what
             problems += [f"{what}: {p}" for p in _not_ascii(app)]
+            await _back_to_the_editor(pilot)
     assert not problems, "\n".join(problems)
 
 

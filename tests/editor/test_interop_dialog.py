@@ -6,11 +6,16 @@ from soundsync_tui.screens.interop_dialog import ExportDialog, ImportDialog
 from tests.editor.conftest import make
 
 
-async def _type(pilot, selector, text):
+async def _type(pilot, selector, text, given=""):
+    """Type ``text`` into the field, after ``given`` (a path's folder: the
+    tests' temporary folders are long, and a key costs ~0.1 s under load)."""
     field = pilot.app.screen.query_one(selector)
-    field.value = ""
     field.focus()
+    await pilot.pause()  # (focus selects the whole text)
+    field.value = given
+    field.cursor_position = len(given)
     await pilot.press(*text)
+    assert field.value == given + text
 
 
 async def test_export_dialog_writes_what_the_command_writes(demo, tmp_path):
@@ -25,7 +30,7 @@ async def test_export_dialog_writes_what_the_command_writes(demo, tmp_path):
         assert isinstance(dialog, ExportDialog)
         assert dialog.query_one("#path").value.endswith("frog.dat")  # named after the track
         dialog.query_one("#keytrack").value = "head"
-        await _type(pilot, "#path", str(ours))
+        await _type(pilot, "#path", ours.name, given=f"{ours.parent}/")
         await pilot.press("enter")
         await pilot.pause()
         assert not isinstance(app.screen, ExportDialog)
@@ -45,7 +50,7 @@ async def test_import_dialog_is_one_undoable_edit_and_names_unmapped_names(demo,
         dialog = app.screen
         assert isinstance(dialog, ImportDialog)
         dialog.query_one("#keytrack").value = "head"
-        await _type(pilot, "#path", str(src))
+        await _type(pilot, "#path", src.name, given=f"{src.parent}/")
         await _type(pilot, "#map", "A=closed,D=wide")
         await pilot.press("enter")
         await pilot.pause()

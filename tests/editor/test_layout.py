@@ -11,6 +11,7 @@ import pytest
 from textual.css.query import NoMatches
 from textual.geometry import Region
 
+from soundsync_dev.settle import started
 from soundsync_tui.screens.layout import POSE_SIZE
 from soundsync_tui.widgets import preview as preview_mod
 from soundsync_tui.widgets.infobar import InfoBar
@@ -20,10 +21,8 @@ from tests.editor.conftest import make
 
 
 async def _ready(pilot):
-    for _ in range(3):
-        await pilot.pause()
-        await pilot.app.workers.wait_for_complete()
-    await pilot.pause(preview_mod.MIN_INTERVAL * 3)
+    await started(pilot)
+    await pilot.pause(preview_mod.MIN_INTERVAL * 3)  # a coalesced preview draw is due
     await pilot.app.workers.wait_for_complete()
     await pilot.pause()
 

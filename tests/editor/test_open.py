@@ -2,7 +2,7 @@
 a sound alone (marks only); -fps against a track's own rate; ctrl+o; small and
 resized terminals; text from files shown literally."""
 
-from soundsync_dev.settle import opened, started
+from soundsync_dev.settle import opened, started, until
 from soundsync_tui.app import make_app
 from soundsync_tui.loading import load_session
 from soundsync_tui.widgets.infobar import InfoBar
@@ -74,8 +74,11 @@ async def test_ctrl_o_opens_another_file(demo, tmp_path):
         await started(pilot)
         await pilot.press("ctrl+o")
         await pilot.pause()
-        for ch in str(other):
-            await pilot.press(ch if ch != "/" else "slash")
+        # an absolute path: its folder given, the name typed (a key costs ~0.1 s under load)
+        app.screen.query_one("#path").value = f"{tmp_path}/"
+        for ch in "other.track":
+            await pilot.press(ch)
+        assert app.screen.query_one("#path").value == str(other)
         await pilot.press("enter")
         await opened(pilot, instead_of=services)
         s = app.services.session
@@ -255,10 +258,9 @@ async def test_diagnostics_follow_edits_and_jump(demo):
         s = services.session
         assert s.playhead == 30 and s.lane_name() == "head"
         await pilot.press("x")  # delete the bad event
-        await pilot.pause(0.4)
-        await app.workers.wait_for_complete()
-        await pilot.pause()
-        assert panel.items == []
+        await until(
+            pilot, lambda: panel.items == [], lambda: f"the panel still shows {panel.items}"
+        )
 
 
 async def test_waveform_fits_the_width_after_the_side_panel_arrives(demo):
@@ -268,10 +270,16 @@ async def test_waveform_fits_the_width_after_the_side_panel_arrives(demo):
     app = make_app(services)
     async with app.run_test(size=(200, 50)) as pilot:
         await started(pilot)
-        await pilot.pause(0.2)
         tl = app.screen.timeline
-        assert tl.wave_status is None
-        assert len(tl.wave_columns[0]) == services.viewport.width == tl.time_width()
+
+        def widths():
+            return len(tl.wave_columns[0]), services.viewport.width, tl.time_width()
+
+        def fitted():
+            return tl.wave_status is None and len(set(widths())) == 1
+
+        await until(pilot, fitted, lambda: f"the waveform's, view's, lanes' widths {widths()}")
+        before = tl.time_width()
         await pilot.resize_terminal(160, 50)
-        await pilot.pause(0.2)
-        assert len(tl.wave_columns[0]) == services.viewport.width == tl.time_width()
+        await until(pilot, lambda: tl.time_width() < before, "the resize narrows the lanes")
+        await until(pilot, fitted, lambda: f"after the resize: widths {widths()}")

@@ -37,7 +37,6 @@ async def test_a_sound_alone_is_drawn_and_fitted_on_every_start(demo, tmp_path):
         app = make_app(services)
         async with app.run_test(size=sizes[start % 3]) as pilot:
             await started(pilot)
-            await pilot.pause(0.05)
             s, v = services.session, services.viewport
             tl = app.screen.query_one(Timeline)
             assert s.sound_frames > 60, start
