@@ -176,15 +176,13 @@ def test_the_generator_makes_the_same_marks_from_the_sound(tmp_path, espeak_line
     assert after.index("begin marktrack") < after.index("begin keytrack head")
 
 
-def test_phoneme_closes_the_lips_on_the_bb_of_ribbit(espeak_line):
+def test_phoneme_closes_the_lips_on_the_bb_of_ribbit(espeak_line, demo_phoneme):
     """The phoneme recognizer, run over the demo's whole sound, shows the closed
     mouth within a frame of the "bb" of "Ribbit" (and of the "m" of "am")."""
     from soundsync_dev.evaluation.espeak import espeak_to_arpabet
     from soundsync_dev.evaluation.scoring import bilabial_closures
-    from soundsync_tui.recognizers.registry import Registry
 
-    pcm, rate = sf.read(DEMO / "sound" / "frog.wav", dtype="float32")
-    matches = Registry().load("phoneme").recognize(pcm, rate, 24)
+    matches = demo_phoneme.matches  # recognize() is analyse().matches
     bilabials = [p for p in espeak_line.phonemes if espeak_to_arpabet(p.name) in ("P", "B", "M")]
     assert [p.name for p in bilabials] == ["b", "m"] and bilabials[0].start < 0.3
     assert bilabial_closures(espeak_line, matches, 24) == (2, 2)

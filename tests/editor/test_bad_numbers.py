@@ -8,6 +8,7 @@ import time
 import numpy as np
 import pytest
 
+from soundsync_dev.settle import started
 from soundsync_tui.audio.peaks import Pyramid
 from soundsync_tui.viewport import Viewport
 from soundsync_tui.widgets.diagnostics_panel import DiagnosticsPanel
@@ -44,7 +45,7 @@ async def test_editor_reports_and_survives(tones, case):
 
     async def drive():
         async with app.run_test(size=(100, 34)) as pilot:
-            await pilot.pause(0.3)
+            await started(pilot)
             s = services.session
             panel = app.screen.query_one(DiagnosticsPanel)
             found = [d for d in panel.items if d.code == code]
@@ -89,7 +90,7 @@ async def test_a_sound_name_too_long_for_any_file_system(tones):
     track.write_text(text)
     app, services = make(track)
     async with app.run_test(size=(100, 34)) as pilot:
-        await pilot.pause(0.3)
+        await started(pilot)
         panel = app.screen.query_one(DiagnosticsPanel)
         found = [d for d in panel.items if d.code == "name-too-long"]
         assert found and (found[0].line, found[0].column) == (1, 7)

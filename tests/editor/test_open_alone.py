@@ -128,12 +128,9 @@ async def test_ctrl_o_with_unsaved_changes_asks_save_discard_cancel(demo):
         await started(pilot)
         assert app.services.session is s and s.dirty and dump_bytes(s.track.doc) == before
         assert "save first" in s.message
-    assert demo.read_bytes() == original
-    # Discard: the other file opens, this one is left as it was on disk
-    app, services = make(demo)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await started(pilot)
-        await pilot.press("l", "2")
+        assert demo.read_bytes() == original
+        # Discard (the same editor, its edit still unsaved): the other file opens,
+        # this one is left as it was on disk
         await _pick_other(pilot, demo)
         await pilot.click("#discard")
         await opened(pilot, instead_of=services)

@@ -3,20 +3,20 @@ screen runs phoneme (and dialog) on it at once, through the real recognizer."""
 
 from __future__ import annotations
 
+from soundsync_dev.settle import started
 from soundsync_tui.recognizers.apply import plan_events
-from soundsync_tui.recognizers.registry import default_registry
-from tests.editor.conftest import make
+from tests.editor.conftest import DEMO, make
 from tests.editor.test_recognize_screen import events, open_screen, run
 
+DEMO_WAV = DEMO / "sound" / "frog.wav"
 
-async def test_phoneme_runs_on_the_demo_without_linking(shipped):
+
+async def test_phoneme_runs_on_the_demo_without_linking(shipped, demo_phoneme):
     app, services = make(shipped / "frog.track")
     s = services.session
     before = events(s.track, "foot")
     async with app.run_test(size=(140, 45)) as pilot:
-        await pilot.pause()
-        await app.workers.wait_for_complete()
-        await pilot.pause()
+        await started(pilot)
         screen = await open_screen(pilot, "phoneme")
         assert "(not linked)" not in str(screen.query_one("#links").render())
         await run(pilot, screen)
@@ -25,13 +25,10 @@ async def test_phoneme_runs_on_the_demo_without_linking(shipped):
         assert s.dirty and head
     # what the screen wrote is the phoneme recognizer's own result for the sound,
     # through the demo's links (the whole sound, nothing selected)
-    import soundfile as sf
-
     from soundsync_tui.model import Link
 
-    x, rate = sf.read(shipped / "sound" / "frog.wav", dtype="float32")
-    rec = default_registry().load("phoneme")
-    result = rec.analyse(x, rate, 24)
+    assert (shipped / "sound" / "frog.wav").read_bytes() == DEMO_WAV.read_bytes()
+    result = demo_phoneme  # the recognizer's own analyse() of that sound (tests/conftest.py)
     links = [Link(t, "head", k) for t, k in _demo_links(s.track).items()]
     n = s.sound_frames
     want = plan_events(result, links, 0, n - 1)["head"]
