@@ -30,3 +30,20 @@ def test_a_present_tool_is_found_by_any_of_its_names(monkeypatch):
     monkeypatch.setenv("CI", "true")
     monkeypatch.setattr(shutil, "which", lambda exe: "/bin/convert" if exe == "convert" else None)
     assert tools.require_tool("ImageMagick") == "/bin/convert"
+
+
+def test_test_folders_run_together_in_one_pytest_call():
+    """Each folder has its own conftest.py; pytest imports the one of the folder
+    it collects last under the bare name ``conftest``, so ``from conftest import``
+    takes another folder's and ``pytest tests/interop tests/editor`` failed.
+    Test files name a conftest by its package path (``tests.editor.conftest``),
+    and no two test files share a name (rootdir imports without __init__.py)."""
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent
+    bare = re.compile(r"^\s*(from conftest import|import conftest\b)", re.M)
+    files = sorted(root.rglob("*.py"))
+    assert [f for f in files if bare.search(f.read_text(encoding="utf-8"))] == []
+    names = [f.name for f in files if f.name.startswith("test_")]
+    assert sorted({n for n in names if names.count(n) > 1}) == []

@@ -12,6 +12,7 @@ import sys
 import textwrap
 import time
 
+from soundsync_dev.settle import started
 from soundsync_tui.editlog import EditLog, Hunk, replay, split_lines
 from soundsync_tui.journal import journals_for, read_journal
 from soundsync_tui.recovery import Recovery, recovery_dir
@@ -182,11 +183,12 @@ async def test_a_journal_with_the_copys_edits_is_asked_once_with_the_copy(demo):
     app, services = _app(demo)
     async with app.run_test(size=(120, 40)) as pilot:
         assert await _until(pilot, lambda: app.screen.query("#discard"))
-        await pilot.pause(0.3)
+        await started(pilot)  # the recovery question and the file guards' have both run
         assert len(app.screen_stack) == 2  # one question, not two
         assert "recovery copy" in str(app.screen.query_one("Label").render())
         await pilot.click("#discard")
-        await pilot.pause(0.3)
+        assert await _until(pilot, lambda: len(app.screen_stack) == 1)
+        await started(pilot)  # nothing else is asked after it
         assert len(app.screen_stack) == 1 and not services.session.dirty
     assert journals_for(recovery_dir(), str(demo)) == []
     assert not services.recovery.path.exists()
