@@ -8,6 +8,8 @@ editor never imports it (an import-linter contract says so).
 - :mod:`.capture` -- a sound card made of files, for tests and benchmarks of
   the real player (writes the ``.asoundrc``);
 - :mod:`.fake_player` -- a recording fake player for the editor's UI tests;
+- :mod:`.settle` -- waits for the editor's pilot tests (``started``: the start-up
+  after the first frame is done; ``opened``; ``until``), never fixed sleeps;
 - :mod:`.evaluation` -- speech with known phoneme timings (espeak-ng), a
   sentence corpus and frame scoring, for measuring recognizers.
 """
