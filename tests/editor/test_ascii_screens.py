@@ -6,13 +6,8 @@ from __future__ import annotations
 
 import pytest
 
+from soundsync_dev.settle import started
 from tests.editor.conftest import make
-
-
-async def _ready(pilot):
-    await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 def _not_ascii(app) -> list[str]:
@@ -46,18 +41,32 @@ WALK = [
 ]
 
 
+async def _back_to_the_editor(pilot) -> None:
+    """Escape out of the screen the walk reached (dialogs, prompts in the bar)."""
+    app = pilot.app
+    for _ in range(4):
+        await pilot.press("escape")
+        await started(pilot)
+        if type(app.screen).__name__ == "EditorScreen" and len(app.screen_stack) == 1:
+            return
+    raise AssertionError(f"escape does not leave {type(app.screen).__name__}")
+
+
 @pytest.mark.parametrize("size", [(80, 24), (120, 40)])
 async def test_every_screen_is_ascii(demo, size):
+    """One editor walks to each screen and escapes back (one start a size:
+    every start of the editor costs a second under load)."""
     problems = []
-    for what, keys, screen in WALK:
-        app, _ = make(demo, "--ascii")
-        async with app.run_test(size=size) as pilot:
-            await _ready(pilot)
+    app, _ = make(demo, "--ascii")
+    async with app.run_test(size=size) as pilot:
+        await started(pilot)
+        for what, keys, screen in WALK:
             for key in keys:
                 await pilot.press(key)
-                await _ready(pilot)
+                await started(pilot)
             assert type(app.screen).__name__ == screen, what
             problems += [f"{what}: {p}" for p in _not_ascii(app)]
+            await _back_to_the_editor(pilot)
     assert not problems, "\n".join(problems)
 
 
@@ -66,10 +75,10 @@ async def test_the_problems_panel_and_the_fps_question_are_ascii(demo):
     demo.write_text(text)
     app, _ = make(demo, "--ascii", "-fps", "25")
     async with app.run_test(size=(100, 34)) as pilot:
-        await _ready(pilot)
+        await started(pilot)
         assert type(app.screen).__name__ == "Choice"  # the -fps question
         problems = _not_ascii(app)
         await pilot.press("escape")
-        await _ready(pilot)
+        await started(pilot)
         problems += _not_ascii(app)
     assert not problems, "\n".join(problems)
