@@ -134,7 +134,13 @@ def _utterance_cmn(pcm: bytes) -> str:
     """The cepstral mean of ``pcm`` taken as one whole utterance (PocketSphinx's
     batch normalisation), as ``Decoder.set_cmn`` takes it.  Kept for the last few
     sounds (dialog decodes each piece three times).  Call with ``_lock`` held."""
-    decoder = _normaliser()
+    return cmn_with(_normaliser(), pcm)
+
+
+def cmn_with(decoder, pcm: bytes) -> str:
+    """The cepstral mean of ``pcm`` as one whole utterance, measured by ``decoder``'s
+    front end (:func:`_utterance_cmn`'s, or another's to compare).  Call with
+    ``_lock`` held."""
     decoder.reinit_feat()
     decoder.set_cmn(_initial_cmn[id(decoder)])
     decoder.start_utt()

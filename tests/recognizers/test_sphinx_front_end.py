@@ -20,25 +20,13 @@ def pcms():
     return [sphinx.prepare(u.samples, u.rate) for u in (synthesize(t, voice=v) for t, v in texts)]
 
 
-def mean_of(decoder, pcm: bytes) -> str:
-    """The utterance's cepstral mean as ``sphinx._utterance_cmn`` takes it."""
-    decoder.reinit_feat()
-    decoder.set_cmn(sphinx._initial_cmn[id(decoder)])
-    decoder.start_utt()
-    try:
-        decoder.process_raw(pcm, no_search=True, full_utt=True)
-        return decoder.get_cmn()
-    finally:
-        decoder.end_utt()
-
-
 def test_the_cepstral_mean_is_the_plain_decoders(pcms):
     before = sphinx._decoder("allphone", BEFORE)
     assert dict(sphinx.FRONT_END_ONLY)["topn"] == 1  # it does score less
     for pcm in pcms:
         with sphinx._lock:
             mean = sphinx._utterance_cmn.__wrapped__(pcm)
-            assert mean == mean_of(before, pcm)
+            assert mean == sphinx.cmn_with(before, pcm)
         assert len(mean.split(",")) == 13
 
 
