@@ -70,14 +70,19 @@ def blas_threads():
     return [pool["num_threads"] for pool in threadpool_info()]
 
 
-def test_a_pool_worker_sizes_its_threads_before_numpy_and_loads_the_recognizer_once():
-    pool = ProcessPoolExecutor(
+def one_worker(recognizer: str) -> ProcessPoolExecutor:
+    """A spawned pool of one worker started as ``recognize -j`` starts them (one
+    numeric thread, ``recognizer`` loaded by the initializer)."""
+    return ProcessPoolExecutor(
         max_workers=1,
         mp_context=multiprocessing.get_context("spawn"),
         initializer=batch.init_worker,
-        initargs=(1, "volume", {}),
+        initargs=(1, recognizer, {}),
     )
-    with pool:
+
+
+def test_a_pool_worker_sizes_its_threads_before_numpy_and_loads_the_recognizer_once():
+    with one_worker("volume") as pool:
         assert pool.submit(os.getenv, "OMP_NUM_THREADS").result() == "1"
         assert pool.submit(os.getenv, "OPENBLAS_NUM_THREADS").result() == "1"
         # numpy was imported after the limit: its BLAS runs one thread
@@ -105,13 +110,7 @@ def test_a_dialog_worker_holds_two_decoders(lines):
         (*sf.read(lines / f"{stem}.wav", dtype="float32"), text)
         for stem, (text, _) in LINES.items()
     ]
-    pool = ProcessPoolExecutor(
-        max_workers=1,
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=batch.init_worker,
-        initargs=(1, "dialog", {}),
-    )
-    with pool:
+    with one_worker("dialog") as pool:
         decoders, searches = pool.submit(dialog_decoders, sounds).result()
     assert decoders == 2
     assert searches >= 1  # a replaced word was decoded freely, in the alignment's decoder
