@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .shape_posteriors import BILABIAL_PHONES
 from .shapes import normalise_phone
 
 MODEL_FILE = Path(__file__).with_name("lip_closure.npz")
@@ -28,7 +29,7 @@ OFFSETS = (-8, -4, -2, 0, 2, 4, 8)  # 10 ms frames stacked around each frame
 PROBABILITY_FLOOR = 0.01  # added before the log of each group's probability
 # Phone groups whose summed probability is a feature (every other phone: vowels).
 GROUPS = (
-    ("M", "B", "P", "EM"),
+    BILABIAL_PHONES,
     ("F", "V"),
     ("T", "D", "K", "G"),
     ("N", "NG"),

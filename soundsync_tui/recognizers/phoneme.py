@@ -81,15 +81,11 @@ CLOSURE_RISE = 0.2  # the setting's default (chosen on the tuning corpus)
 ADAPTATION_PRIOR = 75.0  # frames' worth of evidence that the voice needs no transform
 
 
-def phone_posteriors(pcm: bytes, loop: PhoneLoop, adapt: bool, tick, check) -> np.ndarray:
-    """``(frames, phones)`` posteriors of one piece: features, senone scores, and
-    (``adapt``) a second scoring with the model adapted to this voice.  ``tick``
-    gets the fraction done; ``check`` may raise to cancel."""
-    return posteriors_of(sphinx.cepstra(pcm), loop, adapt, tick, check)
-
-
 def posteriors_of(cepstra: np.ndarray, loop: PhoneLoop, adapt: bool, tick, check) -> np.ndarray:
-    """:func:`phone_posteriors` of one piece's cepstra (``sphinx.cepstra``)."""
+    """``(frames, phones)`` posteriors of one piece from its cepstra
+    (``sphinx.cepstra``): features, senone scores, and (``adapt``) a second
+    scoring with the model adapted to this voice.  ``tick`` gets the fraction
+    done; ``check`` may raise to cancel."""
     scorer = _scorer()
     feats = features(cepstra)
     first = 0.4 if adapt else 0.8
