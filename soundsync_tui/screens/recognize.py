@@ -39,7 +39,7 @@ from ..recognizers.request import Request, RequestError
 from . import transcript
 from .links import LinkDialog, target_image
 from .recognize_settings import RecognizerState, SettingsPane, load_state
-from .transcript import TranscriptError, TranscriptPrompt, offer_to_keep, read_beside
+from .transcript import FieldText, TranscriptError, TranscriptPrompt, offer_to_keep, read_beside
 
 MODES = ("replace", "merge")
 
@@ -88,7 +88,7 @@ class RecognizeScreen(ModalScreen):
         self.worker: Worker | None = None
         self.job: Request | None = None  # the run going on (or last started)
         self.texts: dict[str, str] = {}  # its settings as the keyset file keeps them
-        self.raw_text: dict[str, str] = {}  # the spoken text as shown -> as the file has it
+        self.field_text = FieldText()  # the spoken-text field, and a file's raw text behind it
         self.beside_text: str | None = None  # the words of SOUND-STEM.txt, when offered
         self.cancel_event = threading.Event()
         self.fraction = 0.0
@@ -186,17 +186,12 @@ class RecognizeScreen(ModalScreen):
                 text = self.beside_text = read_beside(path)
             except TranscriptError:
                 return ""
-        return self._shown_text(text)
-
-    def _shown_text(self, text: str) -> str:
-        self.raw_text[shown(text)] = text
-        return shown(text)
+        return self.field_text.shown(text)
 
     def spoken_text(self) -> str | None:
         """The spoken-text field's words for the recognizer: a file's raw text
         while the field shows it unchanged (escaped only for display)."""
-        value = " ".join(self.query_one("#text", Input).value.split())
-        return self.raw_text.get(value, value) or None
+        return self.field_text.raw(self.query_one("#text", Input).value) or None
 
     def _notes_text(self) -> Text:
         return Text("\n".join(shown(n) for n in self.not_installed))
@@ -502,7 +497,7 @@ class RecognizeScreen(ModalScreen):
                 self.say("no spoken text: nothing was run")
                 self.query_one("#run", Button).focus()
                 return
-            field.value = self._shown_text(text)
+            field.value = self.field_text.shown(text)
             field.cursor_position = 0
             self.action_run()
 

@@ -9,7 +9,7 @@ in its own field) in :data:`given` for the sound's next runs.  File text
 is untrusted: it is read by the core's
 :func:`~soundsync_tui.recognizers.transcript.read_transcript` (the same reader
 and messages as the command line's), shown escaped (``shown``) as plain Rich
-``Text``, and handed to the recognizer raw (:attr:`TranscriptPrompt.raw`).
+``Text``, and handed to the recognizer raw (:class:`FieldText`).
 """
 
 from __future__ import annotations
@@ -32,6 +32,25 @@ from .file_picker import FilePicker
 # or the recognizer screen's field, while the editor runs: the spoken text of the
 # next runs on that sound, before its SOUND-STEM.txt
 given: dict[str, str] = {}
+
+
+class FieldText:
+    """A text field's words and the raw text behind them: a file's text is shown
+    escaped (``shown``), and while the field still shows it unchanged its words
+    stand for the file's own (the prompt's field and the recognizer screen's)."""
+
+    def __init__(self) -> None:
+        self._raw: dict[str, str] = {}  # as shown -> as the file has it
+
+    def shown(self, text: str) -> str:
+        """``text`` (raw) as the field shows it."""
+        self._raw[shown(text)] = text
+        return shown(text)
+
+    def raw(self, value: str) -> str:
+        """The field's ``value``, single-spaced, as the recognizer takes it."""
+        value = " ".join(value.split())
+        return self._raw.get(value, value)
 
 
 def remember(sound: Path | None, text: str) -> None:
@@ -75,7 +94,7 @@ class TranscriptPrompt(ModalScreen):
         super().__init__()
         self.recognizer, self.sound, self.ascii = recognizer, sound, ascii_only
         self.value = ""  # the field's first text: the transcript beside the sound
-        self.raw: dict[str, str] = {}  # the text shown in the field -> the file's own
+        self.field_text = FieldText()  # the field's words, and a file's raw text behind them
         self.why = self._why()
 
     def _why(self) -> str:
@@ -86,22 +105,16 @@ class TranscriptPrompt(ModalScreen):
         if not beside(self.sound).exists():
             return f"{names[0]} has no {names[1]} beside it. Type the words, or pick a file."
         try:
-            self.value = self._shown(read_beside(self.sound))
+            self.value = self.field_text.shown(read_beside(self.sound))
         except TranscriptError as exc:
             return f"{exc}. Type the words, or pick a file."
         if self.value:
             return f"The words of {names[1]} beside the sound: edit them, or pick a file."
         return f"{names[1]} beside {names[0]} is empty. Type the words, or pick a file."
 
-    def _shown(self, text: str) -> str:
-        """``text`` (a file's) as the field shows it; :meth:`spoken` gives it back raw."""
-        self.raw[shown(text)] = text
-        return shown(text)
-
     def spoken(self) -> str:
         """The field's words: a file's raw text while the field shows it unchanged."""
-        value = " ".join(self.query_one("#transcript", Input).value.split())
-        return self.raw.get(value, value)
+        return self.field_text.raw(self.query_one("#transcript", Input).value)
 
     def compose(self) -> ComposeResult:
         dots = "..." if self.ascii else "…"
@@ -160,7 +173,7 @@ class TranscriptPrompt(ModalScreen):
         if not text:
             self.say(f"{name} is empty")
             return
-        field.value = self._shown(text)
+        field.value = self.field_text.shown(text)
         field.cursor_position = 0
         n = len(text.split())
         self.say(f"read {n} word{'s' if n != 1 else ''} from {name}: enter runs")
