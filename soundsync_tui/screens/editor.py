@@ -37,7 +37,9 @@ class EditorScreen(Screen):
         self.playback = Playback(services, self)
         self.pending_mark = False
         self._diag_timer = None
+        self._diag_of = None  # the snapshot the last check started on
         self.images_mounted = False  # the palette and previews (layout.mount_images)
+        self.sessions_taken = 0  # reloads (layout.take_session): a stale remount is dropped
 
     # -- layout ------------------------------------------------------------------
     def compose(self) -> ComposeResult:

@@ -117,7 +117,7 @@ def take_session(screen) -> None:
     info.session, info.view = screen.session, screen.view
     screen.timeline.show_session(screen.session, screen.view)
     screen.images_mounted = False
-    screen.sessions_taken = taken = getattr(screen, "sessions_taken", 0) + 1
+    screen.sessions_taken = taken = screen.sessions_taken + 1
     side = screen.query_one("#side")
     side.remove_class("-images")
     gone = [side.remove_children(), screen.query_one("#pose-box").remove_children()]
