@@ -9,10 +9,12 @@ import asyncio
 import gc
 from collections.abc import Iterable
 
+from textual import events
 from textual.app import App, SystemCommand
 from textual.binding import Binding
 from textual.screen import Screen
 
+from .key_order import KeyOrder
 from .screens.editor import EditorScreen
 from .screens.keymap import KEYMAP, load_user_keymap
 from .services import Services
@@ -40,6 +42,7 @@ class SoundSyncApp(App):
         super().__init__()
         self.services = services
         self._ascii_filter = None
+        self.key_order = KeyOrder(self, super().on_event)
         if services.ascii_only:
             from .widgets.ascii import AsciiOnly
 
@@ -52,6 +55,18 @@ class SoundSyncApp(App):
         if self._ascii_filter is not None:
             filters.append(self._ascii_filter)
         return filters
+
+    async def on_event(self, event: events.Event) -> None:
+        """Each key is handled (and a dialog it opens or closes has settled)
+        before the next is handed out (:mod:`.key_order`)."""
+        if not isinstance(event, events.Key):
+            await super().on_event(event)
+        elif not event.is_forwarded:  # from the terminal
+            await self.key_order.arrived(event)
+        else:  # back from the widgets: its bindings run here
+            self.key_order.returning(event)
+            await super().on_event(event)
+            self.key_order.bubbled(event)
 
     def get_default_screen(self) -> Screen:
         return EditorScreen(self.services)
