@@ -31,6 +31,7 @@ SETTINGS = {
     "language_weight": 0.8,
     "adaptation": "on",
     "shapes": "rhubarb",
+    "spread": phoneme.SPREAD,
 }
 CACHE = Path("/tmp/soundsync_closures_cache")
 
@@ -69,22 +70,23 @@ def pieces_of(mono, rate, settings=SETTINGS) -> list[Piece]:
     out = []
     for a, _b, pcm, tick in phoneme._pieces(mono, rate, settings, _Job(), 0.0, 1.0):
         cep = sphinx.cepstra(pcm)
-        post = phoneme.posteriors_of(cep, loop, True, tick, lambda: None)
+        post = phoneme.posteriors_of(cep, loop, True, tick, lambda: None, float(settings["spread"]))
         out.append(Piece(a / rate, cep, post))
     return out
 
 
-def evidence(family: str, corpus: str) -> list[Item]:
-    """The cached evidence of every utterance of ``family``'s ``corpus``."""
+def evidence(family: str, corpus: str, settings=SETTINGS) -> list[Item]:
+    """The cached evidence of every utterance of ``family``'s ``corpus`` (one file
+    per corpus and ``spread``)."""
     from .corpus import speak, voice_of
 
     CACHE.mkdir(exist_ok=True)
-    path = CACHE / f"{family}_{corpus}.pkl"
+    path = CACHE / f"{family}_{corpus}_spread{float(settings['spread']):g}.pkl"
     if path.exists():
         return pickle.loads(path.read_bytes())
     utts = speak(family, corpus)
     items = [
-        Item(u, voice_of(family, corpus, i), pieces_of(u.samples, u.rate))
+        Item(u, voice_of(family, corpus, i), pieces_of(u.samples, u.rate, settings))
         for i, u in enumerate(utts)
     ]
     path.write_bytes(pickle.dumps(items))

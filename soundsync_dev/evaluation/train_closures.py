@@ -6,7 +6,8 @@ Data: the tuning corpora only (espeak-ng voices en-us+m1, en-us+f3, en-us+m7
 and Festival's kal, ked and slt-HTS voices on Harvard lists 3-5); never the
 benchmark sentences, never the held-out Flite family.  Each 10 ms frame of each
 piece is labelled closed when the truth has a P, B or M there; its features are
-``lip_closure.frame_features``.  The model is a network of 16 tanh units and
+``lip_closure.frame_features`` (over the posteriors the recognizer computes with its
+default settings, ``spread`` included: retrain after changing them).  The model is a network of 16 tanh units and
 a logistic output, fitted by L-BFGS from a fixed seed (deterministic) with L2
 weight decay, each voice's frames weighted equally.  Its strength and the decision's settings were chosen by leave-one-
 voice-out cross-validation over the six tuning voices (each voice's frames

@@ -7,6 +7,10 @@ their deltas ``c[t+2] - c[t-2]`` and delta-deltas, as three 13-wide streams.
 Each base phone's three senones mix its codebook of 128 diagonal Gaussians per
 stream; all 128 are summed (PocketSphinx keeps the best 4).
 
+Before scoring, each cepstrum's spread over the sound may be brought part of the
+way to the spread of the model's own Gaussians (:meth:`Scorer.spread_factors`, a
+cepstral variance normalisation towards the model rather than to 1).
+
 Adaptation (unsupervised MLLR, Leggetter & Woodland 1995): a first pass gives
 each frame's state probabilities; with them the Gaussians' means are moved by
 one affine transform per stream that makes this sound most likely, and the sound
@@ -24,10 +28,13 @@ from .sphinx_model import SCORE_UNIT, AcousticModel
 CHUNK = 200  # frames scored at a time (2 s): the steps at which a cancel is seen
 
 
-def features(cepstra: np.ndarray) -> list[np.ndarray]:
+def features(cepstra: np.ndarray, spread: np.ndarray | None = None) -> list[np.ndarray]:
     """The three streams (c, delta, delta-delta) of ``(frames, 13)`` cepstra, the
-    ends padded by repeating the first and last frames."""
+    ends padded by repeating the first and last frames; ``spread``: a factor per
+    cepstrum on its deviations from the mean (:meth:`Scorer.spread_factors`)."""
     c = cepstra - cepstra.mean(axis=0) if len(cepstra) else cepstra
+    if spread is not None and len(c):
+        c = c * spread
     p = np.concatenate([c[:1].repeat(3, 0), c, c[-1:].repeat(3, 0)]) if len(c) else c
     i = np.arange(len(c)) + 3
     delta = p[i + 2] - p[i - 2]
@@ -48,6 +55,24 @@ class Scorer:
         ]
         self.columns = order.reshape(-1)
         self.codebooks = k
+        # each cepstrum's spread over the model's Gaussians (all weighted alike): the
+        # spread the model's speakers had
+        mu, var = model.means[:, 0].reshape(-1, 13), model.variances[:, 0].reshape(-1, 13)
+        self.spread = np.sqrt((var + mu * mu).mean(axis=0) - mu.mean(axis=0) ** 2)
+
+    def spread_factors(self, cepstra: np.ndarray, strength: float) -> np.ndarray | None:
+        """Per cepstrum, the factor that brings the sound's spread (standard
+        deviation over its frames) ``strength`` of the way (on a log scale) to the
+        model's: formant-synthesised voices move their spectrum more than the
+        recorded speakers the model learned, and a wider spread than the model's
+        reads as other phones.  The energy (``c0``) is left alone (pauses widen
+        it).  None when ``strength`` is 0 or the sound is too short to tell."""
+        if strength <= 0 or len(cepstra) < 2:
+            return None
+        sd = np.asarray(cepstra, dtype=np.float64).std(axis=0)
+        out = (self.spread / np.maximum(sd, 1e-6)) ** strength
+        out[0] = 1.0
+        return np.where(sd > 1e-6, out, 1.0)
 
     def _projection(self, stream: int, means: np.ndarray | None) -> np.ndarray:
         """``(27, gaussians)`` float32 such that ``[x*x, x, 1] @ it`` is every

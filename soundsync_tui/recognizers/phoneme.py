@@ -3,9 +3,11 @@
 Two decodings (the ``decoding`` setting):
 
 - ``posterior`` (the default): the acoustic model's senone scores (computed here,
-  :mod:`.gmm_scoring`, on PocketSphinx's features) drive a phone loop whose
+  :mod:`.gmm_scoring`, on PocketSphinx's features, each cepstrum's spread over the
+  sound brought ``spread`` of the way to the model's) drive a phone loop whose
   forward-backward pass gives each 10 ms the probability of every phone
-  (:mod:`.phone_loop`); each animation frame takes the shape most probably seen.
+  (:mod:`.phone_loop`); each animation frame takes the shape most probably seen,
+  its probabilities added to by ``neighbours`` times those of the frames beside it.
   With ``adaptation on`` (the default) a first pass adapts the model's means to
   the voice (unsupervised MLLR) and the sound is scored again.  Where the
   bilabials' summed probability (with ``closure_classifier on``, averaged with
@@ -32,7 +34,7 @@ from .lip_closure import closed_probability
 from .phone_loop import LoopSettings, PhoneLoop, bigram
 from .pieces import cut_points
 from .rules import CLOSED, Rules
-from .shape_posteriors import closure_peaks, frame_posteriors, most_probable, with_closures
+from .shape_posteriors import choose, closure_peaks, frame_posteriors, with_closures
 from .shapes import SHAPE_SETS
 from .speech import shapes_from_frames, shapes_from_phones
 
@@ -78,16 +80,21 @@ def _scorer() -> Scorer:
 
 
 CLOSURE_RISE = 0.2  # the setting's default (chosen on the tuning corpus)
+NEIGHBOURS = 0.4  # the setting's default (chosen on the tuning corpus, bench/RESULTS.md)
+SPREAD = 0.625  # the setting's default (chosen likewise)
 ADAPTATION_PRIOR = 75.0  # frames' worth of evidence that the voice needs no transform
 
 
-def posteriors_of(cepstra: np.ndarray, loop: PhoneLoop, adapt: bool, tick, check) -> np.ndarray:
+def posteriors_of(
+    cepstra: np.ndarray, loop: PhoneLoop, adapt: bool, tick, check, spread: float = SPREAD
+) -> np.ndarray:
     """``(frames, phones)`` posteriors of one piece from its cepstra
-    (``sphinx.cepstra``): features, senone scores, and (``adapt``) a second
-    scoring with the model adapted to this voice.  ``tick`` gets the fraction
-    done; ``check`` may raise to cancel."""
+    (``sphinx.cepstra``): features (their spread brought ``spread`` of the way to
+    the model's, :meth:`.gmm_scoring.Scorer.spread_factors`), senone scores, and
+    (``adapt``) a second scoring with the model adapted to this voice.  ``tick``
+    gets the fraction done; ``check`` may raise to cancel."""
     scorer = _scorer()
-    feats = features(cepstra)
+    feats = features(cepstra, scorer.spread_factors(cepstra, spread))
     first = 0.4 if adapt else 0.8
     loglik = scorer.score(feats, tick=lambda f: tick(first * f))
     if adapt and len(feats[0]):
@@ -114,6 +121,7 @@ def shape_probabilities(
         )
     )
     adapt = str(settings.get("adaptation", "on")) == "on"
+    spread = float(settings.get("spread", SPREAD))
     shape_set = Rules.from_settings(settings).shape_set
     n = frames_in(len(mono), fps, rate)
     names = loop.phones.names
@@ -123,12 +131,23 @@ def shape_probabilities(
     classifier = str(settings.get("closure_classifier", "on")) == "on"
     for a, _b, pcm, tick in _pieces(mono, rate, settings, job, start, span):
         cepstra = sphinx.cepstra(pcm)
-        post = posteriors_of(cepstra, loop, adapt, tick, job.check)
+        post = posteriors_of(cepstra, loop, adapt, tick, job.check, spread)
         times = a / rate + np.arange(len(post)) * sphinx.FRAME + sphinx.SHIFT
         out += frame_posteriors(post, names, shape_set, times, fps, n)
         closed = closed_probability(cepstra, post, names) if classifier and rise <= 1 else None
         peaks.append(closure_peaks(post, names, times, fps, n, rise, closed))
     return out, np.unique(np.concatenate(peaks)) if peaks else np.zeros(0, dtype=np.int64)
+
+
+def decided_frames(probs: np.ndarray, peaks: np.ndarray, settings) -> list[str]:
+    """Each animation frame's shape from :func:`shape_probabilities`' output: the
+    most probable with the ``neighbours`` setting's share of the frames beside it
+    (:func:`.shape_posteriors.choose`), then closed at each closure peak with no
+    closed shape within a frame."""
+    shape_set = Rules.from_settings(settings).shape_set
+    closed = CLOSED[shape_set]
+    weight = float(settings.get("neighbours", NEIGHBOURS))
+    return with_closures(choose(probs, shape_set, weight, closed), peaks, closed)
 
 
 class PhonemeRecognizer(Recognizer):
@@ -143,6 +162,5 @@ class PhonemeRecognizer(Recognizer):
             phones = [(s.phone, s.start, s.end) for s in segs]
             return Result(shapes_from_phones(phones, mono, rate, fps, settings, job.reference))
         probs, peaks = shape_probabilities(mono, rate, fps, settings, job, 0.05, 0.85)
-        shape_set = Rules.from_settings(settings).shape_set
-        frames = with_closures(most_probable(probs, shape_set), peaks, CLOSED[shape_set])
+        frames = decided_frames(probs, peaks, settings)
         return Result(shapes_from_frames(frames, mono, rate, fps, settings, job.reference))

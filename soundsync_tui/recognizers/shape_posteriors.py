@@ -61,6 +61,32 @@ def most_probable(frames: np.ndarray, shape_set: str) -> list[str]:
     return [shapes[b] if frames[i].sum() > 0 else rest for i, b in enumerate(best)]
 
 
+def with_neighbours(frames: np.ndarray, weight: float) -> np.ndarray:
+    """``frames`` (``(n, shapes)`` probabilities) with ``weight`` times each
+    neighbouring frame's added; a frame in which nothing was heard stays empty."""
+    out = np.array(frames, dtype=np.float64, copy=True)
+    if weight <= 0 or len(out) < 2:
+        return out
+    out[1:] += weight * frames[:-1]
+    out[:-1] += weight * frames[1:]
+    out[np.asarray(frames).sum(axis=1) <= 0] = 0.0
+    return out
+
+
+def choose(frames: np.ndarray, shape_set: str, neighbours: float, closed: str) -> list[str]:
+    """The shape of each animation frame: the most probable once each frame's
+    probabilities have ``neighbours`` times its neighbours' added
+    (:func:`with_neighbours`: a shape heard for one frame between two others
+    must be surer of itself to win it).  A frame whose own most probable shape is
+    ``closed`` stays closed (a P, B or M is short).  ``neighbours`` 0: each frame
+    alone (:func:`most_probable`)."""
+    own = most_probable(frames, shape_set)
+    if neighbours <= 0:
+        return own
+    out = most_probable(with_neighbours(frames, neighbours), shape_set)
+    return [a if a == closed else b for a, b in zip(own, out, strict=True)]
+
+
 def closure_peaks(
     post: np.ndarray,
     names: tuple[str, ...],

@@ -29,10 +29,11 @@ def run(name, utts, settings=None, shape_set="rhubarb", text=lambda u: u.text):
 
 
 def test_phoneme_accuracy_floor(corpus):
-    # 80.4% (exact 69.1%) with the lips-closed classifier, 5 of the 6 bilabials shown
+    # 82.8% (exact 70.1%) with the spread brought towards the model's and the
+    # neighbours' share (session 6; 80.4%, exact 69.1%, before), 5 of the 6 bilabials shown
     s = run("phoneme", corpus)
-    assert s.accuracy >= 0.78
-    assert s.exact_accuracy >= 0.66
+    assert s.accuracy >= 0.815
+    assert s.exact_accuracy >= 0.69
     rec = Registry().load("phoneme")
     shown = sum(bilabial_closures(u, rec.recognize(u.samples, u.rate, FPS), FPS)[0] for u in corpus)
     assert shown >= 4

@@ -130,8 +130,8 @@ CLOSURE_SENTENCES = (0, 5, 14, 22, 24)
 
 def test_phoneme_closes_the_lips_on_espeak_bilabials_it_does_not_recognise():
     """Regression floor (bench/RESULTS.md has the figures on the corpora): phoneme
-    shows 8 of the 14 bilabials, 4 with its closure detection off (``closure_rise``
-    above 1: only where a P, B or M is the most probable shape)."""
+    shows 9 of the 14 bilabials (11 in session 5), 5 with its closure detection off
+    (``closure_rise`` above 1: only where a P, B or M is the most probable shape)."""
     from soundsync_dev.evaluation.corpus import HARVARD, VOICES
     from soundsync_dev.evaluation.scoring import bilabial_closures
 
@@ -144,8 +144,8 @@ def test_phoneme_closes_the_lips_on_espeak_bilabials_it_does_not_recognise():
         plain = rec.recognize(utt.samples, utt.rate, 24, {"closure_rise": 1.01})
         off += bilabial_closures(utt, plain, 24)[0]
     assert total == 14
-    assert shown >= 7
-    assert shown >= off + 2
+    assert shown >= 8
+    assert shown >= off + 3
 
 
 def test_the_demo_run_whole_closes_the_mouth_in_its_silence_with_one_event_per_pose():

@@ -101,7 +101,7 @@ def test_the_festival_family_speaks_the_benchmark_sentences(spoken):
 
 def test_phoneme_closes_the_lips_on_most_festival_bilabials(spoken):
     """Regression floor (bench/RESULTS.md has the figures on the corpora): of the 21
-    P, B and M of TEXT in the three voices, phoneme shows 17 (18 with its
+    P, B and M of TEXT in the three voices, phoneme shows 17 (as many with its
     lips-closed classifier off, 14 with its closure detection off, ``closure_rise``
     above 1; on the corpora the classifier shows more: bench/RESULTS.md)."""
     from soundsync_tui.recognizers.registry import Registry

@@ -198,9 +198,10 @@ def run(name, utts):
 
 
 def test_phoneme_accuracy_floor_on_flite_speech(corpus):
-    # session 5, with the lips-closed classifier: 85.2% (exact 76.0%), 5 of 6 bilabials
+    # session 5, with the lips-closed classifier: 85.2% (exact 76.0%), 5 of 6 bilabials;
+    # session 6 (spread, neighbours): 87.3% (exact 73.4%), 4 of 6
     s, (shown, total) = run("phoneme", corpus)
-    assert s.accuracy >= 0.83
+    assert s.accuracy >= 0.86
     assert s.exact_accuracy >= 0.73
     assert total == 6 and shown >= 4
     # the floor is not reached by a mouth that only rests
