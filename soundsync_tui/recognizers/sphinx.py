@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import sphinx_model
+from . import sphinx_feed, sphinx_model
 from .base import RecognizerError
 from .shapes import normalise_phone
 from .signal import resample, to_pcm16
@@ -76,10 +76,12 @@ def _decoder(kind: str, options: tuple[tuple[str, object], ...]):
     except (RuntimeError, ValueError) as exc:
         raise RecognizerError(f"PocketSphinx could not start: {exc}") from exc
     _initial_cmn[id(decoder)] = decoder.get_cmn()
+    _layouts[id(decoder)] = sphinx_feed.Layout.of(decoder.config)
     return decoder
 
 
 _initial_cmn: dict[int, str] = {}
+_layouts: dict[int, sphinx_feed.Layout | None] = {}
 
 
 PAD = 0.25  # seconds of quiet added before and after, so the decoder can open and close
@@ -123,24 +125,28 @@ FRONT_END_ONLY: tuple[tuple[str, object], ...] = (
 )
 
 
-@lru_cache(maxsize=1)
-def _normaliser():
-    """A decoder used only for its feature extraction (``FRONT_END_ONLY``)."""
-    return _decoder("allphone", FRONT_END_ONLY)
-
-
 @lru_cache(maxsize=4)
-def _utterance_cmn(pcm: bytes) -> str:
-    """The cepstral mean of ``pcm`` taken as one whole utterance (PocketSphinx's
-    batch normalisation), as ``Decoder.set_cmn`` takes it.  Kept for the last few
-    sounds (dialog decodes each piece three times).  Call with ``_lock`` held."""
-    return cmn_with(_normaliser(), pcm)
+def _front_end(pcm: bytes) -> tuple[np.ndarray, str]:
+    """PocketSphinx's front end over ``pcm`` once: its cepstra (``(frames, 13)``
+    float32, read-only, before normalisation) and its cepstral mean taken as one
+    whole utterance (PocketSphinx's batch normalisation, as ``Decoder.set_cmn``
+    takes it), by a decoder used only for its front end (``FRONT_END_ONLY``).  Kept
+    for the last few sounds (dialog decodes each piece up to four times, each fed
+    these cepstra: :mod:`.sphinx_feed`).  Call with ``_lock`` held."""
+    folder = _score_dir(os.getpid(), "features")
+    decoder = _decoder("allphone", tuple(sorted((*FRONT_END_ONLY, ("mfclogdir", folder)))))
+    with _logging_into(folder):
+        mean = cmn_with(decoder, pcm)
+        log = _the_log(folder, ".mfc", "features")
+        cepstra = sphinx_model.read_cepstra(log).astype(np.float32)
+    cepstra.flags.writeable = False
+    return cepstra, mean
 
 
 def cmn_with(decoder, pcm: bytes) -> str:
     """The cepstral mean of ``pcm`` as one whole utterance, measured by ``decoder``'s
-    front end (:func:`_utterance_cmn`'s, or another's to compare).  Call with
-    ``_lock`` held."""
+    front end (:func:`_front_end`'s, or another's to compare).  Call with ``_lock``
+    held."""
     decoder.reinit_feat()
     decoder.set_cmn(_initial_cmn[id(decoder)])
     decoder.start_utt()
@@ -151,25 +157,34 @@ def cmn_with(decoder, pcm: bytes) -> str:
         decoder.end_utt()
 
 
-def _decode(decoder, pcm: bytes, tick=None) -> None:
+def _decode(decoder, pcm: bytes, tick=None, *, samples: bool = False) -> None:
     """Decode ``pcm`` fed in half-second steps, calling ``tick(fraction)`` after each
     (``tick`` may raise to cancel: the utterance is closed and the exception
     passed on).
 
     The features are normalised over the whole sound, as PocketSphinx does when
     given a whole utterance (markedly more accurate on short lines than its live
-    normalisation): the utterance's cepstral mean is measured first (a cheap pass)
-    and set again before every step, so the live normaliser never drifts from it.
+    normalisation): the utterance's cepstral mean is measured first (a cheap pass,
+    which also keeps the cepstra: :func:`_front_end`) and set again before every
+    step, so the live normaliser never drifts from it.  Each step is given those
+    cepstra (:mod:`.sphinx_feed`: the same features as its samples would make).
     The feature extraction starts afresh every time, so a sound's result does not
-    depend on what was decoded before.
+    depend on what was decoded before.  ``samples``: give the steps the samples
+    instead (the front end run again).
     """
-    mean = _utterance_cmn(pcm)
+    cepstra, mean = _front_end(pcm)
+    layout = None if samples else _layouts.get(id(decoder))
+    steps = sphinx_feed.blocks(layout, cepstra, len(pcm) // 2, STEP // 2)
     decoder.reinit_feat()
     decoder.start_utt()
     try:
-        for i in range(0, len(pcm), STEP):
+        for n, i in enumerate(range(0, len(pcm), STEP)):
             decoder.set_cmn(mean)
-            decoder.process_raw(pcm[i : i + STEP], full_utt=False)
+            if steps is None:
+                decoder.process_raw(pcm[i : i + STEP], full_utt=False)
+            else:
+                for block in steps[n]:
+                    decoder.process_cep(block, full_utt=False)
             if tick is not None:
                 tick(min(1.0, (i + STEP) / len(pcm)))
     except BaseException:
@@ -234,11 +249,12 @@ def phone_lm_path() -> str:
 
 
 @lru_cache(maxsize=4)
-def _score_dir(pid: int) -> str:
-    """A folder name of this process's own for PocketSphinx's logs: made afresh for
-    each decode and removed after it (so a pool worker that ends without running
-    exit handlers leaves nothing behind)."""
-    path = tempfile.mkdtemp(prefix="soundsync-senones-")
+def _score_dir(pid: int, what: str = "senones") -> str:
+    """A folder name of this process's own for PocketSphinx's logs (``what``: one
+    for each kind of log, as the features are logged within a decode that logs its
+    senone scores): made afresh for each decode and removed after it (so a pool
+    worker that ends without running exit handlers leaves nothing behind)."""
+    path = tempfile.mkdtemp(prefix=f"soundsync-{what}-")
     os.rmdir(path)
     return path
 
@@ -275,27 +291,20 @@ def senone_scores(pcm: bytes, tick=None, **options) -> np.ndarray:
     folder = _score_dir(os.getpid())
     decoder = _decoder("allphone", tuple(sorted({**options, "senlogdir": folder}.items())))
     with _lock, _logging_into(folder):
-        _decode(decoder, pcm, tick)
+        # given the samples: fed the cepstra, PocketSphinx would also log the last
+        # frames, which it scores after closing the log when the samples end
+        _decode(decoder, pcm, tick, samples=True)
         return sphinx_model.read_senone_log(_the_log(folder, ".sen", "senone scores"))
 
 
 def cepstra(pcm: bytes) -> np.ndarray:
     """PocketSphinx's front end over ``pcm`` (from :func:`prepare`): ``(frames, 13)``
     cepstra before normalisation, frame ``t`` centred at ``t * FRAME + SHIFT``
-    seconds.  Only the features are computed (no search); PocketSphinx logs them to
-    a file (``mfclogdir``), which is read back and removed."""
+    seconds (:func:`_front_end`'s, as float64)."""
     if not pcm:
         return np.zeros((0, 13))
-    folder = _score_dir(os.getpid())
-    decoder = _decoder("allphone", tuple(sorted((*FRONT_END_ONLY, ("mfclogdir", folder)))))
-    with _lock, _logging_into(folder):
-        decoder.reinit_feat()
-        decoder.start_utt()
-        try:
-            decoder.process_raw(pcm, no_search=True, full_utt=True)
-        finally:
-            decoder.end_utt()
-        return sphinx_model.read_cepstra(_the_log(folder, ".mfc", "features"))
+    with _lock:
+        return _front_end(pcm)[0].astype(np.float64)
 
 
 def has_word(word: str, **options) -> bool:

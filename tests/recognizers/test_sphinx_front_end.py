@@ -25,9 +25,10 @@ def test_the_cepstral_mean_is_the_plain_decoders(pcms):
     assert dict(sphinx.FRONT_END_ONLY)["topn"] == 1  # it does score less
     for pcm in pcms:
         with sphinx._lock:
-            mean = sphinx._utterance_cmn.__wrapped__(pcm)
+            cepstra, mean = sphinx._front_end.__wrapped__(pcm)
             assert mean == sphinx.cmn_with(before, pcm)
         assert len(mean.split(",")) == 13
+        assert np.array_equal(cepstra, sphinx.cepstra(pcm))  # the one pass makes both
 
 
 def test_the_cepstra_are_the_plain_decoders(pcms, tmp_path):
