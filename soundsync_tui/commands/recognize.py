@@ -136,6 +136,31 @@ def _parse_settings(items: list[str]) -> dict[str, str]:
     return out
 
 
+def _output_of(sound: Path, args) -> Path:
+    """The track a sound's is written to (``-o``, in ``--out-dir``, or beside it)."""
+    if args.output:
+        return Path(args.output)
+    folder = Path(args.out_dir) if args.out_dir else sound.parent
+    return folder / (sound.stem + ".track")
+
+
+def _early_pool(args, batch):
+    """The local worker pool, started before anything else is read or checked (the
+    recognizer's name, the keyset, the transcripts), so that the workers' start
+    (interpreter, imports, models: most of a second) overlaps this process's; None
+    when the arguments say no pool will be used: one job, ``-j 1``, Dask, ``--list``,
+    or fewer than two tracks to make."""
+    workers = args.jobs if args.jobs > 0 else _cores()
+    if args.list or not args.recognizer or not args.keyset or args.executor != "local":
+        return None
+    if workers < 2 or len(args.sounds) < 2 or args.output:
+        return None
+    todo = sum(args.force or not _output_of(Path(s), args).exists() for s in args.sounds)
+    if todo < 2:
+        return None
+    return batch.start_pool(min(workers, todo), args.recognizer, threads=args.threads)
+
+
 def run(args) -> int:
     if args.threads is not None and args.threads < 1:
         raise UsageError("--threads must be 1 or more")
@@ -144,6 +169,17 @@ def run(args) -> int:
     # before numpy is imported (below): this process's numeric threads, and those
     # of the workers it spawns (they start from its environment)
     os.environ.update(batch.thread_env(args.threads or batch.DEFAULT_THREADS))
+    pools = [pool] if (pool := _early_pool(args, batch)) is not None else []
+    try:
+        return _checked_run(args, pools)
+    finally:
+        for pool in pools:  # not given to the batch (it failed first, or ran here)
+            batch.stop_pool(pool)
+
+
+def _checked_run(args, pools: list) -> int:
+    """:func:`run` after the pool's start: the checks, then the batch (which takes
+    the pool from ``pools`` when it uses it)."""
     from soundsync_tui.model import has_errors, load_keyset
     from soundsync_tui.model.timing import DEFAULT_FPS, check_fps
     from soundsync_tui.recognizers.base import RecognizerError
@@ -220,11 +256,7 @@ def run(args) -> int:
     jobs = []
     for s in args.sounds:
         sound = Path(s)
-        if args.output:
-            out = Path(args.output)
-        else:
-            folder = Path(args.out_dir) if args.out_dir else sound.parent
-            out = folder / (sound.stem + ".track")
+        out = _output_of(sound, args)
         text = _text_for(sound, args.text, many)
         jobs.append(BatchJob(str(sound), str(out), text, name, settings, tuple(links), fps))
     if args.out_dir:
@@ -232,12 +264,13 @@ def run(args) -> int:
     outputs = [j.output for j in jobs]
     if len(set(outputs)) != len(outputs):
         raise UsageError("two sounds would write the same track (same name in one folder)")
-    return _run_batch(jobs, args, jobs_n)
+    return _run_batch(jobs, args, jobs_n, pools)
 
 
-def _run_batch(jobs, args, jobs_n: int) -> int:
+def _run_batch(jobs, args, jobs_n: int, pools: list) -> int:
     """Run the jobs whose track may be written (the others are refused or skipped),
-    report a line each (and a progress bar on a terminal), write the tracks."""
+    report a line each (and a progress bar on a terminal), write the tracks; on a
+    local pool, the one started already when ``pools`` holds it."""
     from soundsync_tui.commands.batch_output import ProgressBar, Writer
     from soundsync_tui.recognizers import batch
     from soundsync_tui.recognizers.base import RecognizerError
@@ -269,7 +302,8 @@ def _run_batch(jobs, args, jobs_n: int) -> int:
         batch.limit_threads(args.threads or batch.DEFAULT_THREADS)
         outcomes = batch.run_here(todo)
     else:
-        outcomes = batch.run_pool(todo, jobs_n, threads=args.threads)
+        pool = pools.pop() if pools else None
+        outcomes = batch.run_pool(todo, jobs_n, threads=args.threads, pool=pool)
     with (
         ProgressBar(len(todo)) as bar,
         Writer(batch.write, args.force, [job.output for job in todo]) as writer,

@@ -28,6 +28,10 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
 
 THREAD_VARIABLES = (
     "OMP_NUM_THREADS",
@@ -236,26 +240,60 @@ def run_here(jobs: Sequence[BatchJob]) -> Iterator[tuple[BatchJob, Outcome]]:
         yield job, run_job(job)
 
 
-def run_pool(
-    jobs: Sequence[BatchJob], workers: int, *, threads: int | None = None
-) -> Iterator[tuple[BatchJob, Outcome]]:
-    """The jobs over ``workers`` spawned processes, each with ``threads`` numeric
-    threads (default ``DEFAULT_THREADS``) set before it imports numpy, and the
-    recognizer loaded once by its initializer (the jobs share one recognizer and
-    settings: the first job's)."""
+def start_pool(
+    workers: int, name: str, *, threads: int | None = None, settings: dict | None = None
+) -> ProcessPoolExecutor:
+    """``workers`` spawned processes, started now, each with ``threads`` numeric
+    threads (default ``DEFAULT_THREADS``) set before it imports numpy and recognizer
+    ``name`` loaded by its initializer (warmed with ``settings``): their interpreters
+    start, import and load the models while the caller goes on preparing the jobs
+    (the ``recognize`` command starts them before it reads the keyset and checks
+    the sounds).  Give it to :func:`run_pool`, or end it with :func:`stop_pool`."""
     import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import ProcessPoolExecutor
 
-    if not jobs:
-        return
-    workers = max(1, min(workers, len(jobs)))
-    first = jobs[0]
     pool = ProcessPoolExecutor(
         max_workers=workers,
         mp_context=multiprocessing.get_context("spawn"),
         initializer=init_worker,
-        initargs=(threads or DEFAULT_THREADS, first.name, dict(first.settings)),
+        initargs=(threads or DEFAULT_THREADS, name, dict(settings or {})),
     )
+    for _ in range(workers):  # a spawning pool starts one process a task while none is idle
+        pool.submit(os.getpid)
+    return pool
+
+
+def stop_pool(pool: ProcessPoolExecutor) -> None:
+    """End a pool that was given no jobs (the command failed first): its workers
+    are stopped now, not when they have loaded the models."""
+    workers = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in workers:
+        process.terminate()
+
+
+def run_pool(
+    jobs: Sequence[BatchJob],
+    workers: int,
+    *,
+    threads: int | None = None,
+    pool: ProcessPoolExecutor | None = None,
+) -> Iterator[tuple[BatchJob, Outcome]]:
+    """The jobs over ``workers`` spawned processes, each with ``threads`` numeric
+    threads (default ``DEFAULT_THREADS``) set before it imports numpy, and the
+    recognizer loaded once by its initializer (the jobs share one recognizer and
+    settings: the first job's), or over ``pool`` from :func:`start_pool` (ended
+    when the jobs are done)."""
+    from concurrent.futures import as_completed
+
+    if not jobs:
+        if pool is not None:
+            stop_pool(pool)
+        return
+    if pool is None:
+        first = jobs[0]
+        workers = max(1, min(workers, len(jobs)))
+        pool = start_pool(workers, first.name, threads=threads, settings=first.settings)
     with pool:
         futures = {pool.submit(run_job, job): job for job in jobs}
         try:

@@ -268,3 +268,58 @@ def test_a_track_that_cannot_be_written_fails_alone(lines, keyset, tmp_path, cap
     reported = [line for line in (captured.out + captured.err).splitlines() if line.startswith("[")]
     assert sorted(line.split("]")[0] for line in reported) == ["[1/3", "[2/3", "[3/3"]
     assert sorted(p.name for p in out.iterdir() if p.is_file()) == ["bob.track", "sing.track"]
+
+
+def test_j2_starts_its_workers_before_it_reads_the_keyset(lines, keyset, tmp_path, monkeypatch):
+    """The workers' start (interpreter, imports, models) overlaps this process's
+    checks: the pool is started first and the batch runs on it, with the same tracks
+    as -j 1 (test_j1_and_j2_write_the_same_tracks_byte_for_byte)."""
+    import soundsync_tui.model as model
+
+    events = []
+    start, read, run = batch.start_pool, model.load_keyset, batch.run_pool
+
+    def started(*a, **k):
+        events.append("pool")
+        events.append(pool := start(*a, **k))
+        return pool
+
+    monkeypatch.setattr(batch, "start_pool", started)
+    monkeypatch.setattr(
+        model, "load_keyset", lambda *a, **k: (events.append("keyset"), read(*a, **k))[1]
+    )
+    monkeypatch.setattr(
+        batch, "run_pool", lambda *a, **k: (events.append(k["pool"]), run(*a, **k))[1]
+    )
+    assert recognize(lines, keyset, tmp_path / "out", "volume", "-j", "2") == 0
+    assert events[0] == "pool" and events[2] == "keyset" and events[3] is events[1]
+    assert len(tracks(tmp_path / "out")) == 3
+
+
+def test_a_j2_batch_that_fails_its_checks_stops_the_workers_it_started(
+    lines, keyset, tmp_path, capsys, monkeypatch
+):
+    import signal
+
+    pools, workers = [], []
+    start = batch.start_pool
+
+    def started(*a, **k):
+        pools.append(pool := start(*a, **k))
+        workers.extend(pool._processes.values())  # spawned as it starts
+        return pool
+
+    monkeypatch.setattr(batch, "start_pool", started)
+    missing = tmp_path / "missing.keyset"
+    assert recognize(lines, missing, tmp_path / "out", "volume", "-j", "2") == 1
+    assert "cannot read the keyset file" in capsys.readouterr().err
+    assert len(pools) == 1
+    for process in workers:
+        process.join(30)
+    # ended while they were still loading (not left to load the models first)
+    assert workers and {p.exitcode for p in workers} == {-signal.SIGTERM}
+    # -j 1, one sound, or tracks that all exist: no pool at all
+    pools.clear()
+    assert recognize(lines, keyset, tmp_path / "one", "volume", "-j", "1") == 0
+    assert recognize(lines, keyset, tmp_path / "one", "volume", "-j", "2", "--skip-existing") == 0
+    assert pools == []
