@@ -253,10 +253,16 @@ def _score_dir(pid: int, what: str = "senones") -> str:
     """A folder name of this process's own for PocketSphinx's logs (``what``: one
     for each kind of log, as the features are logged within a decode that logs its
     senone scores): made afresh for each decode and removed after it (so a pool
-    worker that ends without running exit handlers leaves nothing behind)."""
-    path = tempfile.mkdtemp(prefix=f"soundsync-{what}-")
+    worker that ends without running exit handlers leaves nothing behind).  In
+    memory (``/dev/shm``) where there is such a folder: on a disk, making and
+    removing a folder for each sound cost milliseconds (ext4: 3.6 ms, tmpfs 0.14)."""
+    memory = MEMORY_DIR if os.path.isdir(MEMORY_DIR) and os.access(MEMORY_DIR, os.W_OK) else None
+    path = tempfile.mkdtemp(prefix=f"soundsync-{what}-", dir=memory)
     os.rmdir(path)
     return path
+
+
+MEMORY_DIR = "/dev/shm"  # a RAM-backed folder (Linux)
 
 
 @contextmanager

@@ -45,3 +45,18 @@ def test_the_cepstra_are_the_plain_decoders(pcms, tmp_path):
         log.unlink()
         assert ours.shape == theirs.shape and ours.shape[0] > 50
         assert np.array_equal(ours, theirs)
+
+
+def test_the_logs_are_written_in_memory_where_there_is_such_a_folder(monkeypatch, tmp_path):
+    """Each sound's front end is logged into a folder made and removed for it: in
+    /dev/shm (a folder made and removed on ext4 costs milliseconds a sound)."""
+    import os
+    import tempfile
+
+    folder = sphinx._score_dir(os.getpid(), "probe-memory")
+    if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK):
+        assert os.path.dirname(folder) == "/dev/shm"
+    assert not os.path.exists(folder)  # made only while a decode logs into it
+    monkeypatch.setattr(sphinx, "MEMORY_DIR", str(tmp_path / "none"))
+    other = sphinx._score_dir(os.getpid(), "probe-disk")
+    assert os.path.dirname(other) == tempfile.gettempdir()
