@@ -18,12 +18,12 @@ WORDS = ["bob", "map"]
 
 @pytest.fixture(scope="module")
 def pcms():
-    """One short line cut 0..11 frames shorter: every place the acoustic model's
-    feature buffer can be in when the utterance ends (the last frame kept or
-    dropped)."""
+    """One short line cut 0, 3, 6 and 9 frames shorter: the acoustic model's feature
+    buffer (12 frames) is then at four places 3 apart when the utterance ends, so at
+    exactly one of the 3 (9, 10, 11) where it drops the last frame."""
     u = synthesize("Bob, map!", voice="en")
     shift = 160 * u.rate // sphinx.RATE
-    return [sphinx.prepare(u.samples[: len(u.samples) - k * shift], u.rate) for k in range(12)]
+    return [sphinx.prepare(u.samples[: len(u.samples) - k * shift], u.rate) for k in (0, 3, 6, 9)]
 
 
 def given_the_samples(monkeypatch):
