@@ -44,13 +44,14 @@ def decodes(pcm: bytes):
         sphinx.align_words(pcm, WORDS, **dialog.ALIGN_OPTIONS),
         sphinx.word_times(pcm, WORDS, **dialog.ALIGN_OPTIONS),
         sphinx.recognise_phones(pcm, beside=dialog.ALIGN_OPTIONS, **narrow),
+        sphinx.recognise_phones(pcm),  # a phone decoder of its own (the plain allphone pass)
     )
 
 
 def test_the_same_alignments_and_phones_as_given_the_samples(pcms, monkeypatch):
     fed = [decodes(pcm) for pcm in pcms]
     assert {dropped(pcm) for pcm in pcms} == {True, False}  # both ends are covered
-    assert all(aligned and times and phones for aligned, times, phones in fed)
+    assert all(all(made) for made in fed)
     given_the_samples(monkeypatch)
     assert [decodes(pcm) for pcm in pcms] == fed
 
