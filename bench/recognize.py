@@ -9,7 +9,8 @@ libespeak-ng, Festival's kal, ked and slt-HTS voices through ``festival
 timings known exactly), runs the recognizers on one core, and
 prints, for every family: phoneme, dialog and the plain allphone baseline of the
 same run, tolerant (±1 frame) and exact accuracy, and the bilabial closures shown
-(each P, B, M of the truth with the closed shape within one frame); then a
+(each P, B, M of the truth with the closed shape within one frame) and the false
+closures (runs of the closed shape that show no P, B or M); then a
 Markdown table of them, per family and per voice.  The flite family is held out:
 it has no tuning corpus, so ``--corpus tuning`` leaves it out (and refuses it when
 named).  For the espeak family also:
@@ -53,6 +54,7 @@ from soundsync_dev.evaluation.scoring import (
     Score,
     bilabial_closures,
     change_rates,
+    false_closures,
     score_matches,
 )
 from soundsync_tui.recognizers import sphinx
@@ -94,6 +96,7 @@ def measure(runs, names, utts, voices, fps):
         spent = wall = 0.0
         rates = [0, 0, 0.0]  # changes proposed, changes in the truth, seconds of speech
         closed = [0, 0]  # bilabials shown, bilabials in the truth
+        false = [0, 0]  # closed runs that show no bilabial, closed runs
         voice_closed = {v: [0, 0] for v in per_voice}
         for u, voice in zip(utts, voices, strict=True):
             t, w = time.process_time(), time.perf_counter()
@@ -106,6 +109,7 @@ def measure(runs, names, utts, voices, fps):
             rates = [a + b for a, b in zip(rates, change_rates(u, matches, fps), strict=True)]
             shown, total = bilabial_closures(u, matches, fps)
             closed = [closed[0] + shown, closed[1] + total]
+            false = [a + b for a, b in zip(false, false_closures(u, matches, fps), strict=True)]
             voice_closed[voice] = [voice_closed[voice][0] + shown, voice_closed[voice][1] + total]
         out[name] = {
             "score": score,
@@ -113,6 +117,7 @@ def measure(runs, names, utts, voices, fps):
             "wall_rtf": audio / wall,
             "rates": rates,
             "closures": closed,
+            "false_closures": false,
             "voices": per_voice,
             "voice_closures": voice_closed,
         }
@@ -130,8 +135,9 @@ def family_table(results, fps) -> str:
     lines = [
         f"| family (voices) | phoneme {f} fps ±1 (exact) | dialog ±1 (exact) "
         "| plain allphone ±1 (exact) | phoneme − allphone "
-        "| bilabials shown: phoneme / dialog / allphone |",
-        "| --- | --- | --- | --- | --- | --- |",
+        "| bilabials shown: phoneme / dialog / allphone "
+        "| closed runs showing no bilabial (false) |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
     ]
     for family, (m, voices, seconds) in results.items():
         cells = []
@@ -141,7 +147,10 @@ def family_table(results, fps) -> str:
         gain = m["phoneme"]["score"].accuracy - m["baseline_allphone"]["score"].accuracy
         shown = closures_cell([m[n]["closures"] for n in FAMILY_RUNS])
         label = f"{family} ({', '.join(voices)}; {seconds:.0f} s)"
-        lines.append(f"| {label} | " + " | ".join(cells) + f" | {100 * gain:+.1f} | {shown} |")
+        false = closures_cell([m[n]["false_closures"] for n in FAMILY_RUNS])
+        lines.append(
+            f"| {label} | " + " | ".join(cells) + f" | {100 * gain:+.1f} | {shown} | {false} |"
+        )
         for voice in voices:
             cells = []
             for name in FAMILY_RUNS:
@@ -153,7 +162,7 @@ def family_table(results, fps) -> str:
             )
             shown = closures_cell([m[n]["voice_closures"][voice] for n in FAMILY_RUNS])
             lines.append(
-                f"| &nbsp; {voice} | " + " | ".join(cells) + f" | {100 * gain:+.1f} | {shown} |"
+                f"| &nbsp; {voice} | " + " | ".join(cells) + f" | {100 * gain:+.1f} | {shown} | |"
             )
     return "\n".join(lines)
 
@@ -225,9 +234,11 @@ def main() -> None:
         results[family] = (m, list(dict.fromkeys(voices)), audio)
         for name in FAMILY_RUNS:
             s, (shown, total) = m[name]["score"], m[name]["closures"]
+            false, closed_runs = m[name]["false_closures"]
             print(
                 f"  {family}_{name}_accuracy_{int(fps)}fps {s.accuracy:.3f} "
                 f"(exact {s.exact_accuracy:.3f}), bilabials shown {shown}/{total}, "
+                f"closed runs showing none {false}/{closed_runs}, "
                 f"rtf {m[name]['rtf']:.1f}",
                 flush=True,
             )

@@ -140,3 +140,35 @@ def bilabial_closures(
             first, last = int(np.floor(p.start * fps)) - 1, int(np.ceil(p.end * fps))
             shown += any(held[f] == closed for f in range(max(0, first), min(n, last + 1)))
     return shown, total
+
+
+def false_closures(
+    utt: Utterance, matches: list[Match], fps: float, shape_set="rhubarb"
+) -> tuple[int, int]:
+    """``(false, runs)``: of the runs of the closed shape that ``matches`` hold, how many
+    show none of the truth's bilabials (none within the frames
+    :func:`bilabial_closures` allows each: from one before the phone to one after).
+    A closed mouth where no P, B or M is, is the other visible closure error: a
+    rule that shows more bilabials by closing more often pays in these."""
+    table, _ = SHAPE_SETS[shape_set]
+    closed = table["M"]
+    n = frames_in(len(utt.samples), fps, utt.rate)
+    held = matches_to_frames(matches, n, REST[shape_set])
+    spans = [
+        (int(np.floor(p.start * fps)) - 1, int(np.ceil(p.end * fps)))
+        for p in utt.phonemes
+        if segment_arpabet(p) in BILABIALS
+    ]
+    false = runs = 0
+    f = 0
+    while f < n:
+        if held[f] != closed:
+            f += 1
+            continue
+        g = f
+        while g + 1 < n and held[g + 1] == closed:
+            g += 1
+        runs += 1
+        false += not any(first <= g and f <= last for first, last in spans)
+        f = g + 1
+    return false, runs

@@ -128,7 +128,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="fail if the stored file differs")
     args = parser.parse_args()
-    model = train()
+    from threadpoolctl import threadpool_limits
+
+    # one numeric thread: with two, L-BFGS's BLAS sums run in another order and the
+    # weights differ by up to 1e-2 (seen in session 7)
+    with threadpool_limits(1):
+        model = train()
     if args.check:
         from soundsync_tui.recognizers.lip_closure import load
 

@@ -9,7 +9,7 @@ import pytest
 
 from soundsync_dev.evaluation import festival
 from soundsync_dev.evaluation.corpus import FAMILIES, speak
-from soundsync_dev.evaluation.scoring import bilabial_closures, reference_frames
+from soundsync_dev.evaluation.scoring import bilabial_closures, false_closures, reference_frames
 from soundsync_tui.recognizers.base import Match
 from soundsync_tui.recognizers.shapes import RHUBARB
 
@@ -88,6 +88,14 @@ def test_festival_speech_scores_like_espeak_speech(spoken):
     shown, total = bilabial_closures(utt, perfect, 24)
     assert total >= 5 and shown == total
     assert bilabial_closures(utt, [Match(0, "C")], 24) == (0, total)
+    # the truth's closed runs all show a bilabial; one closed frame far from any is false
+    false, runs = false_closures(utt, perfect, 24)
+    assert false == 0 and runs >= 1
+    rest = [f for f, s in enumerate(truth) if s != "A"]
+    lone = next(f for f in rest if all(truth[k] != "A" for k in range(max(0, f - 2), f + 3)))
+    extra = [Match(f, "A" if f == lone else s) for f, s in enumerate(truth)]
+    assert false_closures(utt, extra, 24) == (1, runs + 1)
+    assert bilabial_closures(utt, extra, 24) == (total, total)
 
 
 def test_the_festival_family_speaks_the_benchmark_sentences(spoken):
