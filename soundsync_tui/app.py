@@ -57,9 +57,9 @@ class SoundSyncApp(App):
         return filters
 
     async def on_event(self, event: events.Event) -> None:
-        """Each key is handled (and a dialog it opens or closes has settled)
-        before the next is handed out (:mod:`.key_order`)."""
-        if not isinstance(event, events.Key):
+        """Each key or paste is handled (and a dialog it opens or closes has
+        settled) before the next is handed out (:mod:`.key_order`)."""
+        if not isinstance(event, (events.Key, events.Paste)):
             await super().on_event(event)
         elif not event.is_forwarded:  # from the terminal
             await self.key_order.arrived(event)

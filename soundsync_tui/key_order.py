@@ -8,6 +8,9 @@ dialog only as unbound keys and are lost; and a key typed right after the Enter
 that closes a dialog goes to the closing dialog's field.  Over SSH a burst is
 common: a stalled connection delivers the keys it held together.
 
+A bracketed paste is one event among the keys (``g``, a pasted "120", Enter) and
+is held with them: it reaches the dialog the key before it opened.
+
 :class:`KeyOrder` hands out one key at a time: the next is held until the one
 before has been handled (taken by a widget, or bubbled back and its binding
 run) and, when it opened or closed a dialog, until the new screen has handled
