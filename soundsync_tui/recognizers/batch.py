@@ -265,11 +265,25 @@ def start_pool(
 
 def stop_pool(pool: ProcessPoolExecutor) -> None:
     """End a pool that was given no jobs (the command failed first): its workers
-    are stopped now, not when they have loaded the models."""
+    are stopped now, not when they have loaded the models, and have ended when this
+    returns (killed if a terminated one has not within ``STOP_LIMIT``)."""
+    import time
+
     workers = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
     for process in workers:
         process.terminate()
+    # until each has ended: the pool's own thread may reap a worker first, and then
+    # a join returns before the exit code is set (seen under load, 1 run in 12)
+    deadline = time.monotonic() + STOP_LIMIT
+    for process in workers:
+        while process.exitcode is None and time.monotonic() < deadline:
+            process.join(0.05)
+        if process.exitcode is None:
+            process.kill()
+
+
+STOP_LIMIT = 10.0  # seconds stop_pool waits for its terminated workers to end
 
 
 def run_pool(

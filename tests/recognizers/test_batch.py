@@ -314,9 +314,8 @@ def test_a_j2_batch_that_fails_its_checks_stops_the_workers_it_started(
     assert recognize(lines, missing, tmp_path / "out", "volume", "-j", "2") == 1
     assert "cannot read the keyset file" in capsys.readouterr().err
     assert len(pools) == 1
-    for process in workers:
-        process.join(30)
-    # ended while they were still loading (not left to load the models first)
+    # ended when the command returns, while they were still loading (not left to load
+    # the models first)
     assert workers and {p.exitcode for p in workers} == {-signal.SIGTERM}
     # -j 1, one sound, or tracks that all exist: no pool at all
     pools.clear()
