@@ -123,23 +123,34 @@ def change_rates(
 BILABIALS = ("P", "B", "M")
 
 
+def _closures(utt: Utterance, matches: list[Match], fps: float, shape_set: str):
+    """``(held, closed, spans)``: the shape ``matches`` hold at each frame, the set's
+    closed shape (its shape for ``M``: ``A``, ``MBP``) and, for each of the truth's
+    bilabials (P, B, M), the frames in which a closure shows it: from one before the
+    phone's first frame to one after its last."""
+    table, _ = SHAPE_SETS[shape_set]
+    n = frames_in(len(utt.samples), fps, utt.rate)
+    spans = [
+        (int(np.floor(p.start * fps)) - 1, int(np.ceil(p.end * fps)))
+        for p in utt.phonemes
+        if segment_arpabet(p) in BILABIALS
+    ]
+    return matches_to_frames(matches, n, REST[shape_set]), table["M"], spans
+
+
 def bilabial_closures(
     utt: Utterance, matches: list[Match], fps: float, shape_set="rhubarb"
 ) -> tuple[int, int]:
     """``(shown, total)``: of the truth's bilabials (P, B, M), how many have the closed
-    shape (the set's shape for ``M``: ``A``, ``MBP``) held at some frame from one
-    before the phone's first frame to one after its last."""
-    table, _ = SHAPE_SETS[shape_set]
-    closed = table["M"]
-    n = frames_in(len(utt.samples), fps, utt.rate)
-    held = matches_to_frames(matches, n, REST[shape_set])
-    shown = total = 0
-    for p in utt.phonemes:
-        if segment_arpabet(p) in BILABIALS:
-            total += 1
-            first, last = int(np.floor(p.start * fps)) - 1, int(np.ceil(p.end * fps))
-            shown += any(held[f] == closed for f in range(max(0, first), min(n, last + 1)))
-    return shown, total
+    shape held at some frame from one before the phone's first frame to one after
+    its last."""
+    held, closed, spans = _closures(utt, matches, fps, shape_set)
+    n = len(held)
+    shown = sum(
+        any(held[f] == closed for f in range(max(0, first), min(n, last + 1)))
+        for first, last in spans
+    )
+    return shown, len(spans)
 
 
 def false_closures(
@@ -150,15 +161,8 @@ def false_closures(
     :func:`bilabial_closures` allows each: from one before the phone to one after).
     A closed mouth where no P, B or M is, is the other visible closure error: a
     rule that shows more bilabials by closing more often pays in these."""
-    table, _ = SHAPE_SETS[shape_set]
-    closed = table["M"]
-    n = frames_in(len(utt.samples), fps, utt.rate)
-    held = matches_to_frames(matches, n, REST[shape_set])
-    spans = [
-        (int(np.floor(p.start * fps)) - 1, int(np.ceil(p.end * fps)))
-        for p in utt.phonemes
-        if segment_arpabet(p) in BILABIALS
-    ]
+    held, closed, spans = _closures(utt, matches, fps, shape_set)
+    n = len(held)
     false = runs = 0
     f = 0
     while f < n:
