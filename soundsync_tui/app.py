@@ -57,12 +57,14 @@ class SoundSyncApp(App):
         return filters
 
     async def on_event(self, event: events.Event) -> None:
-        """Each key or paste is handled (and a dialog it opens or closes has
-        settled) before the next is handed out (:mod:`.key_order`)."""
-        if not isinstance(event, (events.Key, events.Paste)):
+        """Each key, paste or mouse button is handled (and a dialog it opens or
+        closes has settled) before the next is handed out (:mod:`.key_order`)."""
+        if not isinstance(event, (events.Key, events.Paste, events.MouseEvent)):
             await super().on_event(event)
         elif not event.is_forwarded:  # from the terminal
             await self.key_order.arrived(event)
+        elif isinstance(event, events.MouseEvent):  # bubbled back: Textual's as before
+            await super().on_event(event)
         else:  # back from the widgets: its bindings run here
             self.key_order.returning(event)
             await super().on_event(event)

@@ -9,7 +9,13 @@ that closes a dialog goes to the closing dialog's field.  Over SSH a burst is
 common: a stalled connection delivers the keys it held together.
 
 A bracketed paste is one event among the keys (``g``, a pasted "120", Enter) and
-is held with them: it reaches the dialog the key before it opened.
+is held with them: it reaches the dialog the key before it opened.  So are the
+mouse's: ``l l l``, a click on a frame, ``i`` moves three frames, then to the
+clicked frame, and inserts there (before, the click overtook the held keys and
+they moved on from it).  A button or wheel event is handled in turn like a key
+(done when the widget under the pointer, and those above it, have handled what
+they were given); a move is only kept in its place among held events (a drag
+stays after its press), and passes at once when nothing is held.
 
 :class:`KeyOrder` hands out one key at a time: the next is held until the one
 before has been handled (taken by a widget, or bubbled back and its binding
@@ -23,6 +29,9 @@ from __future__ import annotations
 
 import asyncio
 from collections import deque
+
+from textual import events
+from textual.errors import NoWidget
 
 SETTLE_LIMIT = 0.25  # seconds one key may hold back the next
 
@@ -53,7 +62,13 @@ class KeyOrder:
         elif self.current is not None or self.releasing or self.waiting:
             self.waiting.append(event)
             return
+        elif isinstance(event, events.MouseMove):  # nothing held: it needs no turn
+            await self.hand_out(event)
+            return
         app = self.app
+        if isinstance(event, events.MouseEvent):
+            await self._hand_out_mouse(event)
+            return
         target = app.focused or app.screen
         self.current, self.screen_before, self.target = event, app.screen, target
         await self.hand_out(event)
@@ -61,6 +76,32 @@ class KeyOrder:
             self._spawn(self._watch(event, target))
         else:  # a priority binding took it here
             self._done(event)
+
+    async def _hand_out_mouse(self, event) -> None:
+        """A held move passes and the next held event follows; a button or wheel
+        event is done when the widget it went to has handled it (and the
+        messages it posted up to its screen)."""
+        app = self.app
+        self.current, self.screen_before, self.target = event, app.screen, app.screen
+        await self.hand_out(event)
+        if isinstance(event, events.MouseMove):
+            self._done(event)
+            return
+        target = app.mouse_captured
+        if target is None:
+            try:
+                target, _ = app.screen.get_widget_at(int(event.x), int(event.y))
+            except NoWidget:
+                target = app.screen
+        self.target = target
+        self._spawn(self._settle(event, target))
+
+    async def _settle(self, event, target) -> None:
+        try:
+            await asyncio.wait_for(_drained_up(target), SETTLE_LIMIT)
+        except TimeoutError:
+            self.timeouts += 1
+        self._done(event)
 
     def returning(self, event) -> None:
         """``event`` came back to the app; its bindings run now."""
