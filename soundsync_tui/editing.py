@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from .model import edits as E
+from .model.text import shown
 from .model.timing import format_frame
 from .model.track import SMOOTH_TYPES
 from .navigation import MARK_LANE, Selection
@@ -41,6 +42,15 @@ class Editing:
             self.message = f"{ks.name} has {len(ks.keys)} keys"
             return False
         return self.insert_named(ks.keys[n - 1].name)
+
+    def insert_for_keyset(self, keyset: str, key: str) -> bool:
+        """Insert ``key`` of ``keyset`` at the playhead on that keyset's lane, which
+        becomes the current lane (a click on a key in the palette)."""
+        if keyset not in self.lane_names:
+            self.message = f"no keytrack lane for {shown(keyset)}"
+            return False
+        self.set_lane(self.lane_names.index(keyset))
+        return self.insert_named(key)
 
     def insert_named(self, key: str, smooth: str | None = None, value: float | None = None) -> bool:
         name = self.lane_name()

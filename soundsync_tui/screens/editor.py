@@ -557,6 +557,12 @@ class EditorScreen(Screen):
         self.playback.stepped()
         self.changed(follow=False)
 
+    def on_key_palette_key_chosen(self, msg) -> None:
+        """A click on a palette key inserts it on its keyset's lane (as 1-9 do)."""
+        self._before_action()
+        self._edit(self.session.insert_for_keyset, msg.keyset, msg.key)
+        lane_changed(self, self.session)
+
     @on(Timeline.Dragged)
     def _dragged(self, msg: Timeline.Dragged) -> None:
         s = self.session
@@ -579,11 +585,8 @@ class EditorScreen(Screen):
 
     @on(Timeline.Wheel)
     def _wheel(self, msg: Timeline.Wheel) -> None:
-        if msg.zoom:
-            if msg.direction < 0:
-                self.view.zoom_in(msg.frame)
-            else:
-                self.view.zoom_out(msg.frame)
+        if msg.zoom:  # up zooms in, down out, about the frame under the pointer
+            (self.view.zoom_in if msg.direction < 0 else self.view.zoom_out)(msg.frame)
         else:
             self.view.pan(msg.direction * max(1, self.view.width // 8))
         self.playback.view_changed()

@@ -60,3 +60,35 @@ async def test_click_drag_and_wheel(demo):
         tl.post_message(tl.Wheel(1, True, 0))
         await pilot.pause()
         assert whole >= v.fpc > 0
+
+
+async def test_a_click_on_a_palette_key_inserts_it_on_its_keysets_lane(demo):
+    """The palette's keys are clicked as their number keys are pressed: the key
+    goes in at the playhead, on the lane of the keyset it belongs to (which
+    becomes the current lane), and undo takes the change back.  Before, a click on the
+    palette did nothing."""
+    services = load_session([str(demo), "--no-audio"])
+    app = make_app(services)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await started(pilot)
+        s = services.session
+        await pilot.press("g", "1", "2", "enter")
+        await pilot.pause()
+        assert s.playhead == 12 and s.lane_name() == "head"
+
+        def foot_at_12() -> list[str]:
+            return [e.key for e in s.track.keytrack("foot").events_between(12, 12)]
+
+        assert foot_at_12() == ["stomp"]  # the demo's: the click replaces its key
+        palette = app.screen.query_one("#palette")
+        await pilot.click(palette.tiles[("foot", "lift")])
+        await pilot.pause()
+        assert foot_at_12() == ["lift"]
+        assert s.lane_name() == "foot" and palette.current_keyset == "foot"
+        await pilot.press("u")
+        await pilot.pause()
+        assert foot_at_12() == ["stomp"]
+        await pilot.click(app.screen.query_one("#palette").tiles[("head", "wide")])
+        await pilot.pause()
+        assert [e.key for e in s.track.keytrack("head").events_between(12, 12)] == ["wide"]
+        assert s.lane_name() == "head"
