@@ -20,6 +20,7 @@ from textual.containers import Horizontal, Vertical
 from textual.css.query import NoMatches
 from textual.widgets import Static
 
+from ..widgets.key_strip import KeyStrip
 from ..widgets.lane_curve import lane_heights
 from ..widgets.timeline_draw import GUTTER
 
@@ -60,7 +61,7 @@ def band():
     """The narrow layout's band (hidden until :func:`fit_layout` says)."""
     with Horizontal(id="strip", classes="-hidden"):
         yield Vertical(id="pose-box")
-        yield Static("", id="keystrip")
+        yield KeyStrip("", id="keystrip")
 
 
 async def mount_panel(screen) -> None:
@@ -197,21 +198,27 @@ def fit_layout(screen, width: int, height: int) -> None:
     show_pose(screen, screen.session, screen.session.playhead)  # what was hidden shows it
 
 
-def strip_lines(session, width: int, ascii_only: bool, rows: int = 1):
+def strip_lines(session, width: int, ascii_only: bool, rows: int = 1, hits=None):
     """The band's key lines, ``rows`` at most, each cut to ``width`` cells: the
     current lane's keys by number and name, then the other keytrack lanes'
-    keys by name; in each the key in effect at the playhead highlighted."""
+    keys by name; in each the key in effect at the playhead highlighted.
+    ``hits``: a list given the ``(row, first cell, end cell, keyset, key)`` of
+    each key shown (what a click on the strip chooses)."""
+    from rich.cells import cell_len
     from rich.text import Text
 
     from ..model.text import cells, shown
 
-    def line(name, ks, current):
+    def line(name, ks, current, row):
         text = Text(no_wrap=True, overflow="crop")
         text.append(f" {cells(shown(name), ascii_only)}:", style="bold" if current else "")
         for i, key in enumerate(ks.keys[:9] if current else ks.keys):
             label = cells(shown(key.name), ascii_only)
             label = f" {i + 1} {label} " if current else f" {label} "
             text.append(" ")
+            if hits is not None and text.cell_len < width:
+                start = text.cell_len
+                hits.append((row, start, min(width, start + cell_len(label)), name, key.name))
             if key.name == active.get(name):
                 text.append(label, style="reverse bold" if current else "reverse")
             else:
@@ -227,11 +234,11 @@ def strip_lines(session, width: int, ascii_only: bool, rows: int = 1):
         first.truncate(max(0, width), overflow="crop")
         lines = [first]
     else:
-        lines = [line(name, ks, True)]
+        lines = [line(name, ks, True, 0)]
     for lane, other in enumerate(session.lane_names):
         other_ks = session.keyset_of(lane)
         if len(lines) < rows and other != name and other_ks is not None:
-            lines.append(line(other, other_ks, False))
+            lines.append(line(other, other_ks, False, len(lines)))
     return Text("\n", no_wrap=True).join(lines) if len(lines) > 1 else lines[0]
 
 
@@ -244,5 +251,6 @@ def show_key_strip(screen) -> None:
         return
     rows = POSE_SIZE[1] if strip.has_class("-pose") else 1
     width = screen.size.width - (GUTTER if rows > 1 else 0)
-    text = strip_lines(screen.session, width, screen.services.ascii_only, rows)
-    screen.query_one("#keystrip").update(text)
+    hits: list = []
+    text = strip_lines(screen.session, width, screen.services.ascii_only, rows, hits)
+    screen.query_one("#keystrip").show(text, hits)

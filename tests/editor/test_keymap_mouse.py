@@ -92,3 +92,28 @@ async def test_a_click_on_a_palette_key_inserts_it_on_its_keysets_lane(demo):
         await pilot.pause()
         assert [e.key for e in s.track.keytrack("head").events_between(12, 12)] == ["wide"]
         assert s.lane_name() == "head"
+
+
+async def test_a_click_on_a_key_in_the_narrow_layouts_strip_inserts_it(demo):
+    """At 80x24 the keys are a strip of names under the lanes, not a palette of
+    images; a click on one inserts it as a click on the palette does, and a
+    click between the keys inserts nothing."""
+    services = load_session([str(demo), "--no-audio"])
+    app = make_app(services)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await started(pilot)
+        s = services.session
+        await pilot.press("g", "3", "enter")
+        await pilot.pause()
+        strip = app.screen.query_one("#keystrip")
+        assert strip.region.width > 0 and strip.hits, strip.hits
+        version = s.version
+        await pilot.click(strip, offset=(0, 0))  # the lane's name: no key
+        await pilot.pause()
+        assert s.version == version
+        row, a, b, keyset, key = next(h for h in strip.hits if h[3] == "head" and h[4] == "wide")
+        await pilot.click(strip, offset=((a + b) // 2, row))
+        await pilot.pause()
+        assert [e.key for e in s.track.keytrack("head").events_between(3, 3)] == ["wide"]
+        line = "".join(seg.text for seg in strip.render_line(row))
+        assert "wide" in line[a:b], (line, a, b)
