@@ -9,7 +9,7 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.css.query import NoMatches
 from textual.screen import Screen
-from textual.widgets import Footer, Static
+from textual.widgets import Footer
 
 from ..model.text import mark_problem, shown
 from ..model.timing import parse_time
@@ -21,7 +21,7 @@ from . import layout
 from .keymap import bindings
 from .layout import fit_layout, show_key_strip, shows_images
 from .playback import Playback
-from .side import key_list, lane_changed, show_pose
+from .side import key_list_widget, lane_changed, show_pose
 
 
 class EditorScreen(Screen):
@@ -50,7 +50,7 @@ class EditorScreen(Screen):
                 yield Timeline(self.session, self.view, ascii_only=s.ascii_only, id="timeline")
             with Vertical(id="side"):
                 if not shows_images(self):
-                    yield Static(key_list(self.session), id="keys")
+                    yield key_list_widget(self.session)
         yield from layout.band()
         yield Footer()  # the problems panel goes above it after the first frame
 

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from textual.containers import Horizontal, Vertical
 from textual.css.query import NoMatches
-from textual.widgets import Static
 
 from ..widgets.key_strip import KeyStrip
 from ..widgets.lane_curve import lane_heights
@@ -112,7 +111,7 @@ def take_session(screen) -> None:
     session go, and the key list or the images (``mount_images``) come for the
     new one once they are gone (the same ids are mounted again)."""
     from ..widgets.infobar import InfoBar
-    from .side import key_list
+    from .side import key_list_widget
 
     info = screen.query_one(InfoBar)
     info.session, info.view = screen.session, screen.view
@@ -131,7 +130,7 @@ def take_session(screen) -> None:
         if shows_images(screen):
             mount_images(screen)
         else:
-            await side.mount(Static(key_list(screen.session), id="keys"))
+            await side.mount(key_list_widget(screen.session))
 
     screen.call_next(remount)
 

@@ -61,6 +61,12 @@ def show_pose(screen, session, frame: int) -> None:
 
 
 def lane_changed(screen, session) -> None:
+    """The palette's current keyset, or the key list shown without images,
+    follows the current lane."""
+    try:
+        screen.query_one("#keys").show(*key_list(session))
+    except NoMatches:
+        pass
     try:
         palette = screen.query_one("#palette")
     except NoMatches:
@@ -70,8 +76,19 @@ def lane_changed(screen, session) -> None:
         palette.current_keyset = name
 
 
+def key_list_widget(session):
+    """The side panel's key list (no images), clickable as the palette is."""
+    from ..widgets.key_strip import KeyStrip
+
+    strip = KeyStrip("", id="keys")
+    strip.show(*key_list(session))
+    return strip
+
+
 def key_list(session):
-    """The side panel without images: the current lane's keys by number."""
+    """The side panel without images: the current lane's keys by number, and
+    where each is (``(row, first cell, end cell, keyset, key)``, as
+    ``KeyStrip.show`` takes them)."""
     from rich.text import Text
 
     from ..model.text import shown
@@ -79,9 +96,12 @@ def key_list(session):
     text = Text()
     ks = session.keyset_of()
     if ks is None:
-        text.append("no keyset", style="dim")
-        return text
+        marks = session.lane_name() is None  # the mark lane
+        text.append("marks:\nm then a character" if marks else "no keyset", style="dim")
+        return text, []
+    hits = []
     for i, key in enumerate(ks.keys[:9]):
         text.append(f"{i + 1} ", style="bold")
         text.append(shown(key.name) + "\n")
-    return text
+        hits.append((i, 0, 1 << 16, ks.name, key.name))
+    return text, hits

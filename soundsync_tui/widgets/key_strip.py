@@ -1,6 +1,6 @@
-"""The narrow layout's key strip: the lanes' keys by name on one to a few rows
-(``screens.layout.strip_lines`` makes them), each key clickable as the
-palette's keys are."""
+"""Keys drawn as text, each clickable as the palette's keys are: the narrow
+layout's strip under the lanes (``screens.layout.strip_lines``) and the side
+panel's key list without images (``screens.side.key_list``)."""
 
 from __future__ import annotations
 

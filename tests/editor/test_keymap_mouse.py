@@ -117,3 +117,30 @@ async def test_a_click_on_a_key_in_the_narrow_layouts_strip_inserts_it(demo):
         assert [e.key for e in s.track.keytrack("head").events_between(3, 3)] == ["wide"]
         line = "".join(seg.text for seg in strip.render_line(row))
         assert "wide" in line[a:b], (line, a, b)
+
+
+async def test_without_images_the_key_list_follows_the_lane_and_is_clickable(demo):
+    """The side panel's key list (``--no-images``) shows the current lane's
+    keys: after a move to the foot lane it lists foot's, which ``1`` inserts
+    (before, it kept listing head's "1 open" while ``1`` inserted "stomp"); a
+    click on a listed key inserts it."""
+    services = load_session([str(demo), "--no-audio", "--no-images"])
+    app = make_app(services)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await started(pilot)
+        s = services.session
+
+        def listed() -> list[str]:
+            keys = app.screen.query_one("#keys")
+            return [str(keys.render_line(y).text).strip() for y in range(2)]
+
+        assert listed() == ["1 open", "2 closed"]
+        await pilot.press("j")
+        await pilot.pause()
+        assert s.lane_name() == "foot" and listed() == ["1 stomp", "2 lift"]
+        await pilot.press("g", "3", "0", "enter", "1")
+        await pilot.pause()
+        assert [e.key for e in s.track.keytrack("foot").events_between(30, 30)] == ["stomp"]
+        await pilot.click(app.screen.query_one("#keys"), offset=(2, 1))  # "2 lift"
+        await pilot.pause()
+        assert [e.key for e in s.track.keytrack("foot").events_between(30, 30)] == ["lift"]

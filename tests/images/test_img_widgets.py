@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from textual.app import App
 
+from soundsync_dev.settle import until
 from soundsync_tui.images import blend as blend_mod
 from soundsync_tui.images.demo_art import DEMO_PIX
 from soundsync_tui.images.load import ThumbnailCache, placeholder
@@ -235,7 +236,10 @@ async def test_scrubbing_is_coalesced_and_ends_on_the_last_frame():
         before = prev.redraws
         for f in range(0, 100):
             prev.show_frame(f / 2)
-        await pilot.pause(preview_mod.MIN_INTERVAL * 4)
+        # the coalesced draw comes a MIN_INTERVAL later, or later on a loaded
+        # machine (a fixed pause of 4 intervals failed once under load in CI)
+        await until(pilot, lambda: prev.frame == 49.5, lambda: f"frame {prev.frame}")
+        await pilot.pause(preview_mod.MIN_INTERVAL * 2)
         assert prev.frame == 49.5
         assert 1 <= prev.redraws - before <= 3
         assert str(prev.keyset_views["head"].caption) == "head: closed"
