@@ -60,6 +60,36 @@ def _subcommand(name: str, argv: list[str]) -> int:
         return 2
 
 
+# words animators type for a command that has another name here
+OTHER_NAMES = {
+    "format": "fmt",
+    "convert": "import or export",
+    "recognise": "recognize",
+    "validate": "check",
+    "lint": "check",
+}
+
+
+def unknown_command(argv: list[str]) -> str | None:
+    """The message for a first word that is neither a command nor a file
+    (``soundsync-tui format x.track``), naming the command meant; None when the
+    editor should have it (a file, an option, nothing)."""
+    import difflib
+    import re
+
+    word = argv[0] if argv else ""
+    if not re.fullmatch(r"[a-z]+", word) or os.path.exists(word):
+        return None
+    meant = OTHER_NAMES.get(word) or next(
+        iter(difflib.get_close_matches(word, list(SUBCOMMANDS), n=1, cutoff=0.7)), None
+    )
+    hint = f"; did you mean '{meant}'?" if meant else ""
+    return (
+        f"soundsync-tui: '{word}' is neither a command nor a file{hint} "
+        "('soundsync-tui help' lists the commands)"
+    )
+
+
 def _top_help() -> str:
     lines = [
         "usage: soundsync-tui [TRACK | KEYSET | SOUND] [options]",
@@ -105,6 +135,10 @@ def _main(argv: list[str] | None) -> int:
     if argv and argv[0] in ("help", "--commands"):
         print(_top_help())
         return 0
+    wrong = unknown_command(argv)
+    if wrong:
+        print(wrong, file=sys.stderr)
+        return 2
     from soundsync_tui.commands import edit_session
 
     # The editor's start-up (Textual's import, the files, the first frame) makes
