@@ -52,7 +52,10 @@ def _subcommand(name: str, argv: list[str]) -> int:
     module = importlib.import_module(f"soundsync_tui.commands.{module_name}")
     parser = _Parser(prog=f"soundsync-tui {name}", description=help_text)
     module.add_arguments(parser)
-    args = parser.parse_args(argv)
+    if getattr(module, "EDITOR_OPTIONS", False):  # the rest is the editor's to check
+        args, args.editor_options = parser.parse_known_args(argv)
+    else:
+        args = parser.parse_args(argv)
     try:
         return int(module.run(args) or 0)
     except UsageError as exc:

@@ -4,7 +4,9 @@ Copies the packaged frog project (``soundsync_tui/demo/frog``: sound, keyset,
 track and keyshape images) to the user data folder
 (``platformdirs.user_data_dir("soundsync-tui")/demo``) the first time, or
 again with ``--fresh`` (overwriting the user's changes to it), then opens its
-track in the editor (``--no-edit``: only copy and say where).
+track in the editor (``--no-edit``: only copy and say where).  The editor's
+options are passed on to it (``soundsync-tui demo --no-audio --ascii``),
+checked before anything is copied.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from pathlib import Path
 from ._files import fail, say
 
 TRACK = "frog.track"
+EDITOR_OPTIONS = True  # cli.py: the options this command does not know go to the editor
 
 
 def add_arguments(parser) -> None:
@@ -26,6 +29,7 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "--no-edit", action="store_true", help="only copy the demo and print where it is"
     )
+    parser.epilog = "The editor's options (soundsync-tui -h) are passed on to it."
 
 
 def demo_folder() -> Path:
@@ -68,6 +72,10 @@ def install_demo(fresh: bool = False) -> Path:
 
 def run(args) -> int:
     """Copy the demo if needed, then hand its track to the editor."""
+    from soundsync_tui.commands import edit_session
+
+    options = list(getattr(args, "editor_options", []))
+    edit_session.check_usage([TRACK, *options])  # a bad option exits 2 here, before the copy
     try:
         track = install_demo(args.fresh)
     except OSError as exc:
@@ -77,6 +85,4 @@ def run(args) -> int:
     say(f"demo project: {track.parent}")
     if args.no_edit:
         return 0
-    from soundsync_tui.commands import edit_session
-
-    return int(edit_session.main([str(track)]) or 0)
+    return int(edit_session.main([str(track), *options]) or 0)

@@ -20,6 +20,13 @@ def _check_usage(parser, argv: list[str]) -> None:
     parser.parse_args(argv)
 
 
+def check_usage(argv: list[str]) -> None:
+    """Exit 2 with argparse's message if ``argv`` is not the editor's usage."""
+    from soundsync_tui.loading import parser
+
+    _check_usage(parser(), argv)
+
+
 def main(argv: list[str]) -> int:
     from soundsync_tui.loading import LoadError, load_session, parser
 

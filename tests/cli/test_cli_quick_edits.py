@@ -314,3 +314,25 @@ def test_hostile_files_give_diagnostics_not_tracebacks(tmp_path, content):
         )
         assert r.returncode in (0, 1), r.stderr[-2000:]
         assert b"Traceback" not in r.stderr
+
+
+def test_demo_passes_the_editors_options_on(tmp_path, monkeypatch):
+    """``soundsync-tui demo --no-audio --ascii`` opens the demo with them (over
+    SSH with no sound device, on a plain terminal); before, demo refused them."""
+    from soundsync_tui import cli
+    from soundsync_tui.commands import edit_session
+
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path))
+    opened = []
+    monkeypatch.setattr(edit_session, "main", lambda argv: opened.append(argv) or 0)
+    assert cli.main(["demo", "--no-audio", "--ascii"]) == 0
+    track = str(tmp_path / "soundsync-tui" / "demo" / "frog.track")
+    assert opened == [[track, "--no-audio", "--ascii"]]
+
+
+def test_demo_refuses_an_option_the_editor_lacks_before_copying(tmp_path):
+    env = {"XDG_DATA_HOME": str(tmp_path)}
+    r = cli("demo", "--no-such-option", env=env)
+    assert r.returncode == 2
+    assert "unrecognized arguments: --no-such-option" in r.stderr
+    assert not (tmp_path / "soundsync-tui").exists()  # nothing was copied
