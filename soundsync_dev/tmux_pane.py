@@ -13,6 +13,8 @@ import sys
 import time
 import uuid
 
+START_TRIES = 3  # tmux new-session attempts
+
 
 def wait(predicate, timeout: float = 20.0):
     """``predicate()`` once it is true (polled every 0.1 s), else its last value."""
@@ -36,12 +38,20 @@ class Pane:
         if env:
             editor = " ".join(f"{k}={shlex.quote(str(v))}" for k, v in env.items()) + " " + editor
         cmd = f"cd {shlex.quote(str(cwd))} && {editor}; echo EDITOR-EXIT $?; sleep 30"
-        subprocess.run(
-            ["tmux", "new-session", "-d", "-s", self.name, "-x", str(width), "-y", str(height)]
-            + [cmd],
-            check=True,
-            env=dict(os.environ, TERM="xterm-256color"),
-        )
+        start = ["tmux", "new-session", "-d", "-s", self.name, "-x", str(width), "-y", str(height)]
+        for _ in range(START_TRIES):
+            done = subprocess.run(
+                [*start, cmd],
+                capture_output=True,
+                text=True,
+                env=dict(os.environ, TERM="xterm-256color"),
+            )
+            if done.returncode == 0:
+                return
+            # a server whose last session was just killed may still be exiting as
+            # this one starts: "server exited unexpectedly" (seen once in CI)
+            time.sleep(0.2)
+        raise subprocess.CalledProcessError(done.returncode, start, done.stdout, done.stderr)
 
     @classmethod
     def of(cls, name: str) -> Pane:

@@ -47,3 +47,35 @@ def test_test_folders_run_together_in_one_pytest_call():
     assert [f for f in files if bare.search(f.read_text(encoding="utf-8"))] == []
     names = [f.name for f in files if f.name.startswith("test_")]
     assert sorted({n for n in names if names.count(n) > 1}) == []
+
+
+def test_a_tmux_pane_starts_again_when_the_server_was_exiting(monkeypatch):
+    """``tmux new-session`` can fail with "server exited unexpectedly" when the
+    last session was just killed (seen once in CI): the pane tries again."""
+    import subprocess
+
+    from soundsync_dev import tmux_pane
+
+    calls = []
+
+    def run(cmd, **kwargs):
+        calls.append(cmd)
+        failed = len(calls) == 1
+        return subprocess.CompletedProcess(
+            cmd, 1 if failed else 0, "", "server exited unexpectedly\n" if failed else ""
+        )
+
+    monkeypatch.setattr(tmux_pane.subprocess, "run", run)
+    monkeypatch.setattr(tmux_pane.time, "sleep", lambda s: None)
+    tmux_pane.Pane("/tmp", ["x.track"])
+    assert len(calls) == 2 and calls[0] == calls[1]
+
+    calls.clear()
+    monkeypatch.setattr(
+        tmux_pane.subprocess,
+        "run",
+        lambda cmd, **kw: calls.append(cmd) or subprocess.CompletedProcess(cmd, 1, "", "no"),
+    )
+    with pytest.raises(subprocess.CalledProcessError):
+        tmux_pane.Pane("/tmp", ["x.track"])
+    assert len(calls) == tmux_pane.START_TRIES
