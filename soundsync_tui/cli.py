@@ -77,12 +77,11 @@ def unknown_command(argv: list[str]) -> str | None:
     """The message for a first word that is neither a command nor a file
     (``soundsync-tui format x.track``), naming the command meant; None when the
     editor should have it (a file, an option, nothing)."""
-    import difflib
-    import re
-
     word = argv[0] if argv else ""
-    if not re.fullmatch(r"[a-z]+", word) or os.path.exists(word):
+    if not (word.isascii() and word.isalpha() and word.islower()) or os.path.exists(word):
         return None
+    import difflib  # only for a word that is neither: not on the editor's start-up
+
     meant = OTHER_NAMES.get(word) or next(
         iter(difflib.get_close_matches(word, list(SUBCOMMANDS), n=1, cutoff=0.7)), None
     )

@@ -87,14 +87,14 @@ class KeyOrder:
         if isinstance(event, events.MouseMove):
             self._done(event)
             return
-        target = app.mouse_captured
-        if target is None:
+        if app.mouse_captured is not None:
+            self.target = app.mouse_captured
+        else:
             try:
-                target, _ = app.screen.get_widget_at(int(event.x), int(event.y))
+                self.target, _ = app.screen.get_widget_at(int(event.x), int(event.y))
             except NoWidget:
-                target = app.screen
-        self.target = target
-        self._spawn(self._settle(event, target))
+                pass  # the screen's
+        self._spawn(self._settle(event, self.target))
 
     async def _settle(self, event, target) -> None:
         try:

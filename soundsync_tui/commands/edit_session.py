@@ -28,7 +28,7 @@ def check_usage(argv: list[str]) -> None:
 
 
 def main(argv: list[str]) -> int:
-    from soundsync_tui.loading import LoadError, load_session, parser
+    from soundsync_tui.loading import LoadError, load_session
 
     if "--list-devices" in argv:
         from soundsync_tui.audio.player import list_devices
@@ -41,7 +41,7 @@ def main(argv: list[str]) -> int:
 
             print(shown(f"no output devices: {make_player().reason}"))
         return 0
-    _check_usage(parser(), argv)  # argparse errors exit 2 before anything opens
+    check_usage(argv)  # argparse errors exit 2 before anything opens
     try:
         services = load_session(argv)
     except LoadError as exc:

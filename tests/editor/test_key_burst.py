@@ -107,7 +107,7 @@ def timeline_cell(app, frame: int) -> tuple[int, int]:
     from soundsync_tui.widgets.timeline import GUTTER, Timeline
 
     timeline = app.screen.query_one(Timeline)
-    col = next(c for c in range(timeline.view.width) if timeline.view.frame_at(c) >= frame)
+    col = timeline.view.column_of(frame)
     row = next(y for y, kind in enumerate(timeline.rows()) if kind.lane is not None)
     return timeline.region.x + GUTTER + col, timeline.region.y + row
 
