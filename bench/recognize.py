@@ -2,6 +2,7 @@
 
     python bench/recognize.py [--families espeak,festival,flite] [--quick N]
                               [--corpus tuning] [--sentences N] [--fps 24]
+                              [--batch-lines 200]
 
 Synthesises Harvard sentences in each voice family (espeak-ng through
 libespeak-ng, Festival's kal, ked and slt-HTS voices through ``festival
@@ -25,16 +26,22 @@ named).  For the espeak family also:
   rules on PocketSphinx's one best phone sequence), and a loudness-only rule
   (volume: closed -> X, half -> B, extreme -> C);
 - the confusion table of the dialog recognizer.
+
+Last, the batch figures of ``bench/batch.py`` (``--batch-lines``, 0 for none):
+``batch_rtf_short_lines`` (``-j 1``), per core (``--threads 1``), ``-j 2`` and
+``batch_scaling_j2_vs_j1``, for phoneme and dialog, whole commands timed by the
+wall clock.
 """
 
 from __future__ import annotations
 
 import os
 
-os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # the recognizers' figures are per core
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -184,6 +191,13 @@ def main() -> None:
         f"held out, with no tuning corpus: {', '.join(HELD_OUT)}); the espeak "
         "family also gets the speed, baseline, garbled-text, marks and long-sound figures",
     )
+    parser.add_argument(
+        "--batch-lines",
+        type=int,
+        default=200,
+        metavar="N",
+        help="then time the recognize command over N short lines (bench/batch.py; 0: not)",
+    )
     args = parser.parse_args()
     fps = args.fps
     if args.families is None:
@@ -255,6 +269,22 @@ def main() -> None:
     print()
     print("per family (each with the plain allphone baseline of the same run):")
     print(family_table(results, fps))
+    if args.batch_lines:
+        batch_figures(args.batch_lines)
+
+
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+
+
+def batch_figures(lines: int) -> None:
+    """``batch_rtf_short_lines`` and the scaling from ``-j 1`` to ``-j 2``: the whole
+    ``recognize`` command over ``lines`` short lines, for each recognizer
+    (bench/batch.py; the commands size their own thread pools, so the one-thread
+    setting of this process is not passed on)."""
+    print(f"\nbatch ({lines} short lines, bench/batch.py):", flush=True)
+    env = {k: v for k, v in os.environ.items() if k not in THREAD_VARIABLES}
+    script = Path(__file__).resolve().parent / "batch.py"
+    subprocess.run([sys.executable, str(script), "--lines", str(lines)], env=env, check=True)
 
 
 def espeak_report(registry, runs, m, utts, texts, fps, audio) -> None:

@@ -35,18 +35,18 @@ def loop(n: int) -> tuple[float, float]:
 def align(folder: str, repeats: int = 2) -> tuple[float, float]:
     import soundfile as sf
 
-    from soundsync_tui.recognizers import dialog, sphinx
+    from soundsync_tui.recognizers import dialog, forced_alignment, sphinx
     from soundsync_tui.recognizers.text import words_of
 
     items = []
     for wav in sorted(Path(folder).glob("*.wav")):
         known, _ = dialog.dictionary_words(words_of(wav.with_suffix(".txt").read_text()))
         items.append((sphinx.prepare(*sf.read(wav, dtype="float32")), [s for _, s in known]))
-    sphinx.align_words(*items[0], **dialog.ALIGN_OPTIONS)  # decoders made before timing
+    forced_alignment.align_words(*items[0], **dialog.ALIGN_OPTIONS)  # decoders made before timing
     t, w = time.process_time(), time.perf_counter()
     for _ in range(repeats):
         for pcm, words in items:
-            sphinx.align_words(pcm, words, **dialog.ALIGN_OPTIONS)
+            forced_alignment.align_words(pcm, words, **dialog.ALIGN_OPTIONS)
     return time.process_time() - t, time.perf_counter() - w
 
 

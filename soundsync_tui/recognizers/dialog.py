@@ -22,7 +22,7 @@ import numpy as np
 from soundsync_tui.model.text import mark_problem
 from soundsync_tui.model.timing import seconds_to_frame
 
-from . import sphinx
+from . import forced_alignment, sphinx
 from .base import MarkMatch, Result, TextNeeded
 from .phoneme import PhonemeRecognizer
 from .pieces import cut_points
@@ -288,7 +288,9 @@ class DialogRecognizer(PhonemeRecognizer):
             if words:
                 tick = lambda f, a=a, b=b: job.step(0.1 + 0.5 * (a + f * (b - a)) / total)  # noqa: E731
                 pcm = free.pcm(a, b)
-                aligned = sphinx.align_words(pcm, [s for _, s in words], tick, **ALIGN_OPTIONS)
+                aligned = forced_alignment.align_words(
+                    pcm, [s for _, s in words], tick, **ALIGN_OPTIONS
+                )
                 aligned = [sphinx.shifted(w, lo) for w in aligned]
             aligned_groups.append((lo, hi, words, aligned))
         phones, pairs, doubtful, lost = [], [], set(), []

@@ -357,39 +357,3 @@ def add_word(word: str, phones: list[str], **options) -> None:
     decoder = _decoder("align", tuple(sorted(options.items())))
     with _lock:
         decoder.add_word(word, " ".join(phones), True)
-
-
-def align_words(pcm: bytes, words: list[str], tick=None, **options) -> list[WordSegment]:
-    """Forced alignment of ``words`` (all in the dictionary) to the audio, with phones
-    (two passes: words, then phones and states; ``tick`` as for :func:`recognise_phones`).
-
-    Returns an empty list when the alignment fails.
-    """
-    if not pcm or not words:
-        return []
-    decoder = _decoder("align", tuple(sorted(options.items())))
-    with _lock:
-        try:
-            decoder.set_align_text(" ".join(words))
-            _decode(decoder, pcm, tick and (lambda f: tick(f / 2)))
-            decoder.set_alignment()
-            _decode(decoder, pcm, tick and (lambda f: tick(0.5 + f / 2)))
-            alignment = decoder.get_alignment()
-        except RuntimeError:
-            return []
-        if alignment is None:
-            return []
-        out = []
-        for w in alignment:
-            phones = tuple(
-                PhoneSegment(
-                    normalise_phone(p.name),
-                    p.start * FRAME + SHIFT,
-                    (p.start + p.duration) * FRAME + SHIFT,
-                )
-                for p in w
-            )
-            name = w.name.split("(")[0]
-            start, end = w.start * FRAME + SHIFT, (w.start + w.duration) * FRAME + SHIFT
-            out.append(WordSegment(name, start, end, phones, float(w.score)))
-    return out

@@ -7,7 +7,7 @@ import pytest
 
 from soundsync_dev.evaluation.corpus import HARVARD
 from soundsync_dev.evaluation.espeak import synthesize
-from soundsync_tui.recognizers import sphinx
+from soundsync_tui.recognizers import forced_alignment, sphinx
 from soundsync_tui.recognizers.base import Cancelled
 from soundsync_tui.recognizers.dialog import ALIGN_OPTIONS, dictionary_words
 from soundsync_tui.recognizers.registry import Registry
@@ -72,10 +72,10 @@ def test_forced_alignment_stops_too_and_the_decoders_stay_usable(long_line):
         sphinx.word_times(pcm, words, c.tick, **ALIGN_OPTIONS)
     assert len(c.reports) == 2
     steps = -(-len(pcm) // sphinx.STEP)
-    c = Canceller(after=steps + 5)  # into the second pass of align_words
+    c = Canceller(after=steps // 2)  # halfway through align_words' word pass
     with pytest.raises(Cancelled):
-        sphinx.align_words(pcm, words, c.tick, **ALIGN_OPTIONS)
-    assert len(c.reports) == steps + 5 and 0.5 < c.reports[-1] < 0.6
+        forced_alignment.align_words(pcm, words, c.tick, **ALIGN_OPTIONS)
+    assert len(c.reports) == steps // 2 and 0.4 < c.reports[-1] < 0.6
     short = sphinx.prepare(long_line.samples[: 3 * long_line.rate], long_line.rate)
     first = sphinx.recognise_phones(short)
     c = Canceller(after=1)

@@ -8,7 +8,7 @@ import pytest
 
 from soundsync_dev.evaluation.corpus import HARVARD, HARVARD_TUNING
 from soundsync_dev.evaluation.espeak import synthesize
-from soundsync_tui.recognizers import dialog, sphinx
+from soundsync_tui.recognizers import dialog, forced_alignment, sphinx
 from soundsync_tui.recognizers.registry import Registry
 
 FPS = 24
@@ -104,12 +104,12 @@ def test_free_decodings_beside_the_alignment_are_those_of_a_decoder_of_their_own
     made between them is unchanged."""
     words = [w.strip(".,").lower() for w in lines[1].text.split()]
     pcm = sphinx.prepare(lines[1].samples, lines[1].rate)
-    first = sphinx.align_words(pcm, words, **dialog.ALIGN_OPTIONS)
+    first = forced_alignment.align_words(pcm, words, **dialog.ALIGN_OPTIONS)
     assert first
     for beams in (dialog.FULL_BEAMS, dialog.NARROW_BEAMS):
         options = {"lw": 0.8, **dict(beams)}
         beside = sphinx.recognise_phones(pcm, beside=dialog.ALIGN_OPTIONS, **options)
         assert beside and beside == sphinx.recognise_phones(pcm, **options)
-        assert sphinx.align_words(pcm, words, **dialog.ALIGN_OPTIONS) == first
+        assert forced_alignment.align_words(pcm, words, **dialog.ALIGN_OPTIONS) == first
     with pytest.raises(ValueError, match="topn"):  # the acoustic model is the decoder's
         sphinx.recognise_phones(pcm, beside=dialog.ALIGN_OPTIONS, topn=2)

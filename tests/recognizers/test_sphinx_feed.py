@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from soundsync_dev.evaluation.espeak import synthesize
-from soundsync_tui.recognizers import dialog, sphinx, sphinx_feed, sphinx_model
+from soundsync_tui.recognizers import dialog, forced_alignment, sphinx, sphinx_feed, sphinx_model
 from soundsync_tui.recognizers.registry import Registry
 
 WORDS = ["bob", "map"]
@@ -41,7 +41,7 @@ def dropped(pcm: bytes) -> bool:
 def decodes(pcm: bytes):
     narrow = {"lw": 0.8, **dict(dialog.NARROW_BEAMS)}
     return (
-        sphinx.align_words(pcm, WORDS, **dialog.ALIGN_OPTIONS),
+        forced_alignment.align_words(pcm, WORDS, **dialog.ALIGN_OPTIONS),
         sphinx.word_times(pcm, WORDS, **dialog.ALIGN_OPTIONS),
         sphinx.recognise_phones(pcm, beside=dialog.ALIGN_OPTIONS, **narrow),
         sphinx.recognise_phones(pcm),  # a phone decoder of its own (the plain allphone pass)
@@ -84,7 +84,7 @@ def test_dialog_runs_the_front_end_once_a_sound(pcms, monkeypatch):
     sphinx._front_end.cache_clear()
     text = "The birch banana slid on the planks."  # a word not said: free decodings too
     Registry().load("dialog").analyse(u.samples, u.rate, 24.0, text=text)
-    assert len(decoded) >= 3 and len(set(decoded)) == 1  # alignment (2) and free decodings
+    assert len(decoded) >= 3 and len(set(decoded)) == 1  # the word pass and free decodings
     assert sphinx._front_end.cache_info().misses == 1
 
 

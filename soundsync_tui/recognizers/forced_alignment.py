@@ -1,0 +1,85 @@
+"""Forced alignment of words to a sound: PocketSphinx's word pass places the
+words and pauses, :mod:`.state_align` the phones inside each word."""
+
+from __future__ import annotations
+
+import math
+
+from . import sphinx, state_align
+from .shapes import normalise_phone
+from .sphinx import FRAME, SHIFT, PhoneSegment, WordSegment
+
+
+def align_words(pcm: bytes, words: list[str], tick=None, **options) -> list[WordSegment]:
+    """Forced alignment of ``words`` (all in the dictionary) to the audio, with phones.
+
+    PocketSphinx's word-level search places the words and pauses; the phones
+    inside each word are then placed by :mod:`.state_align` over the senones
+    PocketSphinx chose for them (its own state-level pass, which keeps each word
+    to those frames, costs as much again).  A word's score is the word search's
+    acoustic score over it.  ``tick`` as for :func:`recognise_phones`.
+
+    Returns an empty list when the alignment fails.
+    """
+    if not pcm or not words:
+        return []
+    decoder = sphinx._decoder("align", tuple(sorted(options.items())))
+    with sphinx._lock:
+        try:
+            decoder.set_align_text(" ".join(words))
+            sphinx._decode(decoder, pcm, tick)
+            segs = decoder.seg()
+            if segs is None:
+                return []
+            placed = [(s.start_frame, s.end_frame + 1 - s.start_frame, s.ascore) for s in segs]
+            decoder.set_alignment()  # the words' phones and senones, not yet timed
+            alignment = decoder.get_alignment()
+        except RuntimeError:
+            return []
+        if alignment is None:
+            return []
+        chosen = [
+            (
+                w.name.split("(")[0],
+                [state_align.Phone(p.name, tuple(int(s.name) for s in p)) for p in w],
+            )
+            for w in alignment
+        ]
+        cepstra = sphinx._front_end(pcm)[0]
+    if len(chosen) != len(placed):
+        return []
+    feats = state_align.utterance_features(cepstra)
+    out = []
+    for (name, phones), (start, frames, ascore) in zip(chosen, placed, strict=True):
+        with state_align.one_thread():
+            timed = state_align.align_word(feats, start, frames, phones, sphinx.model_dir())
+        segments = tuple(
+            PhoneSegment(
+                normalise_phone(p.name),
+                p.start * FRAME + SHIFT,
+                (p.start + p.frames) * FRAME + SHIFT,
+            )
+            for p in timed
+        )
+        score = math.log(max(ascore, 1e-300)) / sphinx._LOG_BASE
+        out.append(
+            WordSegment(
+                name, start * FRAME + SHIFT, (start + frames) * FRAME + SHIFT, segments, score
+            )
+        )
+    return out
+
+
+def pocketsphinx_phones(
+    pcm: bytes, words: list[str], **options
+) -> list[list[tuple[str, int, int]]]:
+    """PocketSphinx's own state-level pass after its word pass: per word (pauses
+    included), its phones as ``(name, start frame, frames)``.  The recognizers
+    place the phones with :mod:`.state_align`; this checks that placement."""
+    decoder = sphinx._decoder("align", tuple(sorted(options.items())))
+    with sphinx._lock:
+        decoder.set_align_text(" ".join(words))
+        sphinx._decode(decoder, pcm)
+        decoder.set_alignment()
+        sphinx._decode(decoder, pcm)
+        return [[(p.name, p.start, p.duration) for p in w] for w in decoder.get_alignment()]
