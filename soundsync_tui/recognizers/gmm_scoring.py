@@ -26,6 +26,7 @@ import numpy as np
 from .sphinx_model import SCORE_UNIT, AcousticModel
 
 CHUNK = 200  # frames scored at a time (2 s): the steps at which a cancel is seen
+KEEP_FRAMES = 600  # a sound this short keeps its densities for the adaptation (~40 MB)
 
 
 def features(cepstra: np.ndarray, spread: np.ndarray | None = None) -> list[np.ndarray]:
@@ -59,6 +60,17 @@ class Scorer:
         # spread the model's speakers had
         mu, var = model.means[:, 0].reshape(-1, 13), model.variances[:, 0].reshape(-1, 13)
         self.spread = np.sqrt((var + mu * mu).mean(axis=0) - mu.mean(axis=0) ** 2)
+        self._unadapted = [self._make_projection(s, None) for s in range(3)]
+        # per stream, each Gaussian's [1, means] outer product with itself, (14 * 14,
+        # gaussians): the MLLR normal equations of all 13 dimensions in one product
+        self._outer = []
+        for st in range(3):
+            xi = np.concatenate(
+                [np.ones((k * model.means.shape[2], 1)), model.means[:, st].reshape(-1, 13)], axis=1
+            )
+            self._outer.append(
+                np.ascontiguousarray((xi[:, :, None] * xi[:, None, :]).reshape(len(xi), -1).T)
+            )
 
     def spread_factors(self, cepstra: np.ndarray, strength: float) -> np.ndarray | None:
         """Per cepstrum, the factor that brings the sound's spread (standard
@@ -76,7 +88,11 @@ class Scorer:
 
     def _projection(self, stream: int, means: np.ndarray | None) -> np.ndarray:
         """``(27, gaussians)`` float32 such that ``[x*x, x, 1] @ it`` is every
-        Gaussian's log density at ``x`` (one matrix product per stream)."""
+        Gaussian's log density at ``x`` (one matrix product per stream); the
+        model's own means' is made once."""
+        return self._unadapted[stream] if means is None else self._make_projection(stream, means)
+
+    def _make_projection(self, stream: int, means: np.ndarray | None) -> np.ndarray:
         m = self.model
         mu = (m.means[:, stream] if means is None else means).reshape(-1, 13)
         var = m.variances[:, stream].reshape(-1, 13)
@@ -105,40 +121,56 @@ class Scorer:
                 tick(min(1.0, (a + CHUNK) / max(frames, 1)))
 
     def score(
-        self, feats: list[np.ndarray], means: list[np.ndarray] | None = None, tick=None
+        self,
+        feats: list[np.ndarray],
+        means: list[np.ndarray] | None = None,
+        tick=None,
+        kept: list | None = None,
     ) -> np.ndarray:
         """``(frames, base senones)`` log-likelihoods in nats, ``CHUNK`` frames at a
-        time (``tick(fraction)`` after each, which may raise to cancel)."""
+        time (``tick(fraction)`` after each, which may raise to cancel).  ``kept``: a
+        list to which each chunk's densities are added (for :meth:`adapted_means`,
+        which then need not work them out again) when the sound has at most
+        ``KEEP_FRAMES`` frames."""
         frames = len(feats[0])
         k = self.codebooks
         proj = [self._projection(s, None if means is None else means[s]) for s in range(3)]
+        keep = kept is not None and frames <= KEEP_FRAMES
         loglik = np.empty((frames, k * 3))
         for a, part in self._chunks(feats, tick):
             total = np.zeros((len(part[0]), k, 3))
+            streams = []
             for s in range(3):
-                _, top, sums = self._stream(part[s], proj[s], s)
+                dens, top, sums = self._stream(part[s], proj[s], s)
                 total += np.log(np.maximum(sums, 1e-30)) + top
+                if keep:
+                    streams.append((dens, sums))
+            if keep:
+                kept.append(streams)
             loglik[a : a + len(part[0]), self.columns] = total.reshape(-1, k * 3)
         return loglik
 
     def adapted_means(
-        self, feats: list[np.ndarray], states: np.ndarray, prior: float
+        self, feats: list[np.ndarray], states: np.ndarray, prior: float, kept: list | None = None
     ) -> list[np.ndarray]:
         """Means moved by the MLLR transform (one per stream) that best explains
         ``feats`` given ``states`` (frames, base senones) probabilities.  The
-        densities are worked out again chunk by chunk, not kept from the scoring."""
+        densities are those :meth:`score` kept of the same features with the
+        model's own means (``kept``), or are worked out again chunk by chunk."""
         m = self.model
         frames = len(feats[0])
         k = self.codebooks
         gamma = states[:, self.columns].reshape(frames, k, 3)
-        proj = [self._projection(s, None) for s in range(3)]
         n = k * m.means.shape[2]
         count = [np.zeros(n) for _ in range(3)]
         first = [np.zeros((n, 13)) for _ in range(3)]
-        for a, part in self._chunks(feats):
+        for c, (a, part) in enumerate(self._chunks(feats)):
             g = gamma[a : a + len(part[0])]
             for s in range(3):
-                dens, _, sums = self._stream(part[s], proj[s], s)
+                if kept:
+                    dens, sums = kept[c][s]
+                else:
+                    dens, _, sums = self._stream(part[s], self._projection(s, None), s)
                 # each Gaussian's share of each frame: over the codebook's senones,
                 # the senone's probability times the Gaussian's part of that senone
                 share = (g / np.maximum(sums, 1e-30)).astype(np.float32)
@@ -153,10 +185,11 @@ class Scorer:
             mu = m.means[:, s].reshape(-1, 13)
             var = m.variances[:, s].reshape(-1, 13)
             xi = np.concatenate([np.ones((len(mu), 1)), mu], axis=1)  # (gaussians, 14)
+            # the 13 dimensions' normal equations: sum over Gaussians of xi xi^T weighted
+            grams = (self._outer[s] @ (count[s][:, None] / var)).T.reshape(13, 14, 14)
             transform = np.empty((13, 14))
             for d in range(13):
-                w = count[s] / var[:, d]
-                gram = (xi * w[:, None]).T @ xi
+                gram = grams[d]
                 z = xi.T @ (first[s][:, d] / var[:, d])
                 keep = np.zeros(14)
                 keep[d + 1] = 1.0

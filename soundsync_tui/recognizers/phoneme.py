@@ -96,10 +96,11 @@ def posteriors_of(
     scorer = _scorer()
     feats = features(cepstra, scorer.spread_factors(cepstra, spread))
     first = 0.4 if adapt else 0.8
-    loglik = scorer.score(feats, tick=lambda f: tick(first * f))
+    kept: list = []
+    loglik = scorer.score(feats, tick=lambda f: tick(first * f), kept=kept if adapt else None)
     if adapt and len(feats[0]):
         states = loop.state_posteriors(as_scores(loglik), check)
-        means = scorer.adapted_means(feats, states, ADAPTATION_PRIOR)
+        means = scorer.adapted_means(feats, states, ADAPTATION_PRIOR, kept)
         tick(0.5)
         loglik = scorer.score(feats, means, tick=lambda f: tick(0.5 + 0.4 * f))
     post = loop.posteriors(as_scores(loglik), check)
