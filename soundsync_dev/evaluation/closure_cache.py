@@ -32,6 +32,7 @@ SETTINGS = {
     "adaptation": "on",
     "shapes": "rhubarb",
     "spread": phoneme.SPREAD,
+    "phone_model": "trigram",
 }
 CACHE = Path("/tmp/soundsync_closures_cache")
 
@@ -61,12 +62,7 @@ class Item:
 
 
 def pieces_of(mono, rate, settings=SETTINGS) -> list[Piece]:
-    loop = phoneme._loop(
-        LoopSettings(
-            acoustic_scale=float(settings["acoustic_scale"]),
-            language_weight=float(settings["language_weight"]),
-        )
-    )
+    loop = phoneme.loop_of(settings)
     out = []
     for a, _b, pcm, tick in phoneme._pieces(mono, rate, settings, _Job(), 0.0, 1.0):
         cep = sphinx.cepstra(pcm)
@@ -77,11 +73,12 @@ def pieces_of(mono, rate, settings=SETTINGS) -> list[Piece]:
 
 def evidence(family: str, corpus: str, settings=SETTINGS) -> list[Item]:
     """The cached evidence of every utterance of ``family``'s ``corpus`` (one file
-    per corpus and ``spread``)."""
+    per corpus, ``spread`` and ``phone_model``)."""
     from .corpus import speak, voice_of
 
     CACHE.mkdir(exist_ok=True)
-    path = CACHE / f"{family}_{corpus}_spread{float(settings['spread']):g}.pkl"
+    model = settings.get("phone_model", "trigram")
+    path = CACHE / f"{family}_{corpus}_spread{float(settings['spread']):g}_{model}.pkl"
     if path.exists():
         return pickle.loads(path.read_bytes())
     utts = speak(family, corpus)

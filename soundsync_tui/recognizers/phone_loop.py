@@ -12,6 +12,12 @@ seen, not by which phone narrowly won.
 The acoustic scale flattens the model's over-confident frame likelihoods (frames
 are not independent); the language weight is an exponent on the bigram, the
 insertion bonus a factor on every phone change.
+
+:class:`TrigramLoop` uses the phone language model's trigrams (it is a trigram
+model): each state also remembers the phone before, so the next phone's
+probability depends on the two before it.  Its posteriors cost about six times
+the bigram loop's, so the adaptation's first pass (:meth:`PhoneLoop.state_posteriors`)
+stays on the bigram and only the posteriors that decide the shapes use the trigram.
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ from .sphinx_model import SCORE_UNIT, BasePhones
 
 FILLERS = ("SIL", "+NSN+", "+SPN+")
 FILLER_P = 0.05  # probability that a filler (silence, noise) comes next
+RENORMALISE = 8  # the trigram loop rescales its sums every this many frames (no underflow)
 _LOG_BASE = np.log(1.0001)
 
 
@@ -33,6 +40,7 @@ class LoopSettings:
     acoustic_scale: float = 0.12
     language_weight: float = 1.0
     insertion: float = 2.0  # log bonus per phone entered
+    trigram: bool = False  # the posteriors from the trigram (TrigramLoop)
 
 
 @lru_cache(maxsize=2)
@@ -124,3 +132,104 @@ class PhoneLoop:
         post /= post.sum(axis=1, keepdims=True)
         out[:, self.columns] = post
         return out
+
+
+@lru_cache(maxsize=2)
+def trigram(lm_path: str, names: tuple[str, ...]) -> np.ndarray:
+    """``P[a, b, c]``: the probability that phone ``c`` follows ``a`` then ``b``
+    under the phone language model (its own back-off where it has no trigram);
+    fillers as in :func:`bigram`, and a filler before ``b`` leaves the bigram."""
+    from pocketsphinx import Config, LogMath, NGramModel
+
+    lm = NGramModel(Config(loglevel="FATAL"), LogMath(), lm_path)
+    big = bigram(lm_path, names)
+    k = len(names)
+    filler = [n in FILLERS for n in names]
+    out = np.empty((k, k, k))
+    for a in range(k):
+        for b in range(k):
+            if filler[a] or filler[b]:
+                out[a, b] = big[b]
+                continue
+            for c in range(k):
+                if filler[c]:
+                    out[a, b, c] = FILLER_P / sum(filler)
+                else:
+                    logp = lm.prob([names[c], names[b], names[a]])
+                    out[a, b, c] = (1 - FILLER_P) * np.exp(logp * _LOG_BASE)
+    return out
+
+
+class TrigramLoop(PhoneLoop):
+    """The phone loop whose :meth:`posteriors` follow the trigram: a state is
+    ``(phone before, phone, state)``, ``3 * k * k`` of them, laid out ``[state,
+    phone before, phone]``; ``state_posteriors`` (the adaptation's) stay the
+    bigram loop's."""
+
+    def __init__(
+        self,
+        phones: BasePhones,
+        tmat: np.ndarray,
+        lm: np.ndarray,
+        lm3: np.ndarray,
+        settings: LoopSettings,
+    ):
+        super().__init__(phones, tmat, lm, settings)
+        k = len(phones.names)
+        t = tmat[phones.tmat]
+        self.stay = np.stack([t[:, j, j] for j in range(3)])  # (3, phones)
+        self.step = np.stack([t[:, 0, 1], t[:, 1, 2], t[:, 2, 3]])  # to the next state, or out
+        enter = np.exp(settings.insertion) * lm3**settings.language_weight  # [a, b, c]
+        self.enter_from = np.ascontiguousarray(enter.transpose(1, 0, 2))  # [b, a, c]
+        self.enter_to = np.ascontiguousarray(enter.transpose(1, 2, 0))  # [b, c, a]
+        sil = phones.names.index("SIL") if "SIL" in phones.names else 0
+        self.first = np.zeros((3, k, k))
+        self.first[0, sil] = np.exp(settings.insertion) * lm[sil] ** settings.language_weight
+
+    def posteriors(self, scores: np.ndarray, cancel=None) -> np.ndarray:
+        k = len(self.phones.names)
+        frames = len(scores)
+        if frames == 0:
+            return np.zeros((0, k))
+        like = np.exp(-scores[:, self.columns].astype(np.float64) * self.scale)
+        like = np.ascontiguousarray(like.reshape(frames, k, 3).transpose(0, 2, 1))[:, :, None, :]
+        # each frame's likelihoods times the ways into a state: staying, and (states
+        # 1 and 2) stepping from the state before
+        stay = like * self.stay[None, :, None, :]
+        step = like[:, 1:] * self.step[None, :2, None, :]
+        alpha = np.empty((frames, 3, k, k))
+        x = self.first * like[0]
+        alpha[0] = x / x.sum()
+        entry = np.empty((k, 1, k))
+        for f in range(1, frames):
+            if cancel is not None and f % 100 == 0:
+                cancel()
+            p = alpha[f - 1]
+            n = alpha[f]
+            # into (b, c, 0) from (a, b, 2): sum over a of the exit times P(c | a, b)
+            np.matmul((p[2] * self.step[2]).T[:, None, :], self.enter_from, out=entry)
+            np.multiply(p, stay[f], out=n)
+            n[1:] += p[:2] * step[f]
+            n[0] += entry[:, 0, :] * like[f, 0]
+            if f % RENORMALISE == 0:
+                n /= n.sum()
+        beta = np.zeros((3, k, k))
+        beta[2] = 1.0
+        post = alpha  # overwritten in place by alpha * beta
+        post[-1] *= beta
+        nb = np.empty((3, k, k))
+        for f in range(frames - 2, -1, -1):
+            if cancel is not None and f % 100 == 0:
+                cancel()
+            np.multiply(stay[f + 1], beta, out=nb)
+            nb[:2] += step[f + 1] * beta[1:]
+            # out of (a, b, 2) into (b, c, 0): sum over c of P(c | a, b) times what follows
+            lb0 = like[f + 1, 0] * beta[0]
+            out_of = np.matmul(lb0[:, None, :], self.enter_to)[:, 0, :]  # [b, a]
+            nb[2] += self.step[2] * out_of.T
+            beta, nb = nb, beta
+            if f % RENORMALISE == 0:
+                beta /= beta.sum()
+            post[f] *= beta
+        phone = post.sum(axis=(1, 2))  # (frames, phones)
+        return phone / phone.sum(axis=1, keepdims=True)

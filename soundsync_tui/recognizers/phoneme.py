@@ -31,7 +31,7 @@ from . import sphinx, sphinx_model
 from .base import Recognizer, Result
 from .gmm_scoring import Scorer, as_scores, features
 from .lip_closure import closed_probability
-from .phone_loop import LoopSettings, PhoneLoop, bigram
+from .phone_loop import LoopSettings, PhoneLoop, TrigramLoop, bigram, trigram
 from .pieces import cut_points
 from .rules import CLOSED, Rules
 from .shape_posteriors import choose, closure_peaks, frame_posteriors, with_closures
@@ -71,7 +71,23 @@ def _loop(settings: LoopSettings) -> PhoneLoop:
     folder = sphinx.model_dir()
     phones = sphinx_model.base_phones(folder)
     lm = bigram(sphinx.phone_lm_path(), phones.names)
-    return PhoneLoop(phones, sphinx_model.transition_matrices(folder), lm, settings)
+    tmat = sphinx_model.transition_matrices(folder)
+    if settings.trigram:
+        return TrigramLoop(
+            phones, tmat, lm, trigram(sphinx.phone_lm_path(), phones.names), settings
+        )
+    return PhoneLoop(phones, tmat, lm, settings)
+
+
+def loop_of(settings) -> PhoneLoop:
+    """The phone loop the recognizer's ``settings`` ask for."""
+    return _loop(
+        LoopSettings(
+            acoustic_scale=float(settings["acoustic_scale"]),
+            language_weight=float(settings["language_weight"]),
+            trigram=str(settings.get("phone_model", "trigram")) == "trigram",
+        )
+    )
 
 
 @lru_cache(maxsize=1)
@@ -92,9 +108,15 @@ def posteriors_of(
     (``sphinx.cepstra``): features (their spread brought ``spread`` of the way to
     the model's, :meth:`.gmm_scoring.Scorer.spread_factors`), senone scores, and
     (``adapt``) a second scoring with the model adapted to this voice.  ``tick``
-    gets the fraction done; ``check`` may raise to cancel."""
+    gets the fraction done; ``check`` may raise to cancel.
+
+    The quiet added around the piece (``sphinx.PAD``) is made into features with
+    the rest (it is in the cepstral mean), but only its inner ``PAD_KEPT`` frames
+    are scored and decoded: the frames outside are silence, and so given."""
     scorer = _scorer()
     feats = features(cepstra, scorer.spread_factors(cepstra, spread))
+    lo, hi = _decoded_frames(len(cepstra))
+    feats = [f[lo:hi] for f in feats]
     first = 0.4 if adapt else 0.8
     kept: list = []
     loglik = scorer.score(feats, tick=lambda f: tick(first * f), kept=kept if adapt else None)
@@ -103,9 +125,20 @@ def posteriors_of(
         means = scorer.adapted_means(feats, states, ADAPTATION_PRIOR, kept)
         tick(0.5)
         loglik = scorer.score(feats, means, tick=lambda f: tick(0.5 + 0.4 * f))
-    post = loop.posteriors(as_scores(loglik), check)
+    post = np.zeros((len(cepstra), len(loop.phones.names)))
+    post[:, loop.phones.names.index("SIL")] = 1.0
+    post[lo:hi] = loop.posteriors(as_scores(loglik), check)
     tick(1.0)
     return post
+
+
+PAD_KEPT = 15  # frames of the added quiet decoded each side (the loop starts and ends in it)
+
+
+def _decoded_frames(frames: int) -> tuple[int, int]:
+    """The frames of a piece's cepstra that are scored and decoded."""
+    edge = max(0, int(round(sphinx.PAD / sphinx.FRAME)) - PAD_KEPT)
+    return (edge, frames - edge) if frames - 2 * edge >= 2 * PAD_KEPT else (0, frames)
 
 
 def shape_probabilities(
@@ -115,12 +148,7 @@ def shape_probabilities(
     the ``shapes`` setting), from the phone posteriors, piece by piece; and the
     frames where the bilabials' probability peaks by ``closure_rise`` or more
     (:func:`.shape_posteriors.closure_peaks`)."""
-    loop = _loop(
-        LoopSettings(
-            acoustic_scale=float(settings["acoustic_scale"]),
-            language_weight=float(settings["language_weight"]),
-        )
-    )
+    loop = loop_of(settings)
     adapt = str(settings.get("adaptation", "on")) == "on"
     spread = float(settings.get("spread", SPREAD))
     shape_set = Rules.from_settings(settings).shape_set

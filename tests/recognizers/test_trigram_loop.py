@@ -1,0 +1,161 @@
+"""The phoneme recognizer's trigram phone loop (issue #14, accuracy): the phone
+language model's trigrams, its forward-backward pass against the textbook
+recursion over the explicit states, and the quiet around a piece given as
+silence."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.special import logsumexp
+
+from soundsync_tui.recognizers import phoneme, sphinx, sphinx_model
+from soundsync_tui.recognizers.base import Cancelled
+from soundsync_tui.recognizers.phone_loop import (
+    FILLERS,
+    LoopSettings,
+    PhoneLoop,
+    TrigramLoop,
+    bigram,
+    trigram,
+)
+from soundsync_tui.recognizers.registry import Registry
+
+
+@pytest.fixture(scope="module")
+def phones():
+    return sphinx_model.base_phones(sphinx.model_dir())
+
+
+@pytest.fixture(scope="module")
+def loops(phones):
+    folder = sphinx.model_dir()
+    lm = bigram(sphinx.phone_lm_path(), phones.names)
+    lm3 = trigram(sphinx.phone_lm_path(), phones.names)
+    tmat = sphinx_model.transition_matrices(folder)
+    settings = LoopSettings(acoustic_scale=0.12, language_weight=0.8, trigram=True)
+    return PhoneLoop(phones, tmat, lm, settings), TrigramLoop(phones, tmat, lm, lm3, settings)
+
+
+def test_the_trigram_depends_on_the_phone_two_back(phones):
+    names = phones.names
+    lm3 = trigram(sphinx.phone_lm_path(), names)
+    lm = bigram(sphinx.phone_lm_path(), names)
+    i = names.index
+    assert lm3.shape == (42, 42, 42) and (lm3 > 0).all() and (lm3.sum(axis=2) <= 1.001).all()
+    # after "DH AH" an M and an N are not as likely as after "M AH" (the bigram cannot tell)
+    after_dh = lm3[i("DH"), i("AH")]
+    after_m = lm3[i("M"), i("AH")]
+    assert after_dh[i("N")] / after_dh[i("M")] != pytest.approx(after_m[i("N")] / after_m[i("M")])
+    # a filler before: the bigram
+    assert np.allclose(lm3[i("SIL"), i("AH")], lm[i("AH")])
+    fillers = [i(f) for f in FILLERS]
+    assert np.allclose(lm3[i("DH"), i("AH"), fillers], lm[i("AH"), fillers])
+
+
+def _reference(loop: TrigramLoop, scores: np.ndarray) -> np.ndarray:
+    """Forward-backward in the log domain over the explicit ``(a, b, state)`` states
+    and a dense transition matrix: the textbook recursion."""
+    k = len(loop.phones.names)
+    n = 3 * k * k
+
+    def at(a, b, j):
+        return (a * k + b) * 3 + j
+
+    trans = np.zeros((n, n))
+    stay, step = loop.stay, loop.step
+    enter = loop.enter_from  # [b, a, c]
+    for a in range(k):
+        for b in range(k):
+            for j in range(3):
+                trans[at(a, b, j), at(a, b, j)] = stay[j, b]
+                if j < 2:
+                    trans[at(a, b, j), at(a, b, j + 1)] = step[j, b]
+            for c in range(k):
+                trans[at(a, b, 2), at(b, c, 0)] = step[2, b] * enter[b, a, c]
+    start = np.array([loop.first[j, a, b] for a in range(k) for b in range(k) for j in range(3)])
+    end = np.tile([0.0, 0.0, 1.0], k * k)
+    like_b = -scores[:, loop.columns].astype(float) * loop.scale  # (frames, b * 3 + j)
+    like = np.tile(like_b, (1, k))  # the same for every history a
+    with np.errstate(divide="ignore"):
+        lt, ls, le = np.log(trans), np.log(start), np.log(end)
+    t = len(scores)
+    fa, fb = np.empty((t, n)), np.empty((t, n))
+    fa[0] = ls + like[0]
+    for f in range(1, t):
+        fa[f] = logsumexp(fa[f - 1][:, None] + lt, axis=0) + like[f]
+    fb[-1] = le
+    for f in range(t - 2, -1, -1):
+        fb[f] = logsumexp(lt + (like[f + 1] + fb[f + 1])[None, :], axis=1)
+    g = fa + fb
+    g = np.exp(g - logsumexp(g, axis=1, keepdims=True))
+    return g.reshape(t, k, k, 3).sum(axis=(1, 3))
+
+
+def test_the_forward_backward_equals_the_textbook_recursion(phones):
+    """On a loop of four phones (the model's SIL, AA, M and N; their trigram
+    entries renormalised), so the explicit states fit in a dense matrix."""
+    keep = [phones.names.index(p) for p in ("SIL", "AA", "M", "N")]
+    small = sphinx_model.BasePhones(
+        tuple(phones.names[i] for i in keep), phones.senones[keep], phones.tmat[keep]
+    )
+    lm = bigram(sphinx.phone_lm_path(), phones.names)[np.ix_(keep, keep)]
+    lm3 = trigram(sphinx.phone_lm_path(), phones.names)[np.ix_(keep, keep, keep)]
+    lm, lm3 = lm / lm.sum(axis=1, keepdims=True), lm3 / lm3.sum(axis=2, keepdims=True)
+    tmat = sphinx_model.transition_matrices(sphinx.model_dir())
+    loop = TrigramLoop(small, tmat, lm, lm3, LoopSettings(trigram=True))
+    rng = np.random.default_rng(5)
+    scores = rng.integers(0, 300, size=(45, 126)).astype(np.int32)  # past a renormalisation
+    post = loop.posteriors(scores)
+    assert post.shape == (45, 4)
+    assert np.allclose(post.sum(axis=1), 1.0)
+    assert np.allclose(post, _reference(loop, scores), atol=1e-9)
+
+
+def test_the_trigram_posteriors_follow_the_sound_and_stop_when_cancelled(phones, loops):
+    bigram_loop, loop = loops
+    m, aa = phones.names.index("M"), phones.names.index("AA")
+    scores = np.full((60, 126), 200, dtype=np.int32)
+    scores[:30, phones.senones[m]] = 0
+    scores[30:, phones.senones[aa]] = 0
+    post = loop.posteriors(scores)
+    assert (post[2:28].argmax(axis=1) == m).all() and (post[32:].argmax(axis=1) == aa).all()
+    # the adaptation's state posteriors stay the bigram loop's
+    assert np.array_equal(loop.state_posteriors(scores), bigram_loop.state_posteriors(scores))
+    calls = []
+
+    def cancel():
+        calls.append(1)
+        if len(calls) == 2:
+            raise Cancelled()
+
+    with pytest.raises(Cancelled):
+        loop.posteriors(np.zeros((500, 126), dtype=np.int32), cancel)
+
+
+def test_the_quiet_around_a_piece_is_silence_and_only_its_inside_is_decoded(phones, loops):
+    _, loop = loops
+    edge = round(sphinx.PAD / sphinx.FRAME) - phoneme.PAD_KEPT
+    assert edge > 0
+    assert phoneme._decoded_frames(300) == (edge, 300 - edge)
+    assert phoneme._decoded_frames(2 * edge + 3) == (0, 2 * edge + 3)  # too short to trim
+    rng = np.random.default_rng(0)
+    cepstra = rng.normal(size=(120, 13))
+    post = phoneme.posteriors_of(cepstra, loop, False, lambda f: None, lambda: None)
+    sil = phones.names.index("SIL")
+    assert post.shape == (120, 42) and np.allclose(post.sum(axis=1), 1.0)
+    assert (post[:edge, sil] == 1).all() and (post[120 - edge :, sil] == 1).all()
+    assert (post[edge : 120 - edge, sil] < 1).any()
+
+
+def test_both_phone_models_recognise_real_speech(hello):
+    from soundsync_dev.evaluation.scoring import score_matches
+
+    rec = Registry().load("phoneme")
+    three = rec.recognize(hello.samples, hello.rate, 24)
+    two = rec.recognize(hello.samples, hello.rate, 24, {"phone_model": "bigram"})
+    assert three != two
+    for matches in (three, two):
+        assert score_matches(hello, matches, 24).accuracy >= 0.6
+    with pytest.raises(Exception, match="phone_model"):
+        rec.recognize(hello.samples, hello.rate, 24, {"phone_model": "fourgram"})
