@@ -1,6 +1,7 @@
 """Benchmark: batch throughput of ``soundsync-tui recognize`` on short lines.
 
     python bench/batch.py [--lines 200] [--recognizer phoneme dialog] [--jobs 1 2]
+                          [--repeat 1]
 
 Synthesises ``--lines`` espeak-ng lines of 1-3 s (four voices, transcripts beside
 them), then, for each recognizer, times the whole command (a fresh process each
@@ -23,8 +24,14 @@ same run of this one, and prints the ratios: a fair comparison on a busy machine
 Byte code is compiled once before the timed runs (into a temporary cache, as an
 installed package has it), so no run pays for compiling the sources.
 
-The tracks of every run are compared byte for byte (with ``--against``, with the
-other checkout's too).
+``--repeat N`` makes N rounds of every run (the rounds one after another, each
+round in the same order) and prints the *median* wall clock of each run's N
+(``median of N rounds``) for the figures and the scaling, with the spread (least
+and most): on this shared machine one run's wall clock moves by up to 30%, so a
+single scaling figure near a goal says little.
+
+The tracks of every run of a checkout are compared byte for byte; with
+``--against``, whether the two checkouts' tracks are the same is printed too.
 """
 
 from __future__ import annotations
@@ -33,6 +40,7 @@ import argparse
 import os
 import random
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -137,6 +145,7 @@ def main() -> None:
     parser.add_argument("--lines", type=int, default=200)
     parser.add_argument("--recognizer", nargs="+", default=["phoneme", "dialog"])
     parser.add_argument("--jobs", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--repeat", type=int, default=1, help="rounds; the medians are printed")
     parser.add_argument(
         "--against", metavar="DIR", help="also time the soundsync_tui package in DIR"
     )
@@ -156,45 +165,74 @@ def main() -> None:
             for env in sources.values():
                 warm_up(folder, recognizer, env)
             print(f"\n{recognizer}:")
-            measure(folder, recognizer, args.jobs, audio, args.lines, sources)
+            measure(folder, recognizer, args.jobs, audio, args.lines, sources, args.repeat)
 
 
-def measure(folder, recognizer, jobs, audio, lines, sources) -> None:
+def measure(folder, recognizer, jobs, audio, lines, sources, repeat: int = 1) -> None:
     runs = [(j, ()) for j in jobs]
     if 1 in jobs:
         runs.insert(jobs.index(1) + 1, (1, ("--threads", "1")))
-    walls, outputs = {}, {}
-    for j, extra in runs:
-        key = f"j{j}" + ("_threads1" if extra else "")
-        for who, env in sources.items():
-            load = os.getloadavg()[0]
-            out = folder / f"tracks-{recognizer}-{key}-{who}"
-            wall, cpu = run(folder, out, recognizer, j, *extra, env=env)
-            walls[who, key] = wall
-            outputs[who, key] = {p.name: p.read_bytes() for p in out.glob("*.track")}
-            rtf = audio / wall
-            name = "batch_rtf_short_lines" + ("" if key == "j1" else f"_{key}")
-            label = "" if who == "this" else f"  [{args_label(who)}]"
-            print(
-                f"{name} {rtf:.1f}  (-j {j} {' '.join(extra)}: {wall:.2f} s wall, "
-                f"{rtf / j:.1f} per process; {cpu:.2f} s CPU, {audio / cpu:.1f}x per CPU "
-                f"second; load average {load:.2f} before){label}"
-            )
-            if who == "this" and ("other", key) in walls:
-                print(f"  this / other: wall {walls['other', key] / wall:.2f}x faster")
+    walls: dict = {}
+    outputs: dict = {}
+    for round_ in range(repeat):
+        if repeat > 1:
+            print(f"round {round_ + 1} of {repeat}:")
+        for j, extra in runs:
+            key = f"j{j}" + ("_threads1" if extra else "")
+            for who, env in sources.items():
+                load = os.getloadavg()[0]
+                out = folder / f"tracks-{recognizer}-{key}-{who}-{round_}"
+                wall, cpu = run(folder, out, recognizer, j, *extra, env=env)
+                walls.setdefault((who, key), []).append(wall)
+                outputs[who, key, round_] = {p.name: p.read_bytes() for p in out.glob("*.track")}
+                rtf = audio / wall
+                name = "batch_rtf_short_lines" + ("" if key == "j1" else f"_{key}")
+                label = "" if who == "this" else f"  [{args_label(who)}]"
+                print(
+                    f"{name} {rtf:.1f}  (-j {j} {' '.join(extra)}: {wall:.2f} s wall, "
+                    f"{rtf / j:.1f} per process; {cpu:.2f} s CPU, {audio / cpu:.1f}x per CPU "
+                    f"second; load average {load:.2f} before){label}"
+                )
+                if who == "this" and ("other", key) in walls:
+                    ratio = walls["other", key][-1] / wall
+                    print(f"  this / other: wall {ratio:.2f}x faster")
+    wall_of = {k: statistics.median(v) for k, v in walls.items()}
     for who in sources:
         label = "" if who == "this" else f"  [{args_label(who)}]"
+        if repeat > 1:
+            print(f"median of {repeat} rounds{label}:")
+            for j, extra in runs:
+                key = f"j{j}" + ("_threads1" if extra else "")
+                name = "batch_rtf_short_lines" + ("" if key == "j1" else f"_{key}")
+                least, most = audio / max(walls[who, key]), audio / min(walls[who, key])
+                print(
+                    f"{name} {audio / wall_of[who, key]:.1f}  ({wall_of[who, key]:.2f} s wall; "
+                    f"{least:.1f} to {most:.1f} over the rounds){label}"
+                )
         for j in jobs:
             if j != 1 and (who, "j1") in walls:
+                scalings = [
+                    a / b for a, b in zip(walls[who, "j1"], walls[who, f"j{j}"], strict=True)
+                ]
+                spread = (
+                    f"  (rounds {min(scalings):.2f} to {max(scalings):.2f})" if repeat > 1 else ""
+                )
                 print(
-                    f"batch_scaling_j{j}_vs_j1 {walls[who, 'j1'] / walls[who, f'j{j}']:.2f}{label}"
+                    f"batch_scaling_j{j}_vs_j1 "
+                    f"{wall_of[who, 'j1'] / wall_of[who, f'j{j}']:.2f}{spread}{label}"
                 )
                 if (who, "j1_threads1") in walls:
-                    scaling = walls[who, "j1_threads1"] / walls[who, f"j{j}"]
+                    scaling = wall_of[who, "j1_threads1"] / wall_of[who, f"j{j}"]
                     print(f"batch_scaling_j{j}_vs_j1_threads1 {scaling:.2f}{label}")
-    first = next(iter(outputs.values()))
-    same = all(o == first for o in outputs.values()) and len(first) == lines
-    print(f"tracks byte-identical across the runs: {same}")
+    for who in sources:
+        mine = [o for k, o in outputs.items() if k[0] == who]
+        same = all(o == mine[0] for o in mine) and len(mine[0]) == lines
+        label = "" if who == "this" else f"  [{args_label(who)}]"
+        print(f"tracks byte-identical across the runs: {same}{label}")
+    if len(sources) > 1:
+        first = f"j{runs[0][0]}" + ("_threads1" if runs[0][1] else "")
+        same = outputs["other", first, 0] == outputs["this", first, 0]
+        print(f"tracks the same as the other checkout's: {same}")
 
 
 def args_label(who: str) -> str:

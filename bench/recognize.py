@@ -30,7 +30,7 @@ named).  For the espeak family also:
 Last, the batch figures of ``bench/batch.py`` (``--batch-lines``, 0 for none):
 ``batch_rtf_short_lines`` (``-j 1``), per core (``--threads 1``), ``-j 2`` and
 ``batch_scaling_j2_vs_j1``, for phoneme and dialog, whole commands timed by the
-wall clock.
+wall clock: each the median of ``--batch-repeat`` rounds (3).
 """
 
 from __future__ import annotations
@@ -198,6 +198,13 @@ def main() -> None:
         metavar="N",
         help="then time the recognize command over N short lines (bench/batch.py; 0: not)",
     )
+    parser.add_argument(
+        "--batch-repeat",
+        type=int,
+        default=3,
+        metavar="R",
+        help="rounds of the batch timing; the medians are the figures (bench/batch.py --repeat)",
+    )
     args = parser.parse_args()
     fps = args.fps
     if args.families is None:
@@ -270,21 +277,22 @@ def main() -> None:
     print("per family (each with the plain allphone baseline of the same run):")
     print(family_table(results, fps))
     if args.batch_lines:
-        batch_figures(args.batch_lines)
+        batch_figures(args.batch_lines, args.batch_repeat)
 
 
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS")
 
 
-def batch_figures(lines: int) -> None:
+def batch_figures(lines: int, repeat: int = 3) -> None:
     """``batch_rtf_short_lines`` and the scaling from ``-j 1`` to ``-j 2``: the whole
     ``recognize`` command over ``lines`` short lines, for each recognizer
     (bench/batch.py; the commands size their own thread pools, so the one-thread
-    setting of this process is not passed on)."""
+    setting of this process is not passed on); the medians of ``repeat`` rounds."""
     print(f"\nbatch ({lines} short lines, bench/batch.py):", flush=True)
     env = {k: v for k, v in os.environ.items() if k not in THREAD_VARIABLES}
     script = Path(__file__).resolve().parent / "batch.py"
-    subprocess.run([sys.executable, str(script), "--lines", str(lines)], env=env, check=True)
+    cmd = [sys.executable, str(script), "--lines", str(lines), "--repeat", str(repeat)]
+    subprocess.run(cmd, env=env, check=True)
 
 
 def espeak_report(registry, runs, m, utts, texts, fps, audio) -> None:
