@@ -137,14 +137,16 @@ class PhoneLoop:
 @lru_cache(maxsize=2)
 def trigram(lm_path: str, names: tuple[str, ...]) -> np.ndarray:
     """``P[a, b, c]``: the probability that phone ``c`` follows ``a`` then ``b``
-    under the phone language model (its own back-off where it has no trigram);
-    fillers as in :func:`bigram`, and a filler before ``b`` leaves the bigram."""
+    under the phone language model (its own back-off where it has no trigram),
+    each row ``[a, b]`` normalised to sum to 1; fillers as in :func:`bigram`, and a
+    filler before ``b`` leaves the bigram's row."""
     from pocketsphinx import Config, LogMath, NGramModel
 
     lm = NGramModel(Config(loglevel="FATAL"), LogMath(), lm_path)
     big = bigram(lm_path, names)
     k = len(names)
     filler = [n in FILLERS for n in names]
+    real = ~np.array(filler)
     out = np.empty((k, k, k))
     for a in range(k):
         for b in range(k):
@@ -156,7 +158,10 @@ def trigram(lm_path: str, names: tuple[str, ...]) -> np.ndarray:
                     out[a, b, c] = FILLER_P / sum(filler)
                 else:
                     logp = lm.prob([names[c], names[b], names[a]])
-                    out[a, b, c] = (1 - FILLER_P) * np.exp(logp * _LOG_BASE)
+                    out[a, b, c] = np.exp(logp * _LOG_BASE)
+            # the model's back-off leaves some rows short of 1 (0.53 at the least):
+            # each is made a distribution, the phones sharing what the fillers leave
+            out[a, b, real] *= (1 - FILLER_P) / out[a, b, real].sum()
     return out
 
 

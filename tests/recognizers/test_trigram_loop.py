@@ -43,6 +43,10 @@ def test_the_trigram_depends_on_the_phone_two_back(phones):
     lm = bigram(sphinx.phone_lm_path(), names)
     i = names.index
     assert lm3.shape == (42, 42, 42) and (lm3 > 0).all() and (lm3.sum(axis=2) <= 1.001).all()
+    # after two phones, the next is a distribution (the model's back-off alone
+    # leaves some rows at 0.53)
+    real = [n not in FILLERS for n in names]
+    assert np.allclose(lm3[np.ix_(real, real)].sum(axis=2), 1.0)
     # after "DH AH" an M and an N are not as likely as after "M AH" (the bigram cannot tell)
     after_dh = lm3[i("DH"), i("AH")]
     after_m = lm3[i("M"), i("AH")]
