@@ -150,7 +150,7 @@ def family_table(results, fps) -> str:
         cells = []
         for name in FAMILY_RUNS:
             s = m[name]["score"]
-            cells.append(f"{s.accuracy:.1%} ({s.exact_accuracy:.1%})")
+            cells.append(f"{s.accuracy:.2%} ({s.exact_accuracy:.2%})")
         gain = m["phoneme"]["score"].accuracy - m["baseline_allphone"]["score"].accuracy
         shown = closures_cell([m[n]["closures"] for n in FAMILY_RUNS])
         label = f"{family} ({', '.join(voices)}; {seconds:.0f} s)"
@@ -162,7 +162,7 @@ def family_table(results, fps) -> str:
             cells = []
             for name in FAMILY_RUNS:
                 s = m[name]["voices"][voice]
-                cells.append(f"{s.accuracy:.1%} ({s.exact_accuracy:.1%})")
+                cells.append(f"{s.accuracy:.2%} ({s.exact_accuracy:.2%})")
             gain = (
                 m["phoneme"]["voices"][voice].accuracy
                 - m["baseline_allphone"]["voices"][voice].accuracy
@@ -257,7 +257,7 @@ def main() -> None:
             s, (shown, total) = m[name]["score"], m[name]["closures"]
             false, closed_runs = m[name]["false_closures"]
             print(
-                f"  {family}_{name}_accuracy_{int(fps)}fps {s.accuracy:.3f} "
+                f"  {family}_{name}_accuracy_{int(fps)}fps {s.accuracy:.4f} "
                 f"(exact {s.exact_accuracy:.3f}), bilabials shown {shown}/{total}, "
                 f"closed runs showing none {false}/{closed_runs}, "
                 f"rtf {m[name]['rtf']:.1f}",
@@ -312,8 +312,8 @@ def espeak_report(registry, runs, m, utts, texts, fps, audio) -> None:
     )
     for name in ("phoneme", "dialog"):
         s = scores[name]
-        print(f"{name}_accuracy_{f}fps {s.accuracy:.3f}")
-        print(f"{name}_exact_accuracy_{f}fps {s.exact_accuracy:.3f}")
+        print(f"{name}_accuracy_{f}fps {s.accuracy:.4f}")
+        print(f"{name}_exact_accuracy_{f}fps {s.exact_accuracy:.4f}")
     for name in ("phoneme", "dialog", "baseline_allphone"):
         made, truth, speech = rates[name]
         print(
