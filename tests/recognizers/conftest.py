@@ -31,6 +31,14 @@ end
 
 
 @pytest.fixture(scope="session")
+def phones():
+    """The acoustic model's base phones (``sphinx_model.base_phones``)."""
+    from soundsync_tui.recognizers import sphinx, sphinx_model
+
+    return sphinx_model.base_phones(sphinx.model_dir())
+
+
+@pytest.fixture(scope="session")
 def hello():
     """A short espeak-ng utterance with known phoneme timings (synthesised in memory)."""
     return synthesize("Hello world, this is a test of the lip sync.")

@@ -21,11 +21,6 @@ from soundsync_tui.recognizers.shape_posteriors import (
 from soundsync_tui.recognizers.shapes import RHUBARB_SHAPES
 
 
-@pytest.fixture(scope="module")
-def phones():
-    return sphinx_model.base_phones(sphinx.model_dir())
-
-
 def test_the_model_definition_lists_the_base_phones_with_their_senones(phones):
     assert len(phones.names) == 42
     assert {"SIL", "AA", "M", "HH", "ZH", "+NSN+"} <= set(phones.names)
@@ -172,17 +167,24 @@ def test_frame_posteriors_sum_per_animation_frame_and_hh_takes_the_next_shape():
     assert np.allclose(frames.sum(axis=1), [4, 4, 4, 4, 2])
 
 
-def test_both_decodings_recognise_real_speech(hello):
+@pytest.mark.parametrize(
+    "setting, other, wrong",
+    [("decoding", "best_path", "guess"), ("phone_model", "bigram", "fourgram")],
+)
+def test_both_choices_of_a_setting_recognise_real_speech(hello, setting, other, wrong):
+    """The default and the other choice (the one-best phone path instead of the
+    posteriors; the bigram phone loop instead of the trigram) differ, both work on
+    real speech, and a choice the setting does not offer is refused by name."""
     from soundsync_dev.evaluation.scoring import score_matches
 
     rec = Registry().load("phoneme")
-    post = rec.recognize(hello.samples, hello.rate, 24)
-    best = rec.recognize(hello.samples, hello.rate, 24, {"decoding": "best_path"})
-    assert post != best
-    for matches in (post, best):
+    default = rec.recognize(hello.samples, hello.rate, 24)
+    chosen = rec.recognize(hello.samples, hello.rate, 24, {setting: other})
+    assert default != chosen
+    for matches in (default, chosen):
         assert score_matches(hello, matches, 24).accuracy >= 0.6
-    with pytest.raises(Exception, match="decoding"):
-        rec.recognize(hello.samples, hello.rate, 24, {"decoding": "guess"})
+    with pytest.raises(Exception, match=setting):
+        rec.recognize(hello.samples, hello.rate, 24, {setting: wrong})
 
 
 def test_closure_peaks_find_a_bilabial_that_rises_without_winning():

@@ -19,12 +19,6 @@ from soundsync_tui.recognizers.phone_loop import (
     bigram,
     trigram,
 )
-from soundsync_tui.recognizers.registry import Registry
-
-
-@pytest.fixture(scope="module")
-def phones():
-    return sphinx_model.base_phones(sphinx.model_dir())
 
 
 @pytest.fixture(scope="module")
@@ -150,16 +144,3 @@ def test_the_quiet_around_a_piece_is_silence_and_only_its_inside_is_decoded(phon
     assert post.shape == (120, 42) and np.allclose(post.sum(axis=1), 1.0)
     assert (post[:edge, sil] == 1).all() and (post[120 - edge :, sil] == 1).all()
     assert (post[edge : 120 - edge, sil] < 1).any()
-
-
-def test_both_phone_models_recognise_real_speech(hello):
-    from soundsync_dev.evaluation.scoring import score_matches
-
-    rec = Registry().load("phoneme")
-    three = rec.recognize(hello.samples, hello.rate, 24)
-    two = rec.recognize(hello.samples, hello.rate, 24, {"phone_model": "bigram"})
-    assert three != two
-    for matches in (three, two):
-        assert score_matches(hello, matches, 24).accuracy >= 0.6
-    with pytest.raises(Exception, match="phone_model"):
-        rec.recognize(hello.samples, hello.rate, 24, {"phone_model": "fourgram"})
