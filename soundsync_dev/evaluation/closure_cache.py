@@ -7,12 +7,15 @@ recognizer's own steps once per utterance (the default settings) and keeps, per
 piece, the offset, the cepstra and the phone posteriors; ``replay`` makes the
 recognizer's matches from them with a given decision, exactly as
 ``PhonemeRecognizer.run`` does.  The cache (``CACHE``, one file per corpus)
-is not invalidated by code changes: delete it after changing the recognizer's
-settings, features or scoring, before training again.
+is keyed by the recognizers' code (:func:`code_version`, a hash of the package's
+``recognizers`` sources and configs): a change there makes new files, so stale
+evidence is never replayed (seen in session 10: a cache made before a change to
+the phone loop gave the old figures).
 """
 
 from __future__ import annotations
 
+import hashlib
 import pickle
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,6 +38,16 @@ SETTINGS = {
     "phone_model": "trigram",
 }
 CACHE = Path("/tmp/soundsync_closures_cache")
+
+
+def code_version() -> str:
+    """A short hash of the recognizers' sources and configs: part of every cache
+    file's name."""
+    folder = Path(phoneme.__file__).parent
+    digest = hashlib.sha1()
+    for path in sorted([*folder.glob("*.py"), *folder.glob("*.config")]):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:10]
 
 
 class _Job:
@@ -73,12 +86,13 @@ def pieces_of(mono, rate, settings=SETTINGS) -> list[Piece]:
 
 def evidence(family: str, corpus: str, settings=SETTINGS) -> list[Item]:
     """The cached evidence of every utterance of ``family``'s ``corpus`` (one file
-    per corpus, ``spread`` and ``phone_model``)."""
+    per corpus, ``spread``, ``phone_model`` and :func:`code_version`)."""
     from .corpus import speak, voice_of
 
     CACHE.mkdir(exist_ok=True)
     model = settings.get("phone_model", "trigram")
-    path = CACHE / f"{family}_{corpus}_spread{float(settings['spread']):g}_{model}.pkl"
+    spread = float(settings["spread"])
+    path = CACHE / f"{family}_{corpus}_spread{spread:g}_{model}_{code_version()}.pkl"
     if path.exists():
         return pickle.loads(path.read_bytes())
     utts = speak(family, corpus)

@@ -22,7 +22,7 @@ from soundsync_tui.recognizers.phoneme import NEIGHBOURS, decided_frames
 from soundsync_tui.recognizers.shape_posteriors import closure_peaks, frame_posteriors
 from soundsync_tui.recognizers.speech import shapes_from_frames
 
-from .closure_cache import CACHE, SETTINGS, phone_names, times_of
+from .closure_cache import CACHE, SETTINGS, code_version, phone_names, times_of
 from .scoring import Score, bilabial_closures, change_rates, score_matches
 
 DEFAULTS = {
@@ -114,7 +114,7 @@ def lovo_closed(items, spread: float = SETTINGS["spread"]) -> dict:
     the setting the evidence was computed with)."""
     from .train_closures import cross_validate
 
-    path = CACHE / f"lovo_closed_spread{float(spread):g}.pkl"
+    path = CACHE / f"lovo_closed_spread{float(spread):g}_{code_version()}.pkl"
     keys = [(it.voice, it.utt.text, k) for it in items for k in range(len(it.pieces))]
     if path.exists():
         stored = pickle.loads(path.read_bytes())

@@ -18,7 +18,7 @@ from soundsync_tui.recognizers.shape_posteriors import closure_peaks, frame_post
 from soundsync_tui.recognizers.speech import shapes_from_frames
 
 from . import replay
-from .closure_cache import CACHE, phone_names, times_of
+from .closure_cache import CACHE, code_version, phone_names, times_of
 from .closure_cache import SETTINGS as SETTINGS_NOW
 from .train_closures import dataset, fit, voice_weights
 
@@ -44,7 +44,7 @@ SETTINGS = (
 
 def lovo_models(items) -> dict:
     """``voice ->`` the lips-closed classifier trained on the other voices."""
-    path = CACHE / f"lovo_models_spread{float(SETTINGS_NOW['spread']):g}.pkl"
+    path = CACHE / f"lovo_models_spread{float(SETTINGS_NOW['spread']):g}_{code_version()}.pkl"
     if path.exists():
         return pickle.loads(path.read_bytes())
     x, y, v = dataset(items)

@@ -68,3 +68,26 @@ def test_the_replay_from_cached_evidence_is_the_recognizer(hello):
     assert result["en-us"][0].tolerant == score.tolerant and score.frames > 40
     assert total >= 1 and made > 0 and truth > 0 and speech > 1
     assert "en-us" in replay.summary(result)
+
+
+def test_the_evidence_cache_is_keyed_by_the_recognizers_code(tmp_path, monkeypatch):
+    """A cache made before a change to the recognizers is not replayed after it."""
+    from types import SimpleNamespace
+
+    from soundsync_dev.evaluation import closure_cache
+
+    (tmp_path / "phoneme.py").write_text("A = 1\n")
+    (tmp_path / "phoneme.config").write_text("setting x\n")
+    (tmp_path / "notes.txt").write_text("not code\n")
+    monkeypatch.setattr(
+        closure_cache, "phoneme", SimpleNamespace(__file__=str(tmp_path / "phoneme.py"))
+    )
+    first = closure_cache.code_version()
+    assert closure_cache.code_version() == first
+    (tmp_path / "notes.txt").write_text("still not code\n")
+    assert closure_cache.code_version() == first
+    (tmp_path / "phoneme.config").write_text("setting y\n")
+    changed = closure_cache.code_version()
+    assert changed != first
+    (tmp_path / "phone_loop.py").write_text("B = 2\n")
+    assert closure_cache.code_version() not in (first, changed)
