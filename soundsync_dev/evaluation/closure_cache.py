@@ -8,9 +8,8 @@ piece, the offset, the cepstra and the phone posteriors; ``replay`` makes the
 recognizer's matches from them with a given decision, exactly as
 ``PhonemeRecognizer.run`` does.  The cache (``CACHE``, one file per corpus)
 is keyed by the recognizers' code (:func:`code_version`, a hash of the package's
-``recognizers`` sources and configs): a change there makes new files, so stale
-evidence is never replayed (seen in session 10: a cache made before a change to
-the phone loop gave the old figures).
+``recognizers`` sources and configs): a change there makes new files, so
+evidence made by older code (a phone loop since changed, say) is never replayed.
 """
 
 from __future__ import annotations
