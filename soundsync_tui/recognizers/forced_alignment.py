@@ -49,10 +49,13 @@ def align_words(pcm: bytes, words: list[str], tick=None, **options) -> list[Word
     if len(chosen) != len(placed):
         return []
     feats = state_align.utterance_features(cepstra)
+    with state_align.one_thread():
+        timed_words = [
+            state_align.align_word(feats, start, frames, phones, sphinx.model_dir())
+            for (_, phones), (start, frames, _) in zip(chosen, placed, strict=True)
+        ]
     out = []
-    for (name, phones), (start, frames, ascore) in zip(chosen, placed, strict=True):
-        with state_align.one_thread():
-            timed = state_align.align_word(feats, start, frames, phones, sphinx.model_dir())
+    for (name, _), (start, frames, ascore), timed in zip(chosen, placed, timed_words, strict=True):
         segments = tuple(
             PhoneSegment(
                 normalise_phone(p.name),

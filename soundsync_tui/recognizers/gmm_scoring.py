@@ -21,8 +21,11 @@ transform towards no change, so a short line cannot move the model far.
 
 from __future__ import annotations
 
+from functools import cached_property, lru_cache
+
 import numpy as np
 
+from . import sphinx_model
 from .sphinx_model import SCORE_UNIT, AcousticModel
 
 CHUNK = 200  # frames scored at a time (2 s): the steps at which a cancel is seen
@@ -61,16 +64,21 @@ class Scorer:
         mu, var = model.means[:, 0].reshape(-1, 13), model.variances[:, 0].reshape(-1, 13)
         self.spread = np.sqrt((var + mu * mu).mean(axis=0) - mu.mean(axis=0) ** 2)
         self._unadapted = [self._make_projection(s, None) for s in range(3)]
-        # per stream, each Gaussian's [1, means] outer product with itself, (14 * 14,
-        # gaussians): the MLLR normal equations of all 13 dimensions in one product
-        self._outer = []
+
+    @cached_property
+    def _outer(self) -> list[np.ndarray]:
+        """Per stream, each Gaussian's ``[1, means]`` outer product with itself,
+        ``(14 * 14, gaussians)``: the MLLR normal equations of all 13 dimensions in
+        one product (made at the first adaptation: 25 MB a scorer that never adapts,
+        dialog's, need not hold)."""
+        out = []
         for st in range(3):
-            xi = np.concatenate(
-                [np.ones((k * model.means.shape[2], 1)), model.means[:, st].reshape(-1, 13)], axis=1
-            )
-            self._outer.append(
+            mu = self.model.means[:, st].reshape(-1, 13)
+            xi = np.concatenate([np.ones((len(mu), 1)), mu], axis=1)
+            out.append(
                 np.ascontiguousarray((xi[:, :, None] * xi[:, None, :]).reshape(len(xi), -1).T)
             )
+        return out
 
     def spread_factors(self, cepstra: np.ndarray, strength: float) -> np.ndarray | None:
         """Per cepstrum, the factor that brings the sound's spread (standard
@@ -205,3 +213,10 @@ def as_scores(loglik: np.ndarray) -> np.ndarray:
     if not len(loglik):
         return loglik
     return (loglik.max(axis=1, keepdims=True) - loglik) / SCORE_UNIT
+
+
+@lru_cache(maxsize=2)
+def scorer_for(model_dir: str) -> Scorer:
+    """The one :class:`Scorer` of the acoustic model in ``model_dir`` in this process
+    (phoneme's scoring and dialog's phone placement share it)."""
+    return Scorer(sphinx_model.acoustic_model(model_dir))

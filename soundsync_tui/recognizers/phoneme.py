@@ -29,7 +29,7 @@ from soundsync_tui.model.timing import frames_in
 
 from . import sphinx, sphinx_model
 from .base import Recognizer, Result
-from .gmm_scoring import Scorer, as_scores, features
+from .gmm_scoring import Scorer, as_scores, features, scorer_for
 from .lip_closure import closed_probability
 from .phone_loop import LoopSettings, PhoneLoop, TrigramLoop, bigram, trigram
 from .pieces import cut_points
@@ -90,9 +90,8 @@ def loop_of(settings) -> PhoneLoop:
     )
 
 
-@lru_cache(maxsize=1)
 def _scorer() -> Scorer:
-    return Scorer(sphinx_model.acoustic_model(sphinx.model_dir()))
+    return scorer_for(sphinx.model_dir())
 
 
 CLOSURE_RISE = 0.2  # the setting's default (chosen on the tuning corpus)

@@ -56,7 +56,7 @@ class _Model:
         weights = sphinx_model.read_mixture_weights(Path(model_dir) / "sendump")
         # (streams, senones, densities): one senone's weights are a row
         self.weights = np.ascontiguousarray(weights.transpose(0, 2, 1)).astype(np.float32)
-        scorer = gmm_scoring.Scorer(am)
+        scorer = gmm_scoring.scorer_for(model_dir)
         dens = am.means.shape[2]
         self.projection = [scorer._projection(s, None).reshape(27, -1, dens) for s in range(3)]
         self.index = {name: i for i, name in enumerate(am.phones.names)}
