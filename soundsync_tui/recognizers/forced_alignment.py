@@ -17,7 +17,7 @@ def align_words(pcm: bytes, words: list[str], tick=None, **options) -> list[Word
     inside each word are then placed by :mod:`.state_align` over the senones
     PocketSphinx chose for them (its own state-level pass, which keeps each word
     to those frames, costs as much again).  A word's score is the word search's
-    acoustic score over it.  ``tick`` as for :func:`recognise_phones`.
+    acoustic score over it.  ``tick`` as for :func:`.sphinx.recognise_phones` (the word pass).
 
     Returns an empty list when the alignment fails.
     """
