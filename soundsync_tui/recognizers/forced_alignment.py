@@ -3,8 +3,6 @@ words and pauses, :mod:`.state_align` the phones inside each word."""
 
 from __future__ import annotations
 
-import math
-
 from . import sphinx, state_align
 from .shapes import normalise_phone
 from .sphinx import FRAME, SHIFT, PhoneSegment, WordSegment
@@ -23,17 +21,14 @@ def align_words(pcm: bytes, words: list[str], tick=None, **options) -> list[Word
     """
     if not pcm or not words:
         return []
-    decoder = sphinx._decoder("align", tuple(sorted(options.items())))
-    with sphinx._lock:
+    with sphinx.word_pass(pcm, words, tick, **options) as done:
+        segs = None if done is None else done.decoder.seg()
+        if segs is None:
+            return []
+        placed = [(s.start_frame, s.end_frame + 1 - s.start_frame, s.ascore) for s in segs]
         try:
-            decoder.set_align_text(" ".join(words))
-            sphinx._decode(decoder, pcm, tick)
-            segs = decoder.seg()
-            if segs is None:
-                return []
-            placed = [(s.start_frame, s.end_frame + 1 - s.start_frame, s.ascore) for s in segs]
-            decoder.set_alignment()  # the words' phones and senones, not yet timed
-            alignment = decoder.get_alignment()
+            done.decoder.set_alignment()  # the words' phones and senones, not yet timed
+            alignment = done.decoder.get_alignment()
         except RuntimeError:
             return []
         if alignment is None:
@@ -45,7 +40,7 @@ def align_words(pcm: bytes, words: list[str], tick=None, **options) -> list[Word
             )
             for w in alignment
         ]
-        cepstra = sphinx._front_end(pcm)[0]
+        cepstra = done.cepstra()
     if len(chosen) != len(placed):
         return []
     feats = state_align.utterance_features(cepstra)
@@ -64,7 +59,7 @@ def align_words(pcm: bytes, words: list[str], tick=None, **options) -> list[Word
             )
             for p in timed
         )
-        score = math.log(max(ascore, 1e-300)) / sphinx._LOG_BASE
+        score = sphinx.log_score(ascore)
         out.append(
             WordSegment(
                 name, start * FRAME + SHIFT, (start + frames) * FRAME + SHIFT, segments, score
@@ -79,10 +74,9 @@ def pocketsphinx_phones(
     """PocketSphinx's own state-level pass after its word pass: per word (pauses
     included), its phones as ``(name, start frame, frames)``.  The recognizers
     place the phones with :mod:`.state_align`; this checks that placement."""
-    decoder = sphinx._decoder("align", tuple(sorted(options.items())))
-    with sphinx._lock:
-        decoder.set_align_text(" ".join(words))
-        sphinx._decode(decoder, pcm)
-        decoder.set_alignment()
-        sphinx._decode(decoder, pcm)
-        return [[(p.name, p.start, p.duration) for p in w] for w in decoder.get_alignment()]
+    with sphinx.word_pass(pcm, words, **options) as done:
+        if done is None:
+            return []
+        done.decoder.set_alignment()
+        done.again()
+        return [[(p.name, p.start, p.duration) for p in w] for w in done.decoder.get_alignment()]

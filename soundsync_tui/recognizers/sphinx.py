@@ -15,6 +15,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -230,7 +231,7 @@ def recognise_phones(
             normalise_phone(w),
             a * FRAME + SHIFT,
             (b + 1) * FRAME + SHIFT,
-            math.log(max(p, 1e-300)) / _LOG_BASE,
+            log_score(p),
         )
         for w, a, b, p in segs
     ]
@@ -323,25 +324,60 @@ def has_word(word: str, **options) -> bool:
 def word_times(
     pcm: bytes, words: list[str], tick=None, **options
 ) -> list[tuple[str, float, float]]:
-    """Word-level forced alignment only (the first pass of :func:`align_words`):
-    ``(word, start, end)`` of the words and pauses, or an empty list when it fails
-    (``tick`` as for :func:`recognise_phones`)."""
+    """Word-level forced alignment only (the first pass of
+    :func:`.forced_alignment.align_words`): ``(word, start, end)`` of the words and
+    pauses, or an empty list when it fails (``tick`` as for :func:`recognise_phones`)."""
     if not pcm or not words:
         return []
-    decoder = _decoder("align", tuple(sorted(options.items())))
-    with _lock:
-        try:
-            decoder.set_align_text(" ".join(words))
-            _decode(decoder, pcm, tick)
-            segs = decoder.seg()
-        except RuntimeError:
-            return []
+    with word_pass(pcm, words, tick, **options) as done:
+        segs = None if done is None else done.decoder.seg()
         if segs is None:
             return []
         return [
             (s.word.split("(")[0], s.start_frame * FRAME + SHIFT, (s.end_frame + 1) * FRAME + SHIFT)
             for s in segs
         ]
+
+
+@dataclass(frozen=True)
+class WordPass:
+    """A word-level alignment made by :func:`word_pass`; use it only inside that
+    ``with`` block (the decoders' lock is held there)."""
+
+    decoder: Any  # the align decoder, after its word pass over ``pcm``
+    pcm: bytes
+
+    def cepstra(self) -> np.ndarray:
+        """The sound's cepstra as the pass saw them (``(frames, 13)`` float32,
+        read-only, before normalisation)."""
+        return _front_end(self.pcm)[0]
+
+    def again(self) -> None:
+        """Decode the sound once more in the same decoder (after
+        ``decoder.set_alignment()``: PocketSphinx's own state-level pass)."""
+        _decode(self.decoder, self.pcm)
+
+
+@contextmanager
+def word_pass(pcm: bytes, words: list[str], tick=None, **options):
+    """PocketSphinx's word-level forced alignment of ``words`` to ``pcm`` in the
+    align decoder of these ``options``: yields a :class:`WordPass` with the lock
+    held, or ``None`` when PocketSphinx fails the alignment (``tick`` as for
+    :func:`recognise_phones`; what it raises is passed on)."""
+    decoder = _decoder("align", tuple(sorted(options.items())))
+    with _lock:
+        try:
+            decoder.set_align_text(" ".join(words))
+            _decode(decoder, pcm, tick)
+        except RuntimeError:
+            yield None
+            return
+        yield WordPass(decoder, pcm)
+
+
+def log_score(ascore: float) -> float:
+    """A PocketSphinx segment's ``ascore`` (``1.0001 ** score``) as its log score."""
+    return math.log(max(ascore, 1e-300)) / _LOG_BASE
 
 
 def shifted(word: WordSegment, offset: float) -> WordSegment:

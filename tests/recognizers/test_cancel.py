@@ -66,7 +66,9 @@ def test_forced_alignment_stops_too_and_the_decoders_stay_usable(long_line):
     pcm = sphinx.prepare(long_line.samples, long_line.rate)
     known, _ = dictionary_words(words_of(long_line.text))
     words = [spoken for _, spoken in known]
+    # 30 seconds of words cannot be aligned to the first two: both passes say so
     assert sphinx.word_times(pcm[: 2 * sphinx.RATE], words, **ALIGN_OPTIONS) == []
+    assert forced_alignment.align_words(pcm[: 2 * sphinx.RATE], words, **ALIGN_OPTIONS) == []
     c = Canceller(after=2)
     with pytest.raises(Cancelled):
         sphinx.word_times(pcm, words, c.tick, **ALIGN_OPTIONS)
