@@ -32,6 +32,7 @@ from .sphinx_model import SCORE_UNIT, BasePhones
 FILLERS = ("SIL", "+NSN+", "+SPN+")
 FILLER_P = 0.05  # probability that a filler (silence, noise) comes next
 RENORMALISE = 8  # the trigram loop rescales its sums every this many frames (no underflow)
+SEGMENT = 768  # frames of the trigram loop's forward sums kept at a time (42 kB a frame)
 _LOG_BASE = np.log(1.0001)
 
 
@@ -171,6 +172,8 @@ class TrigramLoop(PhoneLoop):
     phone before, phone]``; ``state_posteriors`` (the adaptation's) stay the
     bigram loop's."""
 
+    segment = SEGMENT  # frames of forward sums kept at a time (at least 2)
+
     def __init__(
         self,
         phones: BasePhones,
@@ -202,15 +205,11 @@ class TrigramLoop(PhoneLoop):
         # 1 and 2) stepping from the state before
         stay = like * self.stay[None, :, None, :]
         step = like[:, 1:] * self.step[None, :2, None, :]
-        alpha = np.empty((frames, 3, k, k))
-        x = self.first * like[0]
-        alpha[0] = x / x.sum()
         entry = np.empty((k, 1, k))
-        for f in range(1, frames):
+
+        def forward(f: int, p: np.ndarray, n: np.ndarray) -> None:  # frame f's sums n from p's
             if cancel is not None and f % 100 == 0:
                 cancel()
-            p = alpha[f - 1]
-            n = alpha[f]
             # into (b, c, 0) from (a, b, 2): sum over a of the exit times P(c | a, b)
             np.matmul((p[2] * self.step[2]).T[:, None, :], self.enter_from, out=entry)
             np.multiply(p, stay[f], out=n)
@@ -218,23 +217,50 @@ class TrigramLoop(PhoneLoop):
             n[0] += entry[:, 0, :] * like[f, 0]
             if f % RENORMALISE == 0:
                 n /= n.sum()
+
+        # The forward sums are kept a segment at a time: the first pass keeps each
+        # segment's first frame and the last segment whole, and the backward pass
+        # works each earlier segment out again from its first frame.  The sums are
+        # the same, in 32 MB however long the sound (a piece shorter than a segment
+        # is not worked out again).
+        seg = max(2, self.segment)
+        starts = range(0, frames, seg)
+        first = np.empty((len(starts), 3, k, k))
+        alpha = np.empty((min(seg, frames), 3, k, k))
+        x = self.first * like[0]
+        alpha[0] = x / x.sum()
+        for i, a in enumerate(starts):
+            if a:
+                forward(a, alpha[-1], alpha[0])
+            first[i] = alpha[0]
+            for f in range(a + 1, min(a + seg, frames)):
+                forward(f, alpha[f - a - 1], alpha[f - a])
         beta = np.zeros((3, k, k))
         beta[2] = 1.0
-        post = alpha  # overwritten in place by alpha * beta
-        post[-1] *= beta
         nb = np.empty((3, k, k))
-        for f in range(frames - 2, -1, -1):
-            if cancel is not None and f % 100 == 0:
-                cancel()
-            np.multiply(stay[f + 1], beta, out=nb)
-            nb[:2] += step[f + 1] * beta[1:]
-            # out of (a, b, 2) into (b, c, 0): sum over c of P(c | a, b) times what follows
-            lb0 = like[f + 1, 0] * beta[0]
-            out_of = np.matmul(lb0[:, None, :], self.enter_to)[:, 0, :]  # [b, a]
-            nb[2] += self.step[2] * out_of.T
-            beta, nb = nb, beta
-            if f % RENORMALISE == 0:
-                beta /= beta.sum()
-            post[f] *= beta
-        phone = post.sum(axis=(1, 2))  # (frames, phones)
+        phone = np.empty((frames, k))
+        for i in range(len(starts) - 1, -1, -1):
+            a = starts[i]
+            b = min(a + seg, frames)
+            if b < frames:
+                alpha[0] = first[i]
+                for f in range(a + 1, b):
+                    forward(f, alpha[f - a - 1], alpha[f - a])
+            post = alpha[: b - a]  # overwritten in place by alpha * beta
+            for f in range(b - 1, a - 1, -1):
+                if f < frames - 1:
+                    if cancel is not None and f % 100 == 0:
+                        cancel()
+                    np.multiply(stay[f + 1], beta, out=nb)
+                    nb[:2] += step[f + 1] * beta[1:]
+                    # out of (a, b, 2) into (b, c, 0): sum over c of P(c | a, b)
+                    # times what follows
+                    lb0 = like[f + 1, 0] * beta[0]
+                    out_of = np.matmul(lb0[:, None, :], self.enter_to)[:, 0, :]  # [b, a]
+                    nb[2] += self.step[2] * out_of.T
+                    beta, nb = nb, beta
+                    if f % RENORMALISE == 0:
+                        beta /= beta.sum()
+                post[f - a] *= beta
+            phone[a:b] = post.sum(axis=(1, 2))  # (frames, phones)
         return phone / phone.sum(axis=1, keepdims=True)

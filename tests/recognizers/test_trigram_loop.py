@@ -110,6 +110,37 @@ def test_the_forward_backward_equals_the_textbook_recursion(phones):
     assert np.allclose(post, _reference(loop, scores), atol=1e-9)
 
 
+def test_the_forward_sums_kept_a_segment_at_a_time_give_the_same_posteriors(loops):
+    """Memory: the forward pass keeps one segment of sums and each segment's first
+    frame, and works the earlier segments out again; the posteriors are the same
+    to the bit as with every frame's sums kept."""
+    import tracemalloc
+
+    _, loop = loops
+    rng = np.random.default_rng(3)
+    scores = rng.integers(0, 3000, size=(3001, 126)).astype(np.int32)
+    try:
+        loop.segment = len(scores)  # every frame kept
+        tracemalloc.start()
+        whole = loop.posteriors(scores)
+        kept_whole = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        loop.segment = 768  # the default: 32 MB of sums, 3001 frames would take 127 MB
+        tracemalloc.start()
+        assert loop.posteriors(scores).tobytes() == whole.tobytes()
+        kept_segments = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        assert kept_whole > 127e6 and kept_segments < 60e6
+        short = scores[:1001]
+        loop.segment = len(short)
+        expected = loop.posteriors(short).tobytes()
+        for segment in (2, 7, 1000):  # short segments, and one frame left over
+            loop.segment = segment
+            assert loop.posteriors(short).tobytes() == expected
+    finally:
+        loop.segment = 768
+
+
 def test_the_trigram_posteriors_follow_the_sound_and_stop_when_cancelled(phones, loops):
     bigram_loop, loop = loops
     m, aa = phones.names.index("M"), phones.names.index("AA")
