@@ -52,3 +52,23 @@ def keyset():
 @pytest.fixture
 def keyset_text():
     return KEYSET
+
+
+@pytest.fixture(scope="session")
+def loops(phones):
+    """The bigram and the trigram phone loop at the default settings."""
+    from soundsync_tui.recognizers import sphinx, sphinx_model
+    from soundsync_tui.recognizers.phone_loop import (
+        LoopSettings,
+        PhoneLoop,
+        TrigramLoop,
+        bigram,
+        trigram,
+    )
+
+    folder = sphinx.model_dir()
+    lm = bigram(sphinx.phone_lm_path(), phones.names)
+    lm3 = trigram(sphinx.phone_lm_path(), phones.names)
+    tmat = sphinx_model.transition_matrices(folder)
+    settings = LoopSettings(acoustic_scale=0.12, language_weight=0.8, trigram=True)
+    return PhoneLoop(phones, tmat, lm, settings), TrigramLoop(phones, tmat, lm, lm3, settings)

@@ -123,13 +123,11 @@ def test_the_scaled_forward_backward_equals_the_log_domain_recursion(phones):
     assert np.allclose(post, _reference_posteriors(loop, scores), atol=1e-9)
 
 
-def test_posteriors_follow_the_phone_the_sound_favours(phones):
-    loop = PhoneLoop(
-        phones,
-        sphinx_model.transition_matrices(sphinx.model_dir()),
-        bigram(sphinx.phone_lm_path(), phones.names),
-        LoopSettings(),
-    )
+@pytest.mark.parametrize("which", ["bigram", "trigram"])
+def test_posteriors_follow_the_phone_the_sound_favours_and_stop_when_cancelled(
+    phones, loops, which
+):
+    loop = loops[which == "trigram"]
     m, aa = phones.names.index("M"), phones.names.index("AA")
     scores = np.full((60, 126), 200, dtype=np.int32)
     scores[:30, phones.senones[m]] = 0

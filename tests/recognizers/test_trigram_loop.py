@@ -10,25 +10,13 @@ import pytest
 from scipy.special import logsumexp
 
 from soundsync_tui.recognizers import phoneme, sphinx, sphinx_model
-from soundsync_tui.recognizers.base import Cancelled
 from soundsync_tui.recognizers.phone_loop import (
     FILLERS,
     LoopSettings,
-    PhoneLoop,
     TrigramLoop,
     bigram,
     trigram,
 )
-
-
-@pytest.fixture(scope="module")
-def loops(phones):
-    folder = sphinx.model_dir()
-    lm = bigram(sphinx.phone_lm_path(), phones.names)
-    lm3 = trigram(sphinx.phone_lm_path(), phones.names)
-    tmat = sphinx_model.transition_matrices(folder)
-    settings = LoopSettings(acoustic_scale=0.12, language_weight=0.8, trigram=True)
-    return PhoneLoop(phones, tmat, lm, settings), TrigramLoop(phones, tmat, lm, lm3, settings)
 
 
 def test_the_trigram_depends_on_the_phone_two_back(phones):
@@ -141,25 +129,14 @@ def test_the_forward_sums_kept_a_segment_at_a_time_give_the_same_posteriors(loop
         loop.segment = 768
 
 
-def test_the_trigram_posteriors_follow_the_sound_and_stop_when_cancelled(phones, loops):
+def test_the_adaptation_s_state_posteriors_stay_the_bigram_loop_s(phones, loops):
     bigram_loop, loop = loops
     m, aa = phones.names.index("M"), phones.names.index("AA")
     scores = np.full((60, 126), 200, dtype=np.int32)
     scores[:30, phones.senones[m]] = 0
     scores[30:, phones.senones[aa]] = 0
-    post = loop.posteriors(scores)
-    assert (post[2:28].argmax(axis=1) == m).all() and (post[32:].argmax(axis=1) == aa).all()
-    # the adaptation's state posteriors stay the bigram loop's
     assert np.array_equal(loop.state_posteriors(scores), bigram_loop.state_posteriors(scores))
-    calls = []
-
-    def cancel():
-        calls.append(1)
-        if len(calls) == 2:
-            raise Cancelled()
-
-    with pytest.raises(Cancelled):
-        loop.posteriors(np.zeros((500, 126), dtype=np.int32), cancel)
+    assert not np.array_equal(loop.posteriors(scores), bigram_loop.posteriors(scores))
 
 
 def test_the_quiet_around_a_piece_is_silence_and_only_its_inside_is_decoded(phones, loops):
