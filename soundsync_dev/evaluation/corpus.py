@@ -76,6 +76,76 @@ HARVARD_TUNING = (
 
 TUNING_VOICES = ("en-us+m1", "en-us+f3", "en-us+m7")
 
+# A third set, for training the lips-closed classifier only (``train_closures``): never
+# used to choose a setting, never scored.  60 sentences in neither set above (the
+# first 25 Harvard sentences, the other 35 written for it, with more P, B and M than
+# the Harvard lists have: the training weights each voice's closed frames back to the
+# tuning set's share), each spoken by six espeak-ng variants in neither voice set
+# above, three of them female (the benchmark's en-us+f2 missed the most closures).
+TRAINING_SENTENCES = (
+    "Cars and busses stalled in snow drifts.",
+    "The set of china hit the floor with a crash.",
+    "This is a grand season for hikes on the road.",
+    "The dune rose from the edge of the water.",
+    "Those words were the cue for the actor to leave.",
+    "A yacht slid around the point into the bay.",
+    "The two met while playing on the sand.",
+    "The ink stain dried on the finished page.",
+    "The walled town was seized without a fight.",
+    "The lease ran out in sixteen weeks.",
+    "A tame squirrel makes a nice pet.",
+    "The horn of the car woke the sleeping cop.",
+    "The heart beat strongly and with firm strokes.",
+    "The pearl was worn in a thin silver ring.",
+    "The fruit peel was cut in thick slices.",
+    "The Navy attacked the big task force.",
+    "See the cat glaring at the scared mouse.",
+    "There are more than two factors here.",
+    "The hat brim was wide and too droopy.",
+    "The lawyer tried to lose his case.",
+    "The sky that morning was clear and bright blue.",
+    "Torn scraps littered the stone floor.",
+    "Sunday is the best part of the week.",
+    "Add the sum to the product of these three.",
+    "The first part of the plan needs changing.",
+    "A bent pin makes a poor hook for a big fish.",
+    "My mother baked a plum pie for the picnic.",
+    "The puppy jumped up to bite the rubber ball.",
+    "Bring the empty box back to the shop by noon.",
+    "The baby slept in a warm blanket by the lamp.",
+    "Paint the map on the wall above the bench.",
+    "The bump in the path made the bike wobble.",
+    "We met a mob of people at the bus stop.",
+    "Peel the apple and drop the pips in the bin.",
+    "The moon rose above the pines at midnight.",
+    "Maybe the mayor will speak at the meeting.",
+    "The bishop blessed the boats in the harbour.",
+    "Put the pepper back beside the bread.",
+    "Most members paid before the match began.",
+    "The bees buzzed past the broken pump.",
+    "A brave man swam across the deep bay.",
+    "The campers built a fire by the lake.",
+    "He kept the spare key beneath a blue pot.",
+    "Mix the butter and the brown sugar slowly.",
+    "The number on the map pointed to the temple.",
+    "Please bring me the big lamp from the porch.",
+    "The robin hopped about the damp lawn.",
+    "Bob dropped the pen and picked up a pebble.",
+    "The prisoner begged for a bite of plain bread.",
+    "Some people prefer maple syrup on pancakes.",
+    "The drummer played a simple beat for the band.",
+    "A bumpy ride made the passengers grumble.",
+    "The plumber fixed the pipe above the bathtub.",
+    "Mimi bought a bamboo umbrella in the market.",
+    "The wind blew the papers off my table.",
+    "Keep the window open while the soup simmers.",
+    "The team was proud of the perfect game.",
+    "Bears sleep through most of the bitter months.",
+    "The spider spun a web between the posts.",
+    "Tom came home from the mountains in May.",
+)
+TRAINING_VOICES = ("en-us+f1", "en-us+f4", "en-us+f5", "en-us+m2", "en-us+m4", "en-us+m5")
+
 # Festival's voices (all three installed by the Debian packages): two diphone voices and
 # the HTS voice built from recordings.  Festival has no more English voices here, so its
 # tuning set keeps the voices and changes the sentences (Harvard lists 3-5).
@@ -89,7 +159,15 @@ FLITE_VOICES = ("kal16", "awb", "rms", "slt")
 
 # family -> corpus -> (sentences, voices); sentence i is spoken by voice i mod len(voices).
 FAMILIES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
-    "espeak": {"benchmark": (HARVARD, VOICES), "tuning": (HARVARD_TUNING, TUNING_VOICES)},
+    "espeak": {
+        "benchmark": (HARVARD, VOICES),
+        "tuning": (HARVARD_TUNING, TUNING_VOICES),
+        # every sentence in every voice: sentence i // 6 in voice i % 6
+        "training": (
+            tuple(t for t in TRAINING_SENTENCES for _ in TRAINING_VOICES),
+            TRAINING_VOICES,
+        ),
+    },
     "festival": {
         "benchmark": (HARVARD, FESTIVAL_VOICES),
         "tuning": (HARVARD_TUNING, FESTIVAL_VOICES),
@@ -112,15 +190,30 @@ def corpus_of(family: str, corpus: str) -> tuple[tuple[str, ...], tuple[str, ...
     return FAMILIES[family][corpus]
 
 
+def _espeak_corpus(texts: tuple[str, ...], voices: tuple[str, ...]) -> list:
+    from .espeak import synthesize
+
+    return [synthesize(t, voice=voices[i % len(voices)]) for i, t in enumerate(texts)]
+
+
 def speak(family: str, corpus: str = "benchmark", sentences: int | None = None) -> list:
     """The ``Utterance`` of each sentence of ``family``'s ``corpus`` (the first
-    ``sentences`` of them), each with the voice the corpus gives it; in sentence order."""
+    ``sentences`` of them), each with the voice the corpus gives it; in sentence order.
+
+    An espeak-ng corpus is spoken in a process of its own: libespeak-ng's output
+    drifts with what its process spoke before (the same sentence and voice give
+    other samples after other sentences; neither ``srand`` nor ending and starting
+    the library again resets it), so a corpus spoken here would depend on what
+    this process had spoken."""
     texts, voices = corpus_of(family, corpus)
     texts = texts[:sentences] if sentences is not None else texts
     if family == "espeak":
-        from .espeak import synthesize
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
 
-        return [synthesize(t, voice=voices[i % len(voices)]) for i, t in enumerate(texts)]
+        spawn = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(1, mp_context=spawn) as apart:
+            return apart.submit(_espeak_corpus, tuple(texts), tuple(voices)).result()
     if family == "flite":
         from .flite import synthesize_many
     else:

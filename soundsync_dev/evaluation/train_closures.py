@@ -1,18 +1,24 @@
-"""Train the phoneme recognizer's lips-closed classifier on the tuning corpora.
+"""Train the phoneme recognizer's lips-closed classifier on the tuning and training corpora.
 
     python -m soundsync_dev.evaluation.train_closures [--check]
 
-Data: the tuning corpora only (espeak-ng voices en-us+m1, en-us+f3, en-us+m7
-and Festival's kal, ked and slt-HTS voices on Harvard lists 3-5); never the
-benchmark sentences, never the held-out Flite family.  Each 10 ms frame of each
-piece is labelled closed when the truth has a P, B or M there; its features are
-``lip_closure.frame_features`` (over the posteriors the recognizer computes with its
-default settings, ``spread`` included: retrain after changing them).  The model is a network of 16 tanh units and
-a logistic output, fitted by L-BFGS from a fixed seed (deterministic) with L2
-weight decay, each voice's frames weighted equally.  Its strength and the decision's settings were chosen by leave-one-
-voice-out cross-validation over the six tuning voices (each voice's frames
-scored by a model trained on the other five; ``cross_validate``), then one model
-is trained on all six and written to ``soundsync_tui/recognizers/lip_closure.npz``.
+Data: the tuning corpora (espeak-ng voices en-us+m1, en-us+f3, en-us+m7 and
+Festival's kal, ked and slt-HTS voices on Harvard lists 3-5) and the espeak
+family's training corpus (``corpus.TRAINING_SENTENCES`` in six other espeak-ng
+variants); never the benchmark sentences or voices, never the held-out Flite
+family.  Each 10 ms frame of each piece is labelled closed when the truth has a
+P, B or M there; its features are ``lip_closure.frame_features`` (over the
+posteriors the recognizer computes with its default settings, ``spread``
+included: retrain after changing them).  The model is a network of 16 tanh units
+and a logistic output, fitted by L-BFGS from a fixed seed (deterministic) with L2
+weight decay.  Weights (:func:`frame_weights`): each family weighs the same in
+all, each voice the same within its family, and each voice's closed frames are
+weighted to its family's share of closed frames in the tuning corpus (the
+training sentences have more bilabials).  The weight decay and the decision's
+``closure_rise`` were chosen by leave-one-voice-out cross-validation over the
+six tuning voices (each scored by a model trained on everything but that voice:
+:func:`cross_validate`; bench/RESULTS.md, session 11), then one model is trained
+on all of it and written to ``soundsync_tui/recognizers/lip_closure.npz``.
 ``--check`` trains again and fails if the result differs from the stored file.
 """
 
@@ -28,15 +34,17 @@ from soundsync_tui.recognizers.lip_closure import MODEL_FILE, ClosureModel, fram
 from .closure_cache import evidence, phone_names, times_of, truth_labels
 
 TUNING = (("espeak", "tuning"), ("festival", "tuning"))
-L2 = 30.0  # weight decay, chosen by cross-validation (see bench/RESULTS.md)
+TRAINING = (("espeak", "training"),)  # for the classifier only: no setting is chosen on it
+L2 = 100.0  # weight decay, chosen by cross-validation (see bench/RESULTS.md, session 11)
 UNITS = 16  # hidden units, chosen likewise
 
 
-def dataset(items) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(features, closed, voice index)`` of every 10 ms frame inside the truth."""
+def dataset(items, voices=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(features, closed, voice index)`` of every 10 ms frame inside the truth;
+    the index into ``voices`` (default: the items' voices in order of appearance)."""
     names = phone_names()
     xs, ys, vs = [], [], []
-    voices = list(dict.fromkeys(it.voice for it in items))
+    voices = list(dict.fromkeys(it.voice for it in items)) if voices is None else voices
     for it in items:
         for piece in it.pieces:
             x = frame_features(piece.cepstra, piece.post, names)
@@ -89,39 +97,77 @@ def fit(
     return ClosureModel(mean, scale, w1, b1, w2, b2)
 
 
-def voice_weights(voice: np.ndarray) -> np.ndarray:
-    """Each voice's frames weigh as much in all as any other voice's."""
-    counts = np.bincount(voice)
-    return (len(voice) / (len(counts) * counts))[voice]
+def family_of(voice: str) -> str:
+    return "espeak" if voice.startswith("en") else "festival"
+
+
+def frame_weights(voice, closed, tuning, voices) -> np.ndarray:
+    """Per frame: each family weighs the same in all and each voice (an index into
+    ``voices``) the same within its family; each voice's closed frames are weighted
+    to its family's share of closed frames among the ``tuning`` frames (the
+    training corpus's sentences have more P, B and M than speech has)."""
+    weight = np.empty(len(voice))
+    family = np.array([family_of(voices[i]) for i in voice])
+    families = np.unique(family)
+    for f in families:
+        in_f = family == f
+        share = closed[in_f & tuning].mean()
+        for v in np.unique(voice[in_f]):
+            m = voice == v
+            p = closed[m].mean()
+            weight[m] = len(voice) / (len(families) * len(np.unique(voice[in_f])) * m.sum())
+            weight[m & (closed == 1)] *= share / p
+            weight[m & (closed == 0)] *= (1 - share) / (1 - p)
+    return weight
 
 
 def tuning_items() -> list:
     return [it for family, corpus in TUNING for it in evidence(family, corpus)]
 
 
+def training_items() -> list:
+    return [it for family, corpus in TRAINING for it in evidence(family, corpus)]
+
+
+def _data(tuning: list, extra: list):
+    """``(features, closed, voice index, whether a tuning frame, voices)``."""
+    voices = list(dict.fromkeys(it.voice for it in tuning + extra))
+    parts = [dataset(items, voices) for items in (tuning, extra) if items]
+    x, y, v = (np.concatenate([p[i] for p in parts]) for i in range(3))
+    n = len(parts[0][1]) if tuning else 0
+    return x, y, v, np.arange(len(y)) < n, voices
+
+
 def train(l2: float = L2, units: int = UNITS) -> ClosureModel:
-    x, y, v = dataset(tuning_items())
-    return fit(x, y, voice_weights(v), l2, units)
+    x, y, v, tuning, voices = _data(tuning_items(), training_items())
+    return fit(x, y, frame_weights(v, y, tuning, voices), l2, units)
 
 
-def cross_validate(items, l2: float = L2, units: int = UNITS) -> dict:
+def lovo_models(items, extra=None, l2: float = L2, units: int = UNITS) -> dict:
+    """``voice ->`` the classifier trained on everything but that voice's frames, for
+    each voice of ``items`` (the tuning corpora's); ``extra``: frames always given
+    (default: the training corpus)."""
+    extra = training_items() if extra is None else extra
+    x, y, v, tuning, voices = _data(items, extra)
+    models = {}
+    for voice in dict.fromkeys(it.voice for it in items):
+        keep = v != voices.index(voice)
+        weight = frame_weights(v[keep], y[keep], tuning[keep], voices)
+        models[voice] = fit(x[keep], y[keep], weight, l2, units)
+    return models
+
+
+def cross_validate(items, extra=None, l2: float = L2, units: int = UNITS) -> dict:
     """Leave one voice out: ``id(piece) -> probabilities`` for every piece of
-    ``items``, each from a model trained on the other voices' frames."""
+    ``items``, each from a model trained on the other voices' frames (and
+    ``extra``'s, as :func:`lovo_models`)."""
     names = phone_names()
-    x, y, v = dataset(items)
-    voices = list(dict.fromkeys(it.voice for it in items))
-    out = {}
-    for k, voice in enumerate(voices):
-        keep = v != k
-        weight = voice_weights(np.unique(v[keep], return_inverse=True)[1])
-        model = fit(x[keep], y[keep], weight, l2, units)
-        for it in items:
-            if it.voice == voice:
-                for piece in it.pieces:
-                    out[id(piece)] = model.probability(
-                        frame_features(piece.cepstra, piece.post, names)
-                    )
-    return out
+    models = lovo_models(items, extra, l2, units)
+    return {
+        id(piece): models[it.voice].probability(frame_features(piece.cepstra, piece.post, names))
+        for it in items
+        for piece in it.pieces
+    }
 
 
 def main() -> None:

@@ -17,10 +17,9 @@ from soundsync_tui.recognizers.phone_loop import LoopSettings
 from soundsync_tui.recognizers.shape_posteriors import closure_peaks, frame_posteriors
 from soundsync_tui.recognizers.speech import shapes_from_frames
 
-from . import replay
+from . import replay, train_closures
 from .closure_cache import CACHE, code_version, phone_names, times_of
 from .closure_cache import SETTINGS as SETTINGS_NOW
-from .train_closures import dataset, fit, voice_weights
 
 # (acoustic scale, language weight, insertion bonus, adaptation prior, adaptation
 # passes, acoustic scale of the adaptation pass); today's first
@@ -43,18 +42,12 @@ SETTINGS = (
 
 
 def lovo_models(items) -> dict:
-    """``voice ->`` the lips-closed classifier trained on the other voices."""
+    """``voice ->`` the lips-closed classifier trained on the other voices (and the
+    training corpus: ``train_closures.lovo_models``), cached."""
     path = CACHE / f"lovo_models_spread{float(SETTINGS_NOW['spread']):g}_{code_version()}.pkl"
     if path.exists():
         return pickle.loads(path.read_bytes())
-    x, y, v = dataset(items)
-    voices = list(dict.fromkeys(it.voice for it in items))
-    models = {}
-    for k, voice in enumerate(voices):
-        keep = v != k
-        models[voice] = fit(
-            x[keep], y[keep], voice_weights(np.unique(v[keep], return_inverse=True)[1])
-        )
+    models = train_closures.lovo_models(items)
     path.write_bytes(pickle.dumps(models))
     return models
 

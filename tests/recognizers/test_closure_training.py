@@ -1,0 +1,64 @@
+"""The lips-closed classifier's training data (issue #14, closures): the espeak
+family's training corpus is kept apart from the benchmark and the tuning set, and
+the frames are weighted so no family, voice or bilabial-rich sentence outweighs."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from soundsync_dev.evaluation.corpus import FAMILIES, HARVARD, HARVARD_TUNING, voice_of
+from soundsync_dev.evaluation.train_closures import frame_weights
+
+
+def _words(sentence: str) -> str:
+    return re.sub(r"[^a-z ]", "", sentence.lower())
+
+
+def test_the_training_corpus_shares_no_sentence_or_voice_with_the_scored_sets():
+    texts, voices = FAMILIES["espeak"]["training"]
+    scored = {_words(t) for t in HARVARD + HARVARD_TUNING}
+    assert not {_words(t) for t in texts} & scored
+    used = {
+        v for f in FAMILIES for c, (_, vs) in FAMILIES[f].items() if c != "training" for v in vs
+    }
+    assert not set(voices) & used
+    assert set(FAMILIES["espeak"]) == {"benchmark", "tuning", "training"}
+    # every sentence is spoken by every voice
+    assert len(texts) == 60 * len(voices) and len(set(texts)) == 60
+    said = {(texts[i], voice_of("espeak", "training", i)) for i in range(len(texts))}
+    assert len(said) == len(texts)
+
+
+def test_families_voices_and_the_closed_share_are_weighted_even():
+    voices = ["en-us+m1", "en-us+f1", "en-us+f4", "kal_diphone", "ked_diphone"]
+    rng = np.random.default_rng(1)
+    voice = np.repeat([0, 1, 2, 3, 4], [100, 300, 500, 200, 50])
+    closed = np.concatenate(
+        [rng.random(100) < 0.05, rng.random(300) < 0.2, rng.random(500) < 0.3]
+        + [rng.random(200) < 0.04, rng.random(50) < 0.1]
+    ).astype(float)
+    tuning = np.isin(voice, [0, 3, 4])  # the espeak f voices are training frames
+    w = frame_weights(voice, closed, tuning, voices)
+    espeak, festival = voice <= 2, voice >= 3
+    assert np.isclose(w[espeak].sum(), w[festival].sum())
+    assert np.isclose(w.sum(), len(w))
+    for v, family in ((0, espeak), (1, espeak), (2, espeak), (3, festival), (4, festival)):
+        m = voice == v
+        assert np.isclose(w[m].sum(), w[family].sum() / (3 if v <= 2 else 2))
+        share = closed[family & tuning].mean()  # the family's tuning frames' share
+        assert np.isclose((w[m] * closed[m]).sum() / w[m].sum(), share)
+
+
+def test_an_espeak_corpus_does_not_depend_on_what_the_process_spoke_before():
+    from soundsync_dev.evaluation.corpus import speak
+    from soundsync_dev.evaluation.espeak import synthesize
+
+    first = speak("espeak", "benchmark", sentences=3)
+    # libespeak-ng's output in this process drifts with what it has spoken, but a
+    # corpus is spoken apart, so it is the same whatever came first
+    synthesize(first[2].text, voice="en-us+f4")
+    second = speak("espeak", "benchmark", sentences=3)
+    for a, b in zip(first, second, strict=True):
+        assert a.samples.tobytes() == b.samples.tobytes() and a.phonemes == b.phonemes
