@@ -27,7 +27,7 @@ from .scoring import Score, bilabial_closures, change_rates, score_matches
 
 DEFAULTS = {
     **SETTINGS,
-    "closure_rise": 0.2,
+    "closure_rise": 0.25,
     "closure_classifier": "on",
     "neighbours": NEIGHBOURS,
     "min_hold": 1,

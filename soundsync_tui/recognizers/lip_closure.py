@@ -11,7 +11,8 @@ stop's closure is a quiet gap before a burst, a nasal murmur sits between two
 vowels).  A small network over them (16 ``tanh`` units, a logistic output) gives
 the probability that the lips are closed.  Its weights are a small data file in the package
 (``lip_closure.npz``), trained by ``soundsync_dev/evaluation/train_closures.py``
-on the tuning corpora only.
+on the tuning corpora and the espeak family's training corpus (six more espeak-ng
+voices), never on the benchmark's sentences or voices.
 """
 
 from __future__ import annotations

@@ -15,6 +15,7 @@ from soundsync_tui.recognizers.lip_closure import (
     load,
 )
 from soundsync_tui.recognizers.phone_loop import LoopSettings
+from soundsync_tui.recognizers.registry import Registry
 from soundsync_tui.recognizers.shape_posteriors import closure_peaks
 
 DEMO = lip_closure.Path(phoneme.__file__).parent.parent / "demo" / "frog" / "sound" / "frog.wav"
@@ -64,15 +65,19 @@ def test_features_and_probabilities_are_deterministic(demo_piece):
 
 def test_the_classifier_hears_the_bb_of_ribbit(demo_piece):
     """In "Ribbit" the bilabial posterior rises to only 0.2 at the "bb" (0.19-0.27
-    s); the classifier is surer there, and sure the "i" before it is open."""
+    s); the classifier is surer there, and sure the "i" before it is open (its
+    first frames, after the R's rounded lips, at most a quarter as sure)."""
     cep, post, times, names = demo_piece
     p = closed_probability(cep, post, names)
     bb = (times > 0.18) & (times < 0.28)
     vowel = (times > 0.08) & (times < 0.18)
     assert p[bb].max() >= 0.3
-    assert p[vowel].max() <= 0.05
-    # averaged with the posterior, the closure rule finds a peak at the bb's frames
-    frames = closure_peaks(post, names, times, 24, 100, 0.2, p)
+    assert p[vowel & (times > 0.1)].max() <= 0.05
+    assert p[vowel].max() <= p[bb].max() / 4
+    # averaged with the posterior, the closure rule (at its default rise) finds a
+    # peak at the bb's frames
+    rise = float(Registry().load("phoneme").spec.defaults()["closure_rise"])
+    frames = closure_peaks(post, names, times, 24, 100, rise, p)
     assert any(4 <= f <= 6 for f in frames)
 
 
