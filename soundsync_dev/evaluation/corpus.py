@@ -196,24 +196,31 @@ def _espeak_corpus(texts: tuple[str, ...], voices: tuple[str, ...]) -> list:
     return [synthesize(t, voice=voices[i % len(voices)]) for i, t in enumerate(texts)]
 
 
+def speak_apart(texts, voices) -> list:
+    """espeak-ng's ``Utterance`` of each of ``texts`` (sentence ``i`` in voice
+    ``i mod len(voices)``), spoken in a process of its own: libespeak-ng keeps
+    some of its voice generator's state from one sentence to the next in its
+    process (its pitch flutter's place, its gain), so the same sentence gives
+    other samples after other sentences, and neither ``srand`` nor ending and
+    starting the library again resets it.  Spoken apart, the same texts always
+    give the same samples, whatever the calling process spoke before."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    spawn = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(1, mp_context=spawn) as apart:
+        return apart.submit(_espeak_corpus, tuple(texts), tuple(voices)).result()
+
+
 def speak(family: str, corpus: str = "benchmark", sentences: int | None = None) -> list:
     """The ``Utterance`` of each sentence of ``family``'s ``corpus`` (the first
     ``sentences`` of them), each with the voice the corpus gives it; in sentence order.
-
-    An espeak-ng corpus is spoken in a process of its own: libespeak-ng's output
-    drifts with what its process spoke before (the same sentence and voice give
-    other samples after other sentences; neither ``srand`` nor ending and starting
-    the library again resets it), so a corpus spoken here would depend on what
-    this process had spoken."""
+    An espeak-ng corpus is spoken apart (:func:`speak_apart`), so it does not
+    depend on what this process spoke before."""
     texts, voices = corpus_of(family, corpus)
     texts = texts[:sentences] if sentences is not None else texts
     if family == "espeak":
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
-        spawn = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(1, mp_context=spawn) as apart:
-            return apart.submit(_espeak_corpus, tuple(texts), tuple(voices)).result()
+        return speak_apart(texts, voices)
     if family == "flite":
         from .flite import synthesize_many
     else:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.corpus import speak_apart
 from soundsync_tui.recognizers import dialog, forced_alignment, sphinx, state_align
 from soundsync_tui.recognizers.text import words_of
 
@@ -21,8 +21,9 @@ LINES = [
 @pytest.fixture(scope="module")
 def aligned():
     out = []
-    for text, voice in LINES:
-        u = synthesize(text, voice=voice)
+    # spoken apart: in this process the samples would depend on what it spoke before
+    spoken = speak_apart([t for t, _ in LINES], [v for _, v in LINES])
+    for (text, _voice), u in zip(LINES, spoken, strict=True):
         known, _ = dialog.dictionary_words(words_of(text))
         words = [spoken for _, spoken in known]
         pcm = sphinx.prepare(u.samples, u.rate)
