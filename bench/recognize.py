@@ -206,6 +206,8 @@ def main() -> None:
         help="rounds of the batch timing; the medians are the figures (bench/batch.py --repeat)",
     )
     args = parser.parse_args()
+    if args.batch_repeat < 1:
+        parser.error("--batch-repeat must be at least 1 (--batch-lines 0 skips the batch)")
     fps = args.fps
     if args.families is None:
         families = [f for f in FAMILIES if args.corpus in FAMILIES[f]]
