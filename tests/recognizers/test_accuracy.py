@@ -5,7 +5,7 @@ bench/RESULTS.md for the figures on the larger corpus)."""
 
 import pytest
 
-from soundsync_dev.evaluation.corpus import HARVARD, VOICES
+from soundsync_dev.evaluation.corpus import HARVARD, VOICES, speak_apart
 from soundsync_dev.evaluation.espeak import synthesize
 from soundsync_dev.evaluation.scoring import Score, bilabial_closures, score_matches
 from soundsync_tui.recognizers.registry import Registry
@@ -16,7 +16,7 @@ FPS = 24
 @pytest.fixture(scope="module")
 def corpus():
     picks = (1, 4, 10, 16)
-    return [synthesize(HARVARD[i], voice=VOICES[n % len(VOICES)]) for n, i in enumerate(picks)]
+    return speak_apart([HARVARD[i] for i in picks], VOICES)  # whatever ran before
 
 
 def run(name, utts, settings=None, shape_set="rhubarb", text=lambda u: u.text):

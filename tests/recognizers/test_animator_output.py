@@ -130,21 +130,22 @@ CLOSURE_SENTENCES = (0, 5, 14, 22, 24)
 
 def test_phoneme_closes_the_lips_on_espeak_bilabials_it_does_not_recognise():
     """Regression floor (bench/RESULTS.md has the figures on the corpora): phoneme
-    shows 9 of the 14 bilabials (11 in session 5), 5 with its closure detection off
-    (``closure_rise`` above 1: only where a P, B or M is the most probable shape)."""
-    from soundsync_dev.evaluation.corpus import HARVARD, VOICES
+    shows 12 of the 14 bilabials (session 11's classifier; 9 before it, 11 in session
+    5), 6 with its closure detection off (``closure_rise`` above 1: only where a P, B
+    or M is the most probable shape).  The sentences are spoken apart, so the same
+    samples whatever ran before."""
+    from soundsync_dev.evaluation.corpus import HARVARD, VOICES, speak_apart
     from soundsync_dev.evaluation.scoring import bilabial_closures
 
     rec = Registry().load("phoneme")
     shown = off = total = 0
-    for n, i in enumerate(CLOSURE_SENTENCES):
-        utt = synthesize(HARVARD[i], voice=VOICES[n % len(VOICES)])
+    for utt in speak_apart([HARVARD[i] for i in CLOSURE_SENTENCES], VOICES):
         got, here = bilabial_closures(utt, rec.recognize(utt.samples, utt.rate, 24), 24)
         shown, total = shown + got, total + here
         plain = rec.recognize(utt.samples, utt.rate, 24, {"closure_rise": 1.01})
         off += bilabial_closures(utt, plain, 24)[0]
     assert total == 14
-    assert shown >= 8
+    assert shown >= 10
     assert shown >= off + 3
 
 

@@ -6,8 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from soundsync_dev.evaluation.corpus import HARVARD, HARVARD_TUNING
-from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.corpus import HARVARD, HARVARD_TUNING, speak_apart
 from soundsync_tui.recognizers import dialog, forced_alignment, sphinx
 from soundsync_tui.recognizers.registry import Registry
 
@@ -18,7 +17,7 @@ VOICES = ("en-us", "en-us+f3", "en", "en-us+m3")
 @pytest.fixture(scope="module")
 def lines():
     texts = [HARVARD[i] for i in (0, 7, 13)] + [HARVARD_TUNING[i] for i in (2, 9, 14)]
-    return [synthesize(t, voice=VOICES[n % len(VOICES)]) for n, t in enumerate(texts)]
+    return speak_apart(texts, VOICES)  # the same samples whatever ran before
 
 
 def garbled(text: str) -> str:
