@@ -18,7 +18,7 @@ import numpy as np
 
 from soundsync_tui.model.timing import frames_in
 from soundsync_tui.recognizers.lip_closure import closed_probability
-from soundsync_tui.recognizers.phoneme import NEIGHBOURS, decided_frames
+from soundsync_tui.recognizers.phoneme import CLOSURE_RISE, NEIGHBOURS, decided_frames
 from soundsync_tui.recognizers.shape_posteriors import closure_peaks, frame_posteriors
 from soundsync_tui.recognizers.speech import shapes_from_frames
 
@@ -27,7 +27,7 @@ from .scoring import Score, bilabial_closures, change_rates, score_matches
 
 DEFAULTS = {
     **SETTINGS,
-    "closure_rise": 0.25,
+    "closure_rise": CLOSURE_RISE,
     "closure_classifier": "on",
     "neighbours": NEIGHBOURS,
     "min_hold": 1,

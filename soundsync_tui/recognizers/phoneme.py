@@ -94,7 +94,7 @@ def _scorer() -> Scorer:
     return scorer_for(sphinx.model_dir())
 
 
-CLOSURE_RISE = 0.2  # the setting's default (chosen on the tuning corpus)
+CLOSURE_RISE = 0.25  # the setting's default (chosen on the tuning corpora, bench/RESULTS.md)
 NEIGHBOURS = 0.4  # the setting's default (chosen on the tuning corpus, bench/RESULTS.md)
 SPREAD = 0.625  # the setting's default (chosen likewise)
 ADAPTATION_PRIOR = 75.0  # frames' worth of evidence that the voice needs no transform

@@ -76,17 +76,17 @@ def test_the_classifier_hears_the_bb_of_ribbit(demo_piece):
     assert p[vowel].max() <= p[bb].max() / 4
     # averaged with the posterior, the closure rule (at its default rise) finds a
     # peak at the bb's frames
-    rise = float(Registry().load("phoneme").spec.defaults()["closure_rise"])
-    frames = closure_peaks(post, names, times, 24, 100, rise, p)
+    frames = closure_peaks(post, names, times, 24, 100, phoneme.CLOSURE_RISE, p)
     assert any(4 <= f <= 6 for f in frames)
 
 
 def test_the_classifier_is_a_setting_on_by_default():
     from soundsync_dev.evaluation.espeak import synthesize
-    from soundsync_tui.recognizers.registry import Registry
 
     rec = Registry().load("phoneme")
     assert rec.spec.resolve({})["closure_classifier"] == "on"
+    # the module's default is the setting's (used where a caller gives no value)
+    assert rec.spec.resolve({})["closure_rise"] == phoneme.CLOSURE_RISE == 0.25
     u = synthesize("Bob paid.")
     on = rec.recognize(u.samples, u.rate, 24)
     assert on == rec.recognize(u.samples, u.rate, 24, {"closure_classifier": "on"})
