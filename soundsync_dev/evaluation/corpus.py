@@ -179,6 +179,14 @@ FAMILIES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
 HELD_OUT = ("flite",)
 
 
+def family_of(voice: str) -> str:
+    """The family whose corpora ``voice`` speaks in (``ValueError`` if none)."""
+    for family, corpora in FAMILIES.items():
+        if any(voice in voices for _, voices in corpora.values()):
+            return family
+    raise ValueError(f"{voice!r} speaks in no corpus")
+
+
 def corpus_of(family: str, corpus: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """``(sentences, voices)`` of ``family``'s ``corpus``; ``ValueError`` for a family
     that has no such corpus (a held-out family has no tuning corpus)."""

@@ -32,6 +32,7 @@ import numpy as np
 from soundsync_tui.recognizers.lip_closure import MODEL_FILE, ClosureModel, frame_features
 
 from .closure_cache import evidence, phone_names, times_of, truth_labels
+from .corpus import family_of
 
 TUNING = (("espeak", "tuning"), ("festival", "tuning"))
 TRAINING = (("espeak", "training"),)  # for the classifier only: no setting is chosen on it
@@ -95,10 +96,6 @@ def fit(
     theta = minimize(loss, start, jac=True, method="L-BFGS-B", options={"maxiter": 200}).x
     w1, b1, w2, b2 = unpack(theta)
     return ClosureModel(mean, scale, w1, b1, w2, b2)
-
-
-def family_of(voice: str) -> str:
-    return "espeak" if voice.startswith("en") else "festival"
 
 
 def frame_weights(voice, closed, tuning, voices) -> np.ndarray:

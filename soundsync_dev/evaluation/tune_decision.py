@@ -33,15 +33,12 @@ from soundsync_tui.recognizers.shape_posteriors import most_probable
 
 from . import replay
 from .closure_cache import SETTINGS, evidence
+from .corpus import family_of
 from .scoring import Score
 
 FAMILIES = ("espeak", "festival")
 EXACT_SLACK = 0.015  # the selection rule: exact accuracy at most this below the share 0's
 GRID = tuple(round(0.1 * k, 1) for k in range(11))
-
-
-def family_of(voice: str) -> str:
-    return "espeak" if voice.startswith("en-us") else "festival"
 
 
 def tuning(spread: float = SETTINGS["spread"]):

@@ -7,8 +7,9 @@ from __future__ import annotations
 import re
 
 import numpy as np
+import pytest
 
-from soundsync_dev.evaluation.corpus import FAMILIES, HARVARD, HARVARD_TUNING, voice_of
+from soundsync_dev.evaluation.corpus import FAMILIES, HARVARD, HARVARD_TUNING, family_of, voice_of
 from soundsync_dev.evaluation.train_closures import frame_weights
 
 
@@ -25,6 +26,9 @@ def test_the_training_corpus_shares_no_sentence_or_voice_with_the_scored_sets():
     }
     assert not set(voices) & used
     assert set(FAMILIES["espeak"]) == {"benchmark", "tuning", "training"}
+    assert {family_of(v) for v in voices} == {"espeak"} and family_of("awb") == "flite"
+    with pytest.raises(ValueError, match="no corpus"):
+        family_of("en-us+nosuchvoice")
     # every sentence is spoken by every voice
     assert len(texts) == 60 * len(voices) and len(set(texts)) == 60
     said = {(texts[i], voice_of("espeak", "training", i)) for i in range(len(texts))}
