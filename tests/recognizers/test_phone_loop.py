@@ -6,7 +6,6 @@ import struct
 
 import numpy as np
 import pytest
-from scipy.special import logsumexp
 
 from soundsync_tui.recognizers import sphinx, sphinx_model
 from soundsync_tui.recognizers.base import Cancelled
@@ -19,6 +18,7 @@ from soundsync_tui.recognizers.shape_posteriors import (
     with_closures,
 )
 from soundsync_tui.recognizers.shapes import RHUBARB_SHAPES
+from tests.recognizers import forward_backward
 
 
 def test_the_model_definition_lists_the_base_phones_with_their_senones(phones):
@@ -95,20 +95,8 @@ def test_a_cancelled_scoring_leaves_nothing_behind(hello):
 def _reference_posteriors(loop, scores):
     """Forward-backward in the log domain, state by state: the textbook recursion."""
     like = -scores[:, loop.columns].astype(float) * loop.scale
-    with np.errstate(divide="ignore"):
-        lt, ls, le = np.log(loop.trans), np.log(loop.start), np.log(loop.end)
-    t, n = like.shape
-    a = np.empty((t, n))
-    b = np.empty((t, n))
-    a[0] = ls + like[0]
-    for f in range(1, t):
-        a[f] = logsumexp(a[f - 1][:, None] + lt, axis=0) + like[f]
-    b[-1] = le
-    for f in range(t - 2, -1, -1):
-        b[f] = logsumexp(lt + (like[f + 1] + b[f + 1])[None, :], axis=1)
-    g = a + b
-    g = np.exp(g - logsumexp(g, axis=1, keepdims=True))
-    return g.reshape(t, -1, 3).sum(axis=2)
+    post = forward_backward.state_posteriors(loop.trans, loop.start, loop.end, like)
+    return post.reshape(len(like), -1, 3).sum(axis=2)
 
 
 def test_the_scaled_forward_backward_equals_the_log_domain_recursion(phones):

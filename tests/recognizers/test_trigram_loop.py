@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.special import logsumexp
 
 from soundsync_tui.recognizers import phoneme, sphinx, sphinx_model
 from soundsync_tui.recognizers.phone_loop import (
@@ -17,6 +16,7 @@ from soundsync_tui.recognizers.phone_loop import (
     bigram,
     trigram,
 )
+from tests.recognizers import forward_backward
 
 
 def test_the_trigram_depends_on_the_phone_two_back(phones):
@@ -63,19 +63,8 @@ def _reference(loop: TrigramLoop, scores: np.ndarray) -> np.ndarray:
     end = np.tile([0.0, 0.0, 1.0], k * k)
     like_b = -scores[:, loop.columns].astype(float) * loop.scale  # (frames, b * 3 + j)
     like = np.tile(like_b, (1, k))  # the same for every history a
-    with np.errstate(divide="ignore"):
-        lt, ls, le = np.log(trans), np.log(start), np.log(end)
-    t = len(scores)
-    fa, fb = np.empty((t, n)), np.empty((t, n))
-    fa[0] = ls + like[0]
-    for f in range(1, t):
-        fa[f] = logsumexp(fa[f - 1][:, None] + lt, axis=0) + like[f]
-    fb[-1] = le
-    for f in range(t - 2, -1, -1):
-        fb[f] = logsumexp(lt + (like[f + 1] + fb[f + 1])[None, :], axis=1)
-    g = fa + fb
-    g = np.exp(g - logsumexp(g, axis=1, keepdims=True))
-    return g.reshape(t, k, k, 3).sum(axis=(1, 3))
+    post = forward_backward.state_posteriors(trans, start, end, like)
+    return post.reshape(len(scores), k, k, 3).sum(axis=(1, 3))
 
 
 def test_the_forward_backward_equals_the_textbook_recursion(phones):
