@@ -140,9 +140,12 @@ def read_gaussians(path: Path) -> np.ndarray:
     return values.reshape(n_cb, n_feat, n_dens, widths[0]).astype(np.float64)
 
 
+@lru_cache(maxsize=2)
 def read_mixture_weights(path: Path) -> np.ndarray:
     """A PTM model's mixture weights (``sendump``): ``(streams, densities, senones)``
-    probabilities (stored as 8-bit negative logs in ``SCORE_UNIT`` steps)."""
+    probabilities (stored as 8-bit negative logs in ``SCORE_UNIT`` steps), read-only
+    and read once per process (the acoustic model's base senones and dialog's
+    phone placement both take theirs from it)."""
     data = path.read_bytes()
     at = 0
     features = 0
@@ -164,7 +167,9 @@ def read_mixture_weights(path: Path) -> np.ndarray:
     if clusters or not features or len(data) - at != features * n_dens * n_sen:
         raise RecognizerError(f"{path}: unexpected mixture-weight layout")
     codes = np.frombuffer(data, dtype=np.uint8, offset=at).reshape(features, n_dens, n_sen)
-    return np.exp(-SCORE_UNIT * codes.astype(np.float64))
+    weights = np.exp(-SCORE_UNIT * codes.astype(np.float64))
+    weights.flags.writeable = False
+    return weights
 
 
 def read_cepstra(path: Path, width: int = 13) -> np.ndarray:

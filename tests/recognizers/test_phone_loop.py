@@ -30,6 +30,19 @@ def test_the_model_definition_lists_the_base_phones_with_their_senones(phones):
     assert phones.tmat.tolist() == list(range(42))
 
 
+def test_the_mixture_weights_are_read_once_and_shared():
+    """The acoustic model's base senones and dialog's phone placement take their
+    weights from one read-only array (one read of ``sendump`` a process)."""
+    from pathlib import Path
+
+    folder = sphinx.model_dir()
+    weights = sphinx_model.read_mixture_weights(Path(folder) / "sendump")
+    assert np.shares_memory(sphinx_model.acoustic_model(folder).weights, weights)
+    assert not weights.flags.writeable
+    # each senone's weights: a distribution, less what the 8-bit logs round away
+    assert ((weights.sum(axis=1) > 0.9) & (weights.sum(axis=1) < 1.01)).all()
+
+
 def test_transition_matrices_are_left_to_right_probabilities():
     t = sphinx_model.transition_matrices(sphinx.model_dir())
     assert t.shape == (42, 3, 4)
