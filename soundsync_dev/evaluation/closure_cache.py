@@ -7,9 +7,10 @@ recognizer's own steps once per utterance (the default settings) and keeps, per
 piece, the offset, the cepstra and the phone posteriors; ``replay`` makes the
 recognizer's matches from them with a given decision, exactly as
 ``PhonemeRecognizer.run`` does.  The cache (``CACHE``, one file per corpus)
-is keyed by the recognizers' code (:func:`code_version`, a hash of the package's
-``recognizers`` sources and configs): a change there makes new files, so
-evidence made by older code (a phone loop since changed, say) is never replayed.
+is keyed by the code (:func:`code_version`, a hash of the package's
+``recognizers`` sources and configs and of the evaluation modules that make the
+evidence and the classifiers): a change there makes new files, so evidence made
+by older code (a phone loop since changed, a corpus since grown) is never replayed.
 """
 
 from __future__ import annotations
@@ -39,12 +40,19 @@ SETTINGS = {
 CACHE = Path("/tmp/soundsync_closures_cache")
 
 
+# the evaluation's own modules whose code decides what is cached: the corpora and
+# their synthesis (the evidence), the classifier's training (the LOVO caches)
+_MADE_BY = ("closure_cache.py", "corpus.py", "espeak.py", "festival.py", "train_closures.py")
+
+
 def code_version() -> str:
-    """A short hash of the recognizers' sources and configs: part of every cache
-    file's name."""
+    """A short hash of the recognizers' sources and configs and of the evaluation
+    modules that make what is cached (``_MADE_BY``): part of every cache file's name."""
     folder = Path(phoneme.__file__).parent
+    here = Path(__file__).parent
     digest = hashlib.sha1()
-    for path in sorted([*folder.glob("*.py"), *folder.glob("*.config")]):
+    paths = [*folder.glob("*.py"), *folder.glob("*.config")]
+    for path in sorted(paths) + [here / name for name in _MADE_BY]:
         digest.update(path.name.encode() + b"\0" + path.read_bytes())
     return digest.hexdigest()[:10]
 

@@ -70,8 +70,9 @@ def test_the_replay_from_cached_evidence_is_the_recognizer(hello):
     assert "en-us" in replay.summary(result)
 
 
-def test_the_evidence_cache_is_keyed_by_the_recognizers_code(tmp_path, monkeypatch):
-    """A cache made before a change to the recognizers is not replayed after it."""
+def test_the_evidence_cache_is_keyed_by_the_code_that_made_it(tmp_path, monkeypatch):
+    """A cache made before a change to the recognizers or to the evaluation modules
+    that make the evidence and the classifiers is not replayed after it."""
     from types import SimpleNamespace
 
     from soundsync_dev.evaluation import closure_cache
@@ -91,3 +92,12 @@ def test_the_evidence_cache_is_keyed_by_the_recognizers_code(tmp_path, monkeypat
     assert changed != first
     (tmp_path / "phone_loop.py").write_text("B = 2\n")
     assert closure_cache.code_version() not in (first, changed)
+    # and the evaluation's own modules that make the corpora and the classifiers
+    here = tmp_path / "evaluation"
+    here.mkdir()
+    for name in closure_cache._MADE_BY:
+        (here / name).write_text(f"# {name}\n")
+    monkeypatch.setattr(closure_cache, "__file__", str(here / "closure_cache.py"))
+    before = closure_cache.code_version()
+    (here / "corpus.py").write_text("SENTENCES = ('one more',)\n")
+    assert closure_cache.code_version() != before
