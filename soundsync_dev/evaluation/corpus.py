@@ -198,15 +198,16 @@ def corpus_of(family: str, corpus: str) -> tuple[tuple[str, ...], tuple[str, ...
     return FAMILIES[family][corpus]
 
 
-def _espeak_corpus(texts: tuple[str, ...], voices: tuple[str, ...]) -> list:
+def _espeak_corpus(texts: tuple[str, ...], voices: tuple[str, ...], options: dict) -> list:
     from .espeak import synthesize
 
-    return [synthesize(t, voice=voices[i % len(voices)]) for i, t in enumerate(texts)]
+    return [synthesize(t, voice=voices[i % len(voices)], **options) for i, t in enumerate(texts)]
 
 
-def speak_apart(texts, voices) -> list:
+def speak_apart(texts, voices, **options) -> list:
     """espeak-ng's ``Utterance`` of each of ``texts`` (sentence ``i`` in voice
-    ``i mod len(voices)``), spoken in a process of its own: libespeak-ng keeps
+    ``i mod len(voices)``; ``options``: ``synthesize``'s ``rate_wpm`` and ``pitch``),
+    spoken in a process of its own: libespeak-ng keeps
     some of its voice generator's state from one sentence to the next in its
     process (its pitch flutter's place, its gain), so the same sentence gives
     other samples after other sentences, and neither ``srand`` nor ending and
@@ -217,7 +218,13 @@ def speak_apart(texts, voices) -> list:
 
     spawn = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(1, mp_context=spawn) as apart:
-        return apart.submit(_espeak_corpus, tuple(texts), tuple(voices)).result()
+        return apart.submit(_espeak_corpus, tuple(texts), tuple(voices), options).result()
+
+
+def spoken(text: str, voice: str = "en-us", **options):
+    """espeak-ng's ``Utterance`` of ``text``, spoken apart (:func:`speak_apart`): the
+    same samples whatever this process spoke before (what a test should hear)."""
+    return speak_apart([text], [voice], **options)[0]
 
 
 def speak(family: str, corpus: str = "benchmark", sentences: int | None = None) -> list:

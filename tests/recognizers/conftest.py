@@ -1,6 +1,6 @@
 import pytest
 
-from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.corpus import spoken
 from soundsync_tui.model import parse_keyset
 
 KEYSET = """wire mywirefile 0
@@ -40,8 +40,9 @@ def phones():
 
 @pytest.fixture(scope="session")
 def hello():
-    """A short espeak-ng utterance with known phoneme timings (synthesised in memory)."""
-    return synthesize("Hello world, this is a test of the lip sync.")
+    """A short espeak-ng utterance with known phoneme timings (spoken apart: the same
+    samples whatever the suite ran before)."""
+    return spoken("Hello world, this is a test of the lip sync.")
 
 
 @pytest.fixture

@@ -5,8 +5,7 @@ bench/RESULTS.md for the figures on the larger corpus)."""
 
 import pytest
 
-from soundsync_dev.evaluation.corpus import HARVARD, VOICES, speak_apart
-from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.corpus import HARVARD, VOICES, speak_apart, spoken
 from soundsync_dev.evaluation.scoring import Score, bilabial_closures, score_matches
 from soundsync_tui.recognizers.registry import Registry
 
@@ -78,7 +77,7 @@ def test_dialog_marks_word_starts(corpus):
 
 
 def test_unknown_words_are_pronounced_from_their_spelling():
-    u = synthesize("Hello Zorbo, this is Kwazimu speaking.")
+    u = spoken("Hello Zorbo, this is Kwazimu speaking.")
     dialog = Registry().load("dialog")
     result = dialog.analyse(u.samples, u.rate, FPS, text=u.text)
     assert any("Zorbo" in n and "Kwazimu" in n and "spelling" in n for n in result.notes)
@@ -145,7 +144,7 @@ def test_long_sounds_are_cut_at_pauses_and_aligned_piece_by_piece(monkeypatch):
     from soundsync_tui.recognizers import dialog, phoneme, pieces
 
     text = " ".join(HARVARD[i] for i in (1, 4, 10))
-    u = synthesize(text)
+    u = spoken(text)
     trust = {"mismatch": "0"}
     whole = Registry().load("dialog").analyse(u.samples, u.rate, FPS, trust, text=text)
 

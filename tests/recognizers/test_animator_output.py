@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from soundsync_dev.evaluation.espeak import espeak_to_arpabet, synthesize
+from soundsync_dev.evaluation.corpus import spoken
+from soundsync_dev.evaluation.espeak import espeak_to_arpabet
 from soundsync_tui.model import Link
 from soundsync_tui.recognizers.apply import plan_events
 from soundsync_tui.recognizers.base import Match, Result
@@ -116,7 +117,7 @@ def closures_missed(utt, matches, fps):
 
 @pytest.mark.parametrize("text", ["Bob, map, pump.", "Ribbit. I am the frog, and I sing."])
 def test_dialog_shows_every_bilabial_of_espeak_speech(text):
-    utt = synthesize(text, voice="en", rate_wpm=150, pitch=30)
+    utt = spoken(text, "en", rate_wpm=150, pitch=30)
     bilabials = [p for p in utt.phonemes if espeak_to_arpabet(p.name) in ("P", "B", "M")]
     assert len(bilabials) >= 2
     fps = 24

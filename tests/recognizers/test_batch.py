@@ -11,7 +11,7 @@ from concurrent.futures import ProcessPoolExecutor
 import pytest
 import soundfile as sf
 
-from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.corpus import speak_apart
 from soundsync_tui.cli import main
 from soundsync_tui.recognizers import batch
 
@@ -28,8 +28,9 @@ DIALOG = [f"--link={t}=mouth.{t}" for t in "ABCDEFGHX"]
 def lines(tmp_path_factory):
     """Three short espeak-ng lines with their transcripts beside them."""
     folder = tmp_path_factory.mktemp("lines")
-    for stem, (text, voice) in LINES.items():
-        u = synthesize(text, voice=voice)
+    spoken = speak_apart([t for t, _ in LINES.values()], [v for _, v in LINES.values()])
+    for stem, u in zip(LINES, spoken, strict=True):
+        text = u.text
         sf.write(folder / f"{stem}.wav", u.samples, u.rate)
         (folder / f"{stem}.txt").write_text(text)
     return folder

@@ -5,8 +5,7 @@ import threading
 import numpy as np
 import pytest
 
-from soundsync_dev.evaluation.corpus import HARVARD
-from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.corpus import HARVARD, spoken
 from soundsync_tui.recognizers import forced_alignment, sphinx
 from soundsync_tui.recognizers.base import Cancelled
 from soundsync_tui.recognizers.dialog import ALIGN_OPTIONS, dictionary_words
@@ -18,7 +17,7 @@ from soundsync_tui.recognizers.text import words_of
 def long_line():
     """About 30 s of continuous speech (the recognizers cut it at pauses into pieces
     of up to 20 s; the decoder tests give it to PocketSphinx whole)."""
-    u = synthesize(" ".join(HARVARD[:10]))
+    u = spoken(" ".join(HARVARD[:10]))
     assert 25 < u.duration < 40
     return u
 

@@ -81,13 +81,13 @@ def test_the_classifier_hears_the_bb_of_ribbit(demo_piece):
 
 
 def test_the_classifier_is_a_setting_on_by_default():
-    from soundsync_dev.evaluation.espeak import synthesize
+    from soundsync_dev.evaluation.corpus import spoken
 
     rec = Registry().load("phoneme")
     assert rec.spec.resolve({})["closure_classifier"] == "on"
     # the module's default is the setting's (used where a caller gives no value)
     assert rec.spec.resolve({})["closure_rise"] == phoneme.CLOSURE_RISE == 0.25
-    u = synthesize("Bob paid.")
+    u = spoken("Bob paid.")
     on = rec.recognize(u.samples, u.rate, 24)
     assert on == rec.recognize(u.samples, u.rate, 24, {"closure_classifier": "on"})
     off = rec.recognize(u.samples, u.rate, 24, {"closure_classifier": "off"})

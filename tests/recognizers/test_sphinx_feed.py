@@ -9,7 +9,7 @@ import os
 import numpy as np
 import pytest
 
-from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.corpus import spoken
 from soundsync_tui.recognizers import dialog, forced_alignment, sphinx, sphinx_feed, sphinx_model
 from soundsync_tui.recognizers.registry import Registry
 
@@ -21,7 +21,7 @@ def pcms():
     """One short line cut 0, 3, 6 and 9 frames shorter: the acoustic model's feature
     buffer (12 frames) is then at four places 3 apart when the utterance ends, so at
     exactly one of the 3 (9, 10, 11) where it drops the last frame."""
-    u = synthesize("Bob, map!", voice="en")
+    u = spoken("Bob, map!", "en")
     shift = 160 * u.rate // sphinx.RATE
     return [sphinx.prepare(u.samples[: len(u.samples) - k * shift], u.rate) for k in (0, 3, 6, 9)]
 
@@ -77,7 +77,7 @@ def test_the_same_senone_scores_as_given_the_samples(pcms):
 
 
 def test_dialog_runs_the_front_end_once_a_sound(pcms, monkeypatch):
-    u = synthesize("The birch canoe slid on the smooth planks.", voice="en-us")
+    u = spoken("The birch canoe slid on the smooth planks.", "en-us")
     decoded = []
     real = sphinx._decode
     monkeypatch.setattr(sphinx, "_decode", lambda d, p, t=None: (decoded.append(p), real(d, p, t)))

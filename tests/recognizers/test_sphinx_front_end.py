@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from soundsync_dev.evaluation.espeak import synthesize
+from soundsync_dev.evaluation.corpus import spoken
 from soundsync_tui.recognizers import sphinx, sphinx_model
 
 # the front-end decoder before: a phone loop with narrow beams, every Gaussian scored
@@ -17,7 +17,7 @@ BEFORE = (("beam", 1e-2), ("pbeam", 1e-2), ("wbeam", 1e-2))
 @pytest.fixture(scope="module")
 def pcms():
     texts = [("The birch canoe slid on the smooth planks.", "en-us"), ("Bob, map!", "en")]
-    return [sphinx.prepare(u.samples, u.rate) for u in (synthesize(t, voice=v) for t, v in texts)]
+    return [sphinx.prepare(u.samples, u.rate) for u in (spoken(t, v) for t, v in texts)]
 
 
 def test_the_cepstral_mean_is_the_plain_decoders(pcms):
