@@ -59,8 +59,9 @@ def posteriors(cepstra, scale, lw, insertion, prior, passes, adapt_scale):
     feats = features(cepstra, scorer.spread_factors(cepstra, float(SETTINGS_NOW["spread"])))
     loglik = scorer.score(feats)
     for _ in range(passes):
-        means = scorer.adapted_means(feats, first.state_posteriors(as_scores(loglik)), prior)
-        loglik = scorer.score(feats, means)
+        states = first.state_posteriors(as_scores(loglik))
+        adapted = scorer.adapt(feats, states, prior, variance_prior=phoneme.VARIANCE_PRIOR)
+        loglik = scorer.score(feats, adapted)
     return loop.posteriors(as_scores(loglik))
 
 

@@ -13,14 +13,19 @@ cepstral variance normalisation towards the model rather than to 1).
 
 Adaptation (unsupervised MLLR, Leggetter & Woodland 1995): a first pass gives
 each frame's state probabilities; with them the Gaussians' means are moved by
-one affine transform per stream that makes this sound most likely, and the sound
-is scored again.  It brings the model to the speaker (a synthetic voice, a child,
-a cartoon voice) without anything but the sound itself.  ``prior`` pulls the
-transform towards no change, so a short line cannot move the model far.
+one affine transform per stream that makes this sound most likely, then each
+stream's variances are scaled per dimension by the factor that makes the sound
+most likely about those means (a global diagonal variance transform, Gales &
+Woodland 1996), and the sound is scored again.  It brings the model to the
+speaker (a synthetic voice, a child, a cartoon voice) without anything but the
+sound itself: a dimension that this voice moves unlike the model's speakers
+weighs less.  The priors pull the transforms towards no change, so a short line
+cannot move the model far.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np
@@ -30,6 +35,15 @@ from .sphinx_model import SCORE_UNIT, AcousticModel
 
 CHUNK = 200  # frames scored at a time (2 s): the steps at which a cancel is seen
 KEEP_FRAMES = 600  # a sound this short keeps its densities for the adaptation (~40 MB)
+
+
+@dataclass(frozen=True)
+class Adaptation:
+    """The model brought to one voice: per stream, the Gaussians' means and
+    variances, each ``(codebooks, 128, 13)`` as the model's."""
+
+    means: list[np.ndarray]
+    variances: list[np.ndarray]
 
 
 def features(cepstra: np.ndarray, spread: np.ndarray | None = None) -> list[np.ndarray]:
@@ -94,16 +108,19 @@ class Scorer:
         out[0] = 1.0
         return np.where(sd > 1e-6, out, 1.0)
 
-    def _projection(self, stream: int, means: np.ndarray | None) -> np.ndarray:
+    def _projection(self, stream: int, adapted: Adaptation | None) -> np.ndarray:
         """``(27, gaussians)`` float32 such that ``[x*x, x, 1] @ it`` is every
         Gaussian's log density at ``x`` (one matrix product per stream); the
-        model's own means' is made once."""
-        return self._unadapted[stream] if means is None else self._make_projection(stream, means)
+        model's own is made once."""
+        return (
+            self._unadapted[stream] if adapted is None else self._make_projection(stream, adapted)
+        )
 
-    def _make_projection(self, stream: int, means: np.ndarray | None) -> np.ndarray:
+    def _make_projection(self, stream: int, adapted: Adaptation | None) -> np.ndarray:
         m = self.model
-        mu = (m.means[:, stream] if means is None else means).reshape(-1, 13)
-        var = m.variances[:, stream].reshape(-1, 13)
+        mu = (m.means[:, stream] if adapted is None else adapted.means[stream]).reshape(-1, 13)
+        var = m.variances[:, stream] if adapted is None else adapted.variances[stream]
+        var = var.reshape(-1, 13)
         iv = 1.0 / var
         const = -0.5 * np.log(2 * np.pi * var).sum(-1) - 0.5 * (mu * mu * iv).sum(-1)
         return np.concatenate([-0.5 * iv.T, (mu * iv).T, const[None]]).astype(np.float32)
@@ -131,18 +148,18 @@ class Scorer:
     def score(
         self,
         feats: list[np.ndarray],
-        means: list[np.ndarray] | None = None,
+        adapted: Adaptation | None = None,
         tick=None,
         kept: list | None = None,
     ) -> np.ndarray:
-        """``(frames, base senones)`` log-likelihoods in nats, ``CHUNK`` frames at a
-        time (``tick(fraction)`` after each, which may raise to cancel).  ``kept``: a
-        list to which each chunk's densities are added (for :meth:`adapted_means`,
-        which then need not work them out again) when the sound has at most
-        ``KEEP_FRAMES`` frames."""
+        """``(frames, base senones)`` log-likelihoods in nats with the model's own
+        Gaussians or ``adapted``'s, ``CHUNK`` frames at a time (``tick(fraction)``
+        after each, which may raise to cancel).  ``kept``: a list to which each
+        chunk's densities are added (for :meth:`adapt`, which then need not work
+        them out again) when the sound has at most ``KEEP_FRAMES`` frames."""
         frames = len(feats[0])
         k = self.codebooks
-        proj = [self._projection(s, None if means is None else means[s]) for s in range(3)]
+        proj = [self._projection(s, adapted) for s in range(3)]
         keep = kept is not None and frames <= KEEP_FRAMES
         loglik = np.empty((frames, k * 3))
         for a, part in self._chunks(feats, tick):
@@ -158,13 +175,22 @@ class Scorer:
             loglik[a : a + len(part[0]), self.columns] = total.reshape(-1, k * 3)
         return loglik
 
-    def adapted_means(
-        self, feats: list[np.ndarray], states: np.ndarray, prior: float, kept: list | None = None
-    ) -> list[np.ndarray]:
-        """Means moved by the MLLR transform (one per stream) that best explains
-        ``feats`` given ``states`` (frames, base senones) probabilities.  The
+    def adapt(
+        self,
+        feats: list[np.ndarray],
+        states: np.ndarray,
+        prior: float,
+        kept: list | None = None,
+        variance_prior: float | None = None,
+    ) -> Adaptation:
+        """The model brought to the voice of ``feats`` given ``states`` (frames,
+        base senones) probabilities: the means moved by the MLLR transform (one per
+        stream) that best explains them, ``prior`` frames' worth of evidence for no
+        change; then, unless ``variance_prior`` is None, each stream's variances
+        scaled per dimension by the factor that best explains them about those
+        means, ``variance_prior`` frames' worth of evidence for a factor of 1.  The
         densities are those :meth:`score` kept of the same features with the
-        model's own means (``kept``), or are worked out again chunk by chunk."""
+        model's own Gaussians (``kept``), or are worked out again chunk by chunk."""
         m = self.model
         frames = len(feats[0])
         k = self.codebooks
@@ -172,6 +198,7 @@ class Scorer:
         n = k * m.means.shape[2]
         count = [np.zeros(n) for _ in range(3)]
         first = [np.zeros((n, 13)) for _ in range(3)]
+        second = [np.zeros((n, 13)) for _ in range(3)]
         for c, (a, part) in enumerate(self._chunks(feats)):
             g = gamma[a : a + len(part[0])]
             for s in range(3):
@@ -188,7 +215,9 @@ class Scorer:
                 occ = occ.reshape(len(g), -1).astype(np.float64)  # (frames, gaussians)
                 count[s] += occ.sum(axis=0)
                 first[s] += occ.T @ part[s]
-        out = []
+                if variance_prior is not None:
+                    second[s] += occ.T @ np.square(part[s], dtype=np.float64)
+        means, variances = [], []
         for s in range(3):
             mu = m.means[:, s].reshape(-1, 13)
             var = m.variances[:, s].reshape(-1, 13)
@@ -203,8 +232,18 @@ class Scorer:
                 keep[d + 1] = 1.0
                 reg = prior / max(frames, 1) * np.diag(np.diag(gram))
                 transform[d] = np.linalg.solve(gram + reg, z + reg @ keep)
-            out.append((xi @ transform.T).reshape(k, -1, 13))
-        return out
+            moved = xi @ transform.T
+            means.append(moved.reshape(k, -1, 13))
+            if variance_prior is None:
+                variances.append(m.variances[:, s])
+                continue
+            # each dimension's squared distance from the moved means, in the model's
+            # variances, over the frames (each Gaussian's share): 1 a frame if the
+            # model's variances fit this voice
+            spread = (second[s] - 2 * moved * first[s] + moved * moved * count[s][:, None]) / var
+            factor = (spread.sum(axis=0) + variance_prior) / (count[s].sum() + variance_prior)
+            variances.append((var * factor).reshape(k, -1, 13))
+        return Adaptation(means, variances)
 
 
 def as_scores(loglik: np.ndarray) -> np.ndarray:

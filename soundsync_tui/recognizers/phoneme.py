@@ -9,7 +9,8 @@ Two decodings (the ``decoding`` setting):
   (:mod:`.phone_loop`); each animation frame takes the shape most probably seen,
   its probabilities added to by ``neighbours`` times those of the frames beside it.
   With ``adaptation on`` (the default) a first pass adapts the model's means to
-  the voice (unsupervised MLLR) and the sound is scored again.  Where the
+  the voice (unsupervised MLLR), then scales its variances to the voice, and the
+  sound is scored again.  Where the
   bilabials' summed probability (with ``closure_classifier on``, averaged with
   a small trained lips-closed classifier's, :mod:`.lip_closure`) peaks, rising
   by ``closure_rise`` or more, and no closed shape is within a frame, the
@@ -98,6 +99,7 @@ CLOSURE_RISE = 0.25  # the setting's default (chosen on the tuning corpora, benc
 NEIGHBOURS = 0.4  # the setting's default (chosen on the tuning corpus, bench/RESULTS.md)
 SPREAD = 0.625  # the setting's default (chosen likewise)
 ADAPTATION_PRIOR = 75.0  # frames' worth of evidence that the voice needs no transform
+VARIANCE_PRIOR = 75.0  # frames' worth of evidence that the model's variances fit the voice
 
 
 def posteriors_of(
@@ -121,9 +123,9 @@ def posteriors_of(
     loglik = scorer.score(feats, tick=lambda f: tick(first * f), kept=kept if adapt else None)
     if adapt and len(feats[0]):
         states = loop.state_posteriors(as_scores(loglik), check)
-        means = scorer.adapted_means(feats, states, ADAPTATION_PRIOR, kept)
+        adapted = scorer.adapt(feats, states, ADAPTATION_PRIOR, kept, VARIANCE_PRIOR)
         tick(0.5)
-        loglik = scorer.score(feats, means, tick=lambda f: tick(0.5 + 0.4 * f))
+        loglik = scorer.score(feats, adapted, tick=lambda f: tick(0.5 + 0.4 * f))
     post = np.zeros((len(cepstra), len(loop.phones.names)))
     post[:, loop.phones.names.index("SIL")] = 1.0
     post[lo:hi] = loop.posteriors(as_scores(loglik), check)

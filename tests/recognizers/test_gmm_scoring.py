@@ -1,5 +1,6 @@
 """Scoring the base phones' senones in NumPy (against PocketSphinx's own scores) and
-adapting the model's means to a voice (unsupervised MLLR)."""
+adapting the model to a voice (unsupervised MLLR of the means, then a scale per
+dimension on the variances)."""
 
 import numpy as np
 import pytest
@@ -57,37 +58,94 @@ def test_our_scores_agree_with_pocketsphinx_on_real_speech(model, spoken):
     assert (ours.min(axis=1) == 0).all()
 
 
-def _adapt(model, feats, prior):
+def _adapt(model, feats, prior, variance_prior=None):
     scorer = Scorer(model)
     loop = phoneme._loop(LoopSettings())
     loglik = scorer.score(feats)
     states = loop.state_posteriors(as_scores(loglik))
     assert np.allclose(states.sum(axis=1), 1.0)
-    return scorer, loglik, scorer.adapted_means(feats, states, prior)
+    adapted = scorer.adapt(feats, states, prior, variance_prior=variance_prior)
+    return scorer, loglik, adapted
+
+
+def _factors(model, adapted, stream):
+    """Each dimension's variance factor of ``stream`` (one for all Gaussians)."""
+    ratio = (adapted.variances[stream] / model.variances[:, stream]).reshape(-1, 13)
+    assert np.allclose(ratio, ratio[0])
+    return ratio[0]
 
 
 def test_adaptation_follows_a_shifted_voice(model, spoken):
     _, feats = spoken
     sd = np.sqrt(model.variances[:, 0].mean(axis=(0, 1)))
     shifted = [feats[0] + 0.8 * sd, feats[1], feats[2]]  # a voice unlike the model's
-    scorer, before, means = _adapt(model, shifted, 1.0)
+    scorer, before, adapted = _adapt(model, shifted, 1.0)
+    means = adapted.means
     moved = (means[0] - model.means[:, 0]).reshape(-1, 13).mean(axis=0)
     assert np.all(moved > 0.4 * sd) and np.all(moved < 2.0 * sd)
-    after = scorer.score(shifted, means)
+    after = scorer.score(shifted, adapted)
     assert after.max(axis=1).mean() > before.max(axis=1).mean() + 2.0
     # against the same voice unshifted: the shifted stream's means moved by about
     # the shift, the streams that were not shifted much less
     _, _, plain = _adapt(model, feats, 1.0)
+    plain = plain.means
     by = (means[0] - plain[0]).reshape(-1, 13).mean(axis=0)
     assert np.all(by > 0.4 * sd)
     assert np.abs(means[1] - plain[1]).mean() < np.abs(means[0] - plain[0]).mean() / 2
+    # without a variance prior the variances are the model's own
+    for s in range(3):
+        assert np.array_equal(adapted.variances[s], model.variances[:, s])
+
+
+def test_the_variances_follow_a_voice_that_moves_more(model, spoken):
+    """A voice whose spectrum moves 1.6 times as far as this one's (the cepstra's
+    deviations stretched): its variance factors rise towards 1.6 squared (the moved
+    means take a part of the stretch), where the deltas' do not, and the sound is more likely with them than with the
+    means moved alone."""
+    _, feats = spoken
+    wide = [feats[0] * 1.6, feats[1], feats[2]]
+    _, _, plain = _adapt(model, feats, 1.0, 1.0)
+    scorer, before, adapted = _adapt(model, wide, 1.0, 1.0)
+    ratio = _factors(model, adapted, 0) / _factors(model, plain, 0)
+    assert np.all(ratio > 1.3) and np.median(ratio) > 1.8 and np.all(ratio < 2.56)
+    assert np.allclose(_factors(model, adapted, 1), _factors(model, plain, 1), rtol=0.35)
+    means_only = scorer.score(
+        wide, type(adapted)(adapted.means, [model.variances[:, s] for s in range(3)])
+    )
+    both = scorer.score(wide, adapted)
+    assert both.max(axis=1).mean() > means_only.max(axis=1).mean() + 1.0
 
 
 def test_a_strong_prior_keeps_the_model(model, spoken):
     _, feats = spoken
-    _, _, means = _adapt(model, feats, 1e9)
+    _, _, adapted = _adapt(model, feats, 1e9, 1e9)
     for s in range(3):
-        assert np.abs(means[s] - model.means[:, s]).max() < 1e-3
+        assert np.abs(adapted.means[s] - model.means[:, s]).max() < 1e-3
+        assert np.allclose(adapted.variances[s], model.variances[:, s], rtol=1e-4)
+
+
+def test_the_recognizer_adapts_the_variances(model, spoken, monkeypatch):
+    """phoneme's second pass scores with the variances adapted (VARIANCE_PRIOR):
+    without them (None) its posteriors differ."""
+    cepstra = sphinx.cepstra(spoken[0])
+    loop = phoneme._loop(LoopSettings())
+    post = phoneme.posteriors_of(cepstra, loop, True, lambda f: None, lambda: None)
+    seen = []
+    real = Scorer.adapt
+
+    def adapt(self, *args, **kwargs):
+        seen.append(args[4] if len(args) > 4 else kwargs.get("variance_prior"))
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(Scorer, "adapt", adapt)
+    assert np.array_equal(
+        phoneme.posteriors_of(cepstra, loop, True, lambda f: None, lambda: None), post
+    )
+    assert seen == [phoneme.VARIANCE_PRIOR]
+    monkeypatch.setattr(phoneme, "VARIANCE_PRIOR", None)
+    assert not np.allclose(
+        phoneme.posteriors_of(cepstra, loop, True, lambda f: None, lambda: None), post
+    )
 
 
 def test_adaptation_can_be_turned_off(hello):

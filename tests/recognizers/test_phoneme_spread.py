@@ -38,9 +38,23 @@ def test_a_sound_twice_as_spread_as_the_model_is_brought_part_of_the_way():
 
 
 def test_the_setting_changes_the_posteriors_and_zero_is_the_plain_features(hello):
+    from soundsync_tui.recognizers import sphinx
+    from soundsync_tui.recognizers.phone_loop import LoopSettings
+
     spec = Registry().load("phoneme").spec
     assert spec.resolve(None)["spread"] == phoneme.SPREAD == 0.625
     rec = Registry().load("phoneme")
-    a = rec.recognize(hello.samples, hello.rate, 24, {"spread": 0.0})
-    b = rec.recognize(hello.samples, hello.rate, 24)
+    # the adapted model takes most of a stretch of the features (its means move
+    # and its variances scale), so the shapes show the setting without adaptation
+    off = {"adaptation": "off"}
+    a = rec.recognize(hello.samples, hello.rate, 24, {"spread": 0.0, **off})
+    b = rec.recognize(hello.samples, hello.rate, 24, off)
     assert a != b and len(a) > 5 and len(b) > 5
+    # and with it, the posteriors: the first pass, which the adaptation follows
+    cepstra = sphinx.cepstra(sphinx.prepare(hello.samples, hello.rate))
+    loop = phoneme._loop(LoopSettings())
+    heard = [
+        phoneme.posteriors_of(cepstra, loop, True, lambda f: None, lambda: None, spread)
+        for spread in (0.0, phoneme.SPREAD)
+    ]
+    assert np.abs(heard[0] - heard[1]).max() > 0.1
