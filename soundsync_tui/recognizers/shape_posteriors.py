@@ -99,7 +99,9 @@ def closure_peaks(
     """The animation frames (sorted, unique) where the summed posterior of the
     bilabial phones (M, B, P) peaks: the highest within ``CLOSURE_WINDOW`` 10 ms
     frames either side, and at least ``rise`` above its lowest in the
-    ``CLOSURE_SIDE`` frames before it and in those after it (both).  The lips shut
+    ``CLOSURE_SIDE`` frames before it or in those after it (either: a bilabial
+    after another consonant or before a pause may not fall again on that side, and
+    a P or B whose burst is heard as another stop rises only into it).  The lips shut
     on a bilabial for a few tens of milliseconds, which the acoustic model often
     hears as a stop or a nasal of another place: the closure then wins no frame of
     its own although the bilabials' probability rises there.  ``closed``: a second
@@ -118,9 +120,9 @@ def closure_peaks(
     padded = np.concatenate([np.full(side, np.inf), b, np.full(side, np.inf)])
     mins = view(padded, side).min(axis=1)  # mins[j]: lowest of padded[j : j + side]
     before, after = mins[: len(b)], mins[side + 1 : side + 1 + len(b)]
-    floor = np.maximum(
-        np.where(np.isinf(before), 0.0, before), np.where(np.isinf(after), 0.0, after)
-    )
+    # the lower side; a side with no frames (the piece's first or last) is not one
+    floor = np.minimum(before, after)
+    floor = np.where(np.isinf(floor), 0.0, floor)
     peaks = np.flatnonzero((b >= around) & (b - floor >= rise))
     f = np.floor(np.asarray(times)[peaks] * fps).astype(np.int64)
     return np.unique(f[(f >= 0) & (f < n)])

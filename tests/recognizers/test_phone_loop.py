@@ -203,15 +203,23 @@ def test_closure_peaks_find_a_bilabial_that_rises_without_winning():
     assert list(closure_peaks(post, names, times, 24, 15, 0.35)) == [5]
     assert len(closure_peaks(post, names, times, 24, 15, 0.36)) == 0
     assert len(closure_peaks(post, names, times, 24, 15, 1.01)) == 0  # off
-    # a high, nearly flat bilabial probability is no peak: it must rise on both sides
+    # a high, nearly flat bilabial probability is no peak: it must rise by that much
     flat = post.copy()
     flat[:, 2] = 0.4  # M everywhere, the B bump (up to 0.175) on top
     assert len(closure_peaks(flat, names, times, 24, 15, 0.2)) == 0
     assert list(closure_peaks(flat, names, times, 24, 15, 0.15)) == [5]
-    # a rise on one side only (a bilabial that stays) is none either
+    # a rise on one side is enough (a bilabial that stays: an M before a pause, a
+    # stop heard as another in its burst): the closure comes where it rises
     step = post.copy()
     step[23:, 2] = 0.35
-    assert len(closure_peaks(step, names, times, 24, 15, 0.2)) == 0
+    rises = closure_peaks(step, names, times, 24, 15, 0.2)
+    assert rises[0] == 5 and rises[-1] <= 7  # within 0.1 s of the rise, not later
+    fall = np.zeros_like(post)
+    fall[:, 1] = 1.0
+    fall[:23, 2] = 0.35  # and where it falls, from the lowest after it
+    falls = closure_peaks(fall, names, times, 24, 15, 0.2)
+    assert falls[-1] == 5 and falls[0] >= 3  # within 0.1 s before the fall
+    assert len(closure_peaks(fall[:20], names, times[:20], 24, 15, 0.2)) == 0  # no fall
     # the argmax never shows the closure (AA wins every frame), the peaks do
     shapes = most_probable(frame_posteriors(post, names, "rhubarb", times, 24, 15), "rhubarb")
     assert "A" not in shapes
