@@ -42,7 +42,14 @@ CACHE = Path("/tmp/soundsync_closures_cache")
 
 # the evaluation's own modules whose code decides what is cached: the corpora and
 # their synthesis (the evidence), the classifier's training (the LOVO caches)
-_MADE_BY = ("closure_cache.py", "corpus.py", "espeak.py", "festival.py", "train_closures.py")
+_MADE_BY = (
+    "closure_cache.py",
+    "corpus.py",
+    "espeak.py",
+    "festival.py",
+    "pooled.py",
+    "train_closures.py",
+)
 
 
 def code_version() -> str:

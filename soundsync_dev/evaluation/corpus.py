@@ -171,6 +171,12 @@ FAMILIES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
     "festival": {
         "benchmark": (HARVARD, FESTIVAL_VOICES),
         "tuning": (HARVARD_TUNING, FESTIVAL_VOICES),
+        # the training sentences in every Festival voice, for checking only
+        # (``pooled``): no classifier is trained and no setting is chosen on them alone
+        "check": (
+            tuple(t for t in TRAINING_SENTENCES for _ in FESTIVAL_VOICES),
+            FESTIVAL_VOICES,
+        ),
     },
     "flite": {"benchmark": (HARVARD, FLITE_VOICES)},
 }

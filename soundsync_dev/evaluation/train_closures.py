@@ -140,14 +140,17 @@ def train(l2: float = L2, units: int = UNITS) -> ClosureModel:
     return fit(x, y, frame_weights(v, y, tuning, voices), l2, units)
 
 
-def lovo_models(items, extra=None, l2: float = L2, units: int = UNITS) -> dict:
+def lovo_models(
+    items, extra=None, l2: float = L2, units: int = UNITS, every_voice: bool = False
+) -> dict:
     """``voice ->`` the classifier trained on everything but that voice's frames, for
-    each voice of ``items`` (the tuning corpora's); ``extra``: frames always given
+    each voice of ``items`` (the tuning corpora's; ``every_voice``: and of
+    ``extra``'s); ``extra``: frames given to every model but its own voice's
     (default: the training corpus)."""
     extra = training_items() if extra is None else extra
     x, y, v, tuning, voices = _data(items, extra)
     models = {}
-    for voice in dict.fromkeys(it.voice for it in items):
+    for voice in dict.fromkeys(it.voice for it in items + (extra if every_voice else [])):
         keep = v != voices.index(voice)
         weight = frame_weights(v[keep], y[keep], tuning[keep], voices)
         models[voice] = fit(x[keep], y[keep], weight, l2, units)

@@ -1,0 +1,135 @@
+"""A better-powered check of the phoneme recognizer's decision: the tuning corpora
+and the training sentences pooled, every voice scored by a lips-closed classifier
+that never saw it.
+
+    python -m soundsync_dev.evaluation.pooled [--rise 0.25 0.2 ...]
+
+The tuning corpora alone have 45 bilabials a family: too few to tell candidates one
+or two closures apart (bench/RESULTS.md, sessions 11 and 12).  This pools, per family:
+
+- espeak: its tuning corpus and its training corpus (9 voices, 1,503 bilabials);
+- Festival: its tuning corpus and its ``check`` corpus, the training sentences in its
+  three voices (774 bilabials), on which no classifier is trained.
+
+The classifier is trained as shipped (``train_closures``: the tuning corpora and the
+espeak training corpus, its frame weights, its L2), once per voice without that
+voice's frames, and each voice's pieces get that model's lips-closed probability.
+Never the benchmark's sentences or voices, never the held-out Flite family.
+
+Use it as sessions 11 and 12 did: write the adoption rule down before the run, compare
+a candidate with today's decision in the same run, then score the benchmark once.
+Prints per family the tolerant (±1 frame) and exact accuracy at 24 fps, the
+bilabials shown and the closed runs that show none (false).
+"""
+
+from __future__ import annotations
+
+import argparse
+import pickle
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from . import replay
+from .closure_cache import CACHE, SETTINGS, code_version, evidence, phone_names
+from .scoring import false_closures
+
+# family -> the corpora pooled for it
+SETS = {
+    "espeak": (("espeak", "tuning"), ("espeak", "training")),
+    "festival": (("festival", "tuning"), ("festival", "check")),
+}
+
+
+@dataclass
+class Row:
+    """One family's figures: frames right (±1, exact), bilabials shown, false runs."""
+
+    frames: int = 0
+    tolerant: int = 0
+    exact: int = 0
+    shown: int = 0
+    bilabials: int = 0
+    false: int = 0
+    runs: int = 0
+
+    def __str__(self) -> str:
+        return (
+            f"{self.tolerant / self.frames:.2%} ({self.exact / self.frames:.2%}), "
+            f"{self.shown}/{self.bilabials}, false {self.false}/{self.runs}"
+        )
+
+
+def pooled(settings: Mapping = SETTINGS) -> dict[tuple[str, str], list]:
+    """``(family, corpus) -> `` the cached evidence of every corpus in :data:`SETS`."""
+    return {key: evidence(*key, dict(settings)) for corpora in SETS.values() for key in corpora}
+
+
+def closed_probabilities(corpora: Mapping[tuple[str, str], list], settings=SETTINGS) -> dict:
+    """``id(piece) -> `` the lips-closed probability of each piece of ``corpora``
+    (:func:`pooled`'s) from the classifier trained as shipped without the piece's
+    voice (the models cached beside the evidence)."""
+    from soundsync_tui.recognizers.lip_closure import frame_features
+
+    from .train_closures import TRAINING, TUNING, lovo_models
+
+    path = CACHE / f"pooled_models_spread{float(settings['spread']):g}_{code_version()}.pkl"
+    if path.exists():
+        models = pickle.loads(path.read_bytes())
+    else:
+        tuning = [it for key in TUNING for it in corpora[key]]
+        training = [it for key in TRAINING for it in corpora[key]]
+        models = lovo_models(tuning, training, every_voice=True)
+        path.write_bytes(pickle.dumps(models))
+    names = phone_names()
+    return {
+        id(piece): models[it.voice].probability(frame_features(piece.cepstra, piece.post, names))
+        for items in corpora.values()
+        for it in items
+        for piece in it.pieces
+    }
+
+
+def score(
+    corpora: Mapping[tuple[str, str], list], closed: Mapping, decision: Mapping | None = None
+) -> dict[str, Row]:
+    """``family -> ``:class:`Row` of the recognizer's decision with ``decision``'s
+    settings (over ``replay.DEFAULTS``) replayed on the family's pooled corpora."""
+    from .scoring import bilabial_closures, score_matches
+
+    out = {}
+    for family, keys in SETS.items():
+        row = Row()
+        for it in (it for key in keys for it in corpora[key]):
+            ms = replay.matches(it, 24.0, decision, closed)
+            s = score_matches(it.utt, ms, 24.0)
+            shown, total = bilabial_closures(it.utt, ms, 24.0)
+            false, runs = false_closures(it.utt, ms, 24.0)
+            row.frames += s.frames
+            row.tolerant += s.tolerant
+            row.exact += s.exact
+            row.shown += shown
+            row.bilabials += total
+            row.false += false
+            row.runs += runs
+        out[family] = row
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rise", type=float, nargs="+", default=[replay.DEFAULTS["closure_rise"]])
+    args = parser.parse_args()
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(1):  # the classifiers' fits are then deterministic
+        corpora = pooled()
+        closed = closed_probabilities(corpora)
+        print("| closure_rise | " + " | ".join(SETS) + " |")
+        print("| --- |" + " --- |" * len(SETS))
+        for rise in args.rise:
+            rows = score(corpora, closed, {"closure_rise": rise})
+            print(f"| {rise:g} | " + " | ".join(str(rows[f]) for f in SETS) + " |", flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,79 @@
+"""The pooled check of phoneme's decision (``soundsync_dev.evaluation.pooled``): its
+corpora are never the benchmark's and never trained on where it says so, and every
+voice is scored by a classifier trained without it."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from soundsync_dev.evaluation import pooled
+from soundsync_dev.evaluation import train_closures as tc
+from soundsync_dev.evaluation.corpus import (
+    FAMILIES,
+    FESTIVAL_VOICES,
+    HARVARD,
+    HARVARD_TUNING,
+    TRAINING_SENTENCES,
+    voice_of,
+)
+
+
+def _words(sentence: str) -> str:
+    return re.sub(r"[^a-z ]", "", sentence.lower())
+
+
+def test_festivals_check_corpus_is_the_training_sentences_in_every_voice_and_not_trained_on():
+    texts, voices = FAMILIES["festival"]["check"]
+    assert voices == FESTIVAL_VOICES and len(texts) == len(TRAINING_SENTENCES) * len(voices)
+    said = {(texts[i], voice_of("festival", "check", i)) for i in range(len(texts))}
+    assert said == {(t, v) for t in TRAINING_SENTENCES for v in voices}
+    assert not {_words(t) for t in texts} & {_words(t) for t in HARVARD + HARVARD_TUNING}
+    trained = set(tc.TUNING) | set(tc.TRAINING)
+    assert ("festival", "check") not in trained
+    # the pooled sets: each family's tuning corpus and one more, never the benchmark
+    assert {c for corpora in pooled.SETS.values() for _, c in corpora} == {
+        "tuning",
+        "training",
+        "check",
+    }
+    assert all(f == family for family, corpora in pooled.SETS.items() for f, _ in corpora)
+
+
+def test_every_voice_gets_a_model_trained_without_its_frames(monkeypatch):
+    class It:
+        def __init__(self, voice):
+            self.voice = voice
+
+    tuning = [It("en-us+m1"), It("en-us+f3"), It("kal_diphone"), It("ked_diphone")]
+    training = [It("en-us+f1"), It("en-us+f4")]
+    voices = [it.voice for it in tuning + training]
+    v = np.repeat(np.arange(6), 6)
+    x = np.arange(36.0)[:, None]
+    y = (np.arange(36) % 3 == 0).astype(float)
+
+    def data(items, extra):
+        assert items is tuning and extra is training
+        return x, y, v, v < 4, voices
+
+    given = {}
+
+    def fit(xs, ys, weight, l2, units):
+        given[len(given)] = {voices[int(i)] for i in v[np.isin(x[:, 0], xs[:, 0])]}
+        assert len(weight) == len(xs) and np.isfinite(weight).all() and l2 == tc.L2
+        return len(given) - 1
+
+    monkeypatch.setattr(tc, "_data", data)
+    monkeypatch.setattr(tc, "fit", fit)
+    models = tc.lovo_models(tuning, training, every_voice=True)
+    assert list(models) == voices
+    for voice, k in models.items():
+        assert given[k] == set(voices) - {voice}
+    # without every_voice, only the tuning voices (as the shipped cross-validation)
+    assert list(tc.lovo_models(tuning, training)) == voices[:4]
+
+
+def test_a_row_reads_as_the_tables_do():
+    row = pooled.Row(frames=200, tolerant=170, exact=150, shown=9, bilabials=10, false=2, runs=12)
+    assert str(row) == "85.00% (75.00%), 9/10, false 2/12"
