@@ -157,26 +157,26 @@ FESTIVAL_VOICES = ("kal_diphone", "ked_diphone", "cmu_us_slt_arctic_hts")
 # parametric) voices of three ARCTIC speakers.
 FLITE_VOICES = ("kal16", "awb", "rms", "slt")
 
+
+def _in_every_voice(sentences: tuple[str, ...], voices: tuple[str, ...]):
+    """A corpus of every sentence in every voice: sentence ``i // len(voices)`` in
+    voice ``i % len(voices)``."""
+    return tuple(t for t in sentences for _ in voices), voices
+
+
 # family -> corpus -> (sentences, voices); sentence i is spoken by voice i mod len(voices).
 FAMILIES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
     "espeak": {
         "benchmark": (HARVARD, VOICES),
         "tuning": (HARVARD_TUNING, TUNING_VOICES),
-        # every sentence in every voice: sentence i // 6 in voice i % 6
-        "training": (
-            tuple(t for t in TRAINING_SENTENCES for _ in TRAINING_VOICES),
-            TRAINING_VOICES,
-        ),
+        "training": _in_every_voice(TRAINING_SENTENCES, TRAINING_VOICES),
     },
     "festival": {
         "benchmark": (HARVARD, FESTIVAL_VOICES),
         "tuning": (HARVARD_TUNING, FESTIVAL_VOICES),
         # the training sentences in every Festival voice, for checking only
         # (``pooled``): no classifier is trained and no setting is chosen on them alone
-        "check": (
-            tuple(t for t in TRAINING_SENTENCES for _ in FESTIVAL_VOICES),
-            FESTIVAL_VOICES,
-        ),
+        "check": _in_every_voice(TRAINING_SENTENCES, FESTIVAL_VOICES),
     },
     "flite": {"benchmark": (HARVARD, FLITE_VOICES)},
 }

@@ -72,7 +72,8 @@ def closed_probabilities(corpora: Mapping[tuple[str, str], list], settings=SETTI
 
     from .train_closures import TRAINING, TUNING, lovo_models
 
-    path = CACHE / f"pooled_models_spread{float(settings['spread']):g}_{code_version()}.pkl"
+    spread, model = float(settings["spread"]), settings.get("phone_model", "trigram")
+    path = CACHE / f"pooled_models_spread{spread:g}_{model}_{code_version()}.pkl"
     if path.exists():
         models = pickle.loads(path.read_bytes())
     else:
