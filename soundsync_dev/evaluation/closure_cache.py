@@ -48,6 +48,7 @@ _MADE_BY = (
     "espeak.py",
     "festival.py",
     "pooled.py",
+    "reverberant.py",
     "train_closures.py",
 )
 

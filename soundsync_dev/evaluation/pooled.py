@@ -2,7 +2,7 @@
 and the training sentences pooled, every voice scored by a lips-closed classifier
 that never saw it.
 
-    python -m soundsync_dev.evaluation.pooled [--rise 0.25 0.2 ...]
+    python -m soundsync_dev.evaluation.pooled [--rise 0.25 0.2 ...] [--reverberant]
 
 The tuning corpora alone have 45 bilabials a family: too few to tell candidates one
 or two closures apart (bench/RESULTS.md, sessions 11 and 12).  This pools, per family:
@@ -15,6 +15,8 @@ The classifier is trained as shipped (``train_closures``: the tuning corpora and
 espeak training corpus, its frame weights, its L2), once per voice without that
 voice's frames, and each voice's pieces get that model's lips-closed probability.
 Never the benchmark's sentences or voices, never the held-out Flite family.
+``--reverberant``: the classifiers are also trained on a reverberant copy of each of
+their training utterances (:mod:`.reverberant`, tried in session 13, not shipped).
 
 Use it as sessions 11 and 12 did: write the adoption rule down before the run, compare
 a candidate with today's decision in the same run, then score the benchmark once.
@@ -64,21 +66,30 @@ def pooled(settings: Mapping = SETTINGS) -> dict[tuple[str, str], list]:
     return {key: evidence(*key, dict(settings)) for corpora in SETS.values() for key in corpora}
 
 
-def closed_probabilities(corpora: Mapping[tuple[str, str], list], settings=SETTINGS) -> dict:
+def closed_probabilities(
+    corpora: Mapping[tuple[str, str], list], settings=SETTINGS, reverberant: bool = False
+) -> dict:
     """``id(piece) -> `` the lips-closed probability of each piece of ``corpora``
     (:func:`pooled`'s) from the classifier trained as shipped without the piece's
-    voice (the models cached beside the evidence)."""
+    voice (the models cached beside the evidence); ``reverberant``: trained on the
+    reverberant copies of its training utterances too (:func:`.reverberant.copies`,
+    each its voice's)."""
     from soundsync_tui.recognizers.lip_closure import frame_features
 
     from .train_closures import TRAINING, TUNING, lovo_models
 
     spread, model = float(settings["spread"]), settings.get("phone_model", "trigram")
-    path = CACHE / f"pooled_models_spread{spread:g}_{model}_{code_version()}.pkl"
+    room = "_reverberant" if reverberant else ""
+    path = CACHE / f"pooled_models{room}_spread{spread:g}_{model}_{code_version()}.pkl"
     if path.exists():
         models = pickle.loads(path.read_bytes())
     else:
         tuning = [it for key in TUNING for it in corpora[key]]
         training = [it for key in TRAINING for it in corpora[key]]
+        if reverberant:
+            from .reverberant import copies
+
+            training = training + copies(tuning + training, settings)
         models = lovo_models(tuning, training, every_voice=True)
         path.write_bytes(pickle.dumps(models))
     names = phone_names()
@@ -119,12 +130,17 @@ def score(
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rise", type=float, nargs="+", default=[replay.DEFAULTS["closure_rise"]])
+    parser.add_argument(
+        "--reverberant",
+        action="store_true",
+        help="train the classifiers on reverberant copies of their speech too",
+    )
     args = parser.parse_args()
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(1):  # the classifiers' fits are then deterministic
         corpora = pooled()
-        closed = closed_probabilities(corpora)
+        closed = closed_probabilities(corpora, reverberant=args.reverberant)
         print("| closure_rise | " + " | ".join(SETS) + " |")
         print("| --- |" + " --- |" * len(SETS))
         for rise in args.rise:
