@@ -20,6 +20,15 @@ their training utterances (:mod:`.reverberant`, tried in session 13, not shipped
 
 Use it as sessions 11 and 12 did: write the adoption rule down before the run, compare
 a candidate with today's decision in the same run, then score the benchmark once.
+
+Read the closures on the pooled sets, but the accuracy on the tuning corpora too
+(printed beside them). The training and check sentences were written for their P, B
+and M: they have 1.4-1.7 bilabials a second of speech, against 0.5-0.7 in the
+tuning corpora's and the benchmark's Harvard sentences, and they are 86-93% of the
+pooled frames. A change that closes the mouth more therefore gains accuracy on them that
+ordinary speech does not give. In session 13 a closure held over its plateau gained
+1.1 points on the pooled espeak set, lost 0.4 on espeak's tuning corpus and 1.2 on
+Festival's, and lost 0.3-1.0 on the benchmark (bench/RESULTS.md).
 Prints per family the tolerant (±1 frame) and exact accuracy at 24 fps, the
 bilabials shown and the closed runs that show none (false).
 """
@@ -53,6 +62,12 @@ class Row:
     bilabials: int = 0
     false: int = 0
     runs: int = 0
+
+    def __add__(self, other: Row) -> Row:
+        return Row(*(getattr(self, f) + getattr(other, f) for f in self.__dataclass_fields__))
+
+    def accuracy(self) -> str:
+        return f"{self.tolerant / self.frames:.2%} ({self.exact / self.frames:.2%})"
 
     def __str__(self) -> str:
         return (
@@ -101,17 +116,17 @@ def closed_probabilities(
     }
 
 
-def score(
+def corpus_rows(
     corpora: Mapping[tuple[str, str], list], closed: Mapping, decision: Mapping | None = None
-) -> dict[str, Row]:
-    """``family -> ``:class:`Row` of the recognizer's decision with ``decision``'s
-    settings (over ``replay.DEFAULTS``) replayed on the family's pooled corpora."""
+) -> dict[tuple[str, str], Row]:
+    """``(family, corpus) -> ``:class:`Row` of the recognizer's decision with
+    ``decision``'s settings (over ``replay.DEFAULTS``) replayed on each pooled corpus."""
     from .scoring import bilabial_closures, score_matches
 
     out = {}
-    for family, keys in SETS.items():
+    for key in (key for keys in SETS.values() for key in keys):
         row = Row()
-        for it in (it for key in keys for it in corpora[key]):
+        for it in corpora[key]:
             ms = replay.matches(it, 24.0, decision, closed)
             s = score_matches(it.utt, ms, 24.0)
             shown, total = bilabial_closures(it.utt, ms, 24.0)
@@ -123,8 +138,18 @@ def score(
             row.bilabials += total
             row.false += false
             row.runs += runs
-        out[family] = row
+        out[key] = row
     return out
+
+
+def score(
+    corpora: Mapping[tuple[str, str], list], closed: Mapping, decision: Mapping | None = None
+) -> dict[str, Row]:
+    """``family -> ``:class:`Row` of the recognizer's decision with ``decision``'s
+    settings (over ``replay.DEFAULTS``) replayed on the family's pooled corpora: the
+    sum of its :func:`corpus_rows`."""
+    rows = corpus_rows(corpora, closed, decision)
+    return {family: sum((rows[key] for key in keys), Row()) for family, keys in SETS.items()}
 
 
 def main() -> None:
@@ -141,11 +166,16 @@ def main() -> None:
     with threadpool_limits(1):  # the classifiers' fits are then deterministic
         corpora = pooled()
         closed = closed_probabilities(corpora, reverberant=args.reverberant)
-        print("| closure_rise | " + " | ".join(SETS) + " |")
-        print("| --- |" + " --- |" * len(SETS))
+        head = [f"{f} | {f}: tuning corpus" for f in SETS]
+        print("| closure_rise | " + " | ".join(head) + " |")
+        print("| --- |" + " --- | --- |" * len(SETS))
         for rise in args.rise:
-            rows = score(corpora, closed, {"closure_rise": rise})
-            print(f"| {rise:g} | " + " | ".join(str(rows[f]) for f in SETS) + " |", flush=True)
+            rows = corpus_rows(corpora, closed, {"closure_rise": rise})
+            cells = [
+                f"{sum((rows[k] for k in keys), Row())} | {rows[keys[0]].accuracy()}"
+                for keys in SETS.values()
+            ]
+            print(f"| {rise:g} | " + " | ".join(cells) + " |", flush=True)
 
 
 if __name__ == "__main__":

@@ -77,3 +77,22 @@ def test_every_voice_gets_a_model_trained_without_its_frames(monkeypatch):
 def test_a_row_reads_as_the_tables_do():
     row = pooled.Row(frames=200, tolerant=170, exact=150, shown=9, bilabials=10, false=2, runs=12)
     assert str(row) == "85.00% (75.00%), 9/10, false 2/12"
+
+
+def test_a_familys_figures_are_its_corpora_summed_and_the_tuning_corpus_comes_first(
+    monkeypatch,
+):
+    rows = {
+        key: pooled.Row(10 * (i + 1), 8 * (i + 1), 6 * (i + 1), i, 2 * i + 1, i, 3 * i + 1)
+        for i, key in enumerate(k for keys in pooled.SETS.values() for k in keys)
+    }
+    monkeypatch.setattr(pooled, "corpus_rows", lambda corpora, closed, decision: rows)
+    got = pooled.score({}, {})
+    for family, keys in pooled.SETS.items():
+        assert keys[0] == (family, "tuning")  # main prints its accuracy beside the pool's
+        want = pooled.Row()
+        for key in keys:
+            for field in ("frames", "tolerant", "exact", "shown", "bilabials", "false", "runs"):
+                setattr(want, field, getattr(want, field) + getattr(rows[key], field))
+        assert got[family] == want
+    assert rows[("espeak", "tuning")].accuracy() == "80.00% (60.00%)"
