@@ -38,7 +38,7 @@ from __future__ import annotations
 import argparse
 import pickle
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 from . import replay
 from .closure_cache import CACHE, SETTINGS, code_version, evidence, phone_names
@@ -64,7 +64,7 @@ class Row:
     runs: int = 0
 
     def __add__(self, other: Row) -> Row:
-        return Row(*(getattr(self, f) + getattr(other, f) for f in self.__dataclass_fields__))
+        return Row(*(getattr(self, f.name) + getattr(other, f.name) for f in fields(self)))
 
     def accuracy(self) -> str:
         return f"{self.tolerant / self.frames:.2%} ({self.exact / self.frames:.2%})"

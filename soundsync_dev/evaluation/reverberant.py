@@ -22,6 +22,7 @@ shipped classifier is not trained on the copies.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import pickle
 
 import numpy as np
@@ -64,8 +65,6 @@ def copies(items: list, settings=SETTINGS) -> list[Item]:
     heard in the room drawn from seed ``1000 + i``), with its evidence. They are
     cached under a name made from the items' voices and texts, the settings and
     :func:`code_version`."""
-    import hashlib
-
     key = hashlib.sha1(repr([(it.voice, it.utt.text) for it in items]).encode()).hexdigest()[:8]
     spread, model = float(settings["spread"]), settings.get("phone_model", "trigram")
     path = CACHE / f"reverberant_{key}_spread{spread:g}_{model}_{code_version()}.pkl"
