@@ -41,7 +41,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 
 from . import replay
-from .closure_cache import CACHE, SETTINGS, code_version, evidence, phone_names
+from .closure_cache import CACHE, SETTINGS, code_version, evidence
 from .scoring import false_closures
 
 # family -> the corpora pooled for it
@@ -70,10 +70,7 @@ class Row:
         return f"{self.tolerant / self.frames:.2%} ({self.exact / self.frames:.2%})"
 
     def __str__(self) -> str:
-        return (
-            f"{self.tolerant / self.frames:.2%} ({self.exact / self.frames:.2%}), "
-            f"{self.shown}/{self.bilabials}, false {self.false}/{self.runs}"
-        )
+        return f"{self.accuracy()}, {self.shown}/{self.bilabials}, false {self.false}/{self.runs}"
 
 
 def pooled(settings: Mapping = SETTINGS) -> dict[tuple[str, str], list]:
@@ -89,9 +86,7 @@ def closed_probabilities(
     voice (the models cached beside the evidence); ``reverberant``: trained on the
     reverberant copies of its training utterances too (:func:`.reverberant.copies`,
     each its voice's)."""
-    from soundsync_tui.recognizers.lip_closure import frame_features
-
-    from .train_closures import TRAINING, TUNING, lovo_models
+    from .train_closures import TRAINING, TUNING, lovo_models, piece_probabilities
 
     spread, model = float(settings["spread"]), settings.get("phone_model", "trigram")
     room = "_reverberant" if reverberant else ""
@@ -107,13 +102,7 @@ def closed_probabilities(
             training = training + copies(tuning + training, settings)
         models = lovo_models(tuning, training, every_voice=True)
         path.write_bytes(pickle.dumps(models))
-    names = phone_names()
-    return {
-        id(piece): models[it.voice].probability(frame_features(piece.cepstra, piece.post, names))
-        for items in corpora.values()
-        for it in items
-        for piece in it.pieces
-    }
+    return piece_probabilities(models, [it for items in corpora.values() for it in items])
 
 
 def corpus_rows(
@@ -131,13 +120,7 @@ def corpus_rows(
             s = score_matches(it.utt, ms, 24.0)
             shown, total = bilabial_closures(it.utt, ms, 24.0)
             false, runs = false_closures(it.utt, ms, 24.0)
-            row.frames += s.frames
-            row.tolerant += s.tolerant
-            row.exact += s.exact
-            row.shown += shown
-            row.bilabials += total
-            row.false += false
-            row.runs += runs
+            row += Row(s.frames, s.tolerant, s.exact, shown, total, false, runs)
         out[key] = row
     return out
 

@@ -161,8 +161,13 @@ def cross_validate(items, extra=None, l2: float = L2, units: int = UNITS) -> dic
     """Leave one voice out: ``id(piece) -> probabilities`` for every piece of
     ``items``, each from a model trained on the other voices' frames (and
     ``extra``'s, as :func:`lovo_models`)."""
+    return piece_probabilities(lovo_models(items, extra, l2, units), items)
+
+
+def piece_probabilities(models: dict, items) -> dict:
+    """``id(piece) -> `` the lips-closed probability of each piece of ``items`` from
+    its voice's model in ``models`` (``voice -> ClosureModel``, as :func:`lovo_models`)."""
     names = phone_names()
-    models = lovo_models(items, extra, l2, units)
     return {
         id(piece): models[it.voice].probability(frame_features(piece.cepstra, piece.post, names))
         for it in items

@@ -10,11 +10,12 @@ Two decodings (the ``decoding`` setting):
   its probabilities added to by ``neighbours`` times those of the frames beside it.
   With ``adaptation on`` (the default) a first pass adapts the model's means to
   the voice (unsupervised MLLR), then scales its variances to the voice, and the
-  sound is scored again.  Where the bilabials' summed probability (with ``closure_classifier on``, averaged with
-  a small trained lips-closed classifier's, :mod:`.lip_closure`) peaks, rising
-  by ``closure_rise`` or more, and no closed shape is within a frame, the
-  peak's frame is closed: a P, B or M is often heard as another stop or nasal,
-  yet its closure is the most visible lip-sync error when it is missing.
+  sound is scored again.  Where the bilabials' summed probability (with
+  ``closure_classifier on``, averaged with a small trained lips-closed
+  classifier's, :mod:`.lip_closure`) peaks, rising by ``closure_rise`` or more,
+  and no closed shape is within a frame, the peak's frame is closed: a P, B or
+  M is often heard as another stop or nasal, yet its closure is the most visible
+  lip-sync error when it is missing.
 - ``best_path``: PocketSphinx's allphone search, one best phone sequence, each frame
   the shape of the phone covering most of it.
 """
