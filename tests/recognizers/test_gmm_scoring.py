@@ -7,7 +7,7 @@ import pytest
 
 from soundsync_dev.evaluation.scoring import score_matches
 from soundsync_tui.recognizers import phoneme, sphinx, sphinx_model
-from soundsync_tui.recognizers.gmm_scoring import Scorer, as_scores, features
+from soundsync_tui.recognizers.gmm_scoring import Adaptation, Scorer, as_scores, features
 from soundsync_tui.recognizers.phone_loop import LoopSettings
 from soundsync_tui.recognizers.registry import Registry
 
@@ -100,8 +100,8 @@ def test_adaptation_follows_a_shifted_voice(model, spoken):
 def test_the_variances_follow_a_voice_that_moves_more(model, spoken):
     """A voice whose spectrum moves 1.6 times as far as this one's (the cepstra's
     deviations stretched): its variance factors rise towards 1.6 squared (the moved
-    means take a part of the stretch), where the deltas' do not, and the sound is more likely with them than with the
-    means moved alone."""
+    means take a part of the stretch), where the deltas' do not, and the sound is
+    more likely with them than with the means moved alone."""
     _, feats = spoken
     wide = [feats[0] * 1.6, feats[1], feats[2]]
     _, _, plain = _adapt(model, feats, 1.0, 1.0)
@@ -110,7 +110,7 @@ def test_the_variances_follow_a_voice_that_moves_more(model, spoken):
     assert np.all(ratio > 1.3) and np.median(ratio) > 1.8 and np.all(ratio < 2.56)
     assert np.allclose(_factors(model, adapted, 1), _factors(model, plain, 1), rtol=0.35)
     means_only = scorer.score(
-        wide, type(adapted)(adapted.means, [model.variances[:, s] for s in range(3)])
+        wide, Adaptation(adapted.means, [model.variances[:, s] for s in range(3)])
     )
     both = scorer.score(wide, adapted)
     assert both.max(axis=1).mean() > means_only.max(axis=1).mean() + 1.0
