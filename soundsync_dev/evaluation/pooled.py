@@ -2,7 +2,7 @@
 and the training sentences pooled, every voice scored by a lips-closed classifier
 that never saw it.
 
-    python -m soundsync_dev.evaluation.pooled [--rise 0.25 0.2 ...] [--reverberant]
+    python -m soundsync_dev.evaluation.pooled [--rise 0.25 0.2 ...]
 
 The tuning corpora alone have 45 bilabials a family: too few to tell candidates one
 or two closures apart (bench/RESULTS.md, sessions 11 and 12).  This pools, per family:
@@ -12,11 +12,11 @@ or two closures apart (bench/RESULTS.md, sessions 11 and 12).  This pools, per f
   three voices (774 bilabials), on which no classifier is trained.
 
 The classifier is trained as shipped (``train_closures``: the tuning corpora and the
-espeak training corpus, its frame weights, its L2), once per voice without that
-voice's frames, and each voice's pieces get that model's lips-closed probability.
-Never the benchmark's sentences or voices, never the held-out Flite family.
-``--reverberant``: the classifiers are also trained on a reverberant copy of each of
-their training utterances (:mod:`.reverberant`, tried in session 13, not shipped).
+espeak training corpus and their reverberant copies, its frame weights, its L2, its
+ensemble), once per voice without that voice's frames or copies, and each voice's
+pieces get that model's lips-closed probability.  Never the benchmark's sentences or
+voices, never the held-out Flite family.  The models are cached under a hash of
+``train_closures``'s source too: a change to the recipe trains them again.
 
 Use it as sessions 11 and 12 did: write the adoption rule down before the run, compare
 a candidate with today's decision in the same run, then score the benchmark once.
@@ -36,9 +36,11 @@ bilabials shown and the closed runs that show none (false).
 from __future__ import annotations
 
 import argparse
+import hashlib
 import pickle
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
+from pathlib import Path
 
 from . import replay
 from .closure_cache import CACHE, SETTINGS, code_version, evidence
@@ -78,28 +80,21 @@ def pooled(settings: Mapping = SETTINGS) -> dict[tuple[str, str], list]:
     return {key: evidence(*key, dict(settings)) for corpora in SETS.values() for key in corpora}
 
 
-def closed_probabilities(
-    corpora: Mapping[tuple[str, str], list], settings=SETTINGS, reverberant: bool = False
-) -> dict:
+def closed_probabilities(corpora: Mapping[tuple[str, str], list], settings=SETTINGS) -> dict:
     """``id(piece) -> `` the lips-closed probability of each piece of ``corpora``
     (:func:`pooled`'s) from the classifier trained as shipped without the piece's
-    voice (the models cached beside the evidence); ``reverberant``: trained on the
-    reverberant copies of its training utterances too (:func:`.reverberant.copies`,
-    each its voice's)."""
+    voice (the models cached beside the evidence)."""
+    from . import train_closures
     from .train_closures import TRAINING, TUNING, lovo_models, piece_probabilities
 
     spread, model = float(settings["spread"]), settings.get("phone_model", "trigram")
-    room = "_reverberant" if reverberant else ""
-    path = CACHE / f"pooled_models{room}_spread{spread:g}_{model}_{code_version()}.pkl"
+    recipe = hashlib.sha1(Path(train_closures.__file__).read_bytes()).hexdigest()[:8]
+    path = CACHE / f"pooled_models_spread{spread:g}_{model}_{code_version()}_{recipe}.pkl"
     if path.exists():
         models = pickle.loads(path.read_bytes())
     else:
         tuning = [it for key in TUNING for it in corpora[key]]
         training = [it for key in TRAINING for it in corpora[key]]
-        if reverberant:
-            from .reverberant import copies
-
-            training = training + copies(tuning + training, settings)
         models = lovo_models(tuning, training, every_voice=True)
         path.write_bytes(pickle.dumps(models))
     return piece_probabilities(models, [it for items in corpora.values() for it in items])
@@ -138,17 +133,12 @@ def score(
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rise", type=float, nargs="+", default=[replay.DEFAULTS["closure_rise"]])
-    parser.add_argument(
-        "--reverberant",
-        action="store_true",
-        help="train the classifiers on reverberant copies of their speech too",
-    )
     args = parser.parse_args()
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(1):  # the classifiers' fits are then deterministic
         corpora = pooled()
-        closed = closed_probabilities(corpora, reverberant=args.reverberant)
+        closed = closed_probabilities(corpora)
         head = [f"{f} | {f}: tuning corpus" for f in SETS]
         print("| closure_rise | " + " | ".join(head) + " |")
         print("| --- |" + " --- | --- |" * len(SETS))

@@ -1,7 +1,5 @@
-"""Reverberant copies of the lips-closed classifier's training speech: for trying a
-classifier that has heard rooms.
-
-    python -m soundsync_dev.evaluation.pooled --reverberant
+"""Reverberant copies of the lips-closed classifier's training speech: the classifier
+has heard rooms.
 
 Most of the closures the pooled espeak set loses are in the espeak variants with an
 echo: en-us+f4 and +m2 (``echo 130 15``) lose 95 of the 143 (session 13). The echo
@@ -15,8 +13,10 @@ The copies count as their voice, so in ``lovo_models`` a voice's model is fitted
 without its copies too. They are never scored.
 
 Tried in session 13 (bench/RESULTS.md): espeak showed 20 to 60 more closures at
-equal false runs, and Festival lost 0.2 to 0.7 points. It was not adopted, so the
-shipped classifier is not trained on the copies.
+equal false runs, and Festival lost 0.2 to 0.7 points. Shipped since session 14
+(``train_closures``): a copy's frames weigh half its dry frames', and the classifier
+is an ensemble of three fits; on the pooled check espeak shows 34 more closures with
+26 fewer false runs, and Festival keeps its closures and its accuracy.
 """
 
 from __future__ import annotations

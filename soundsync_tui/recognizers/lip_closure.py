@@ -8,11 +8,14 @@ colour and loudness taken out), their deltas, the log energy under the piece's
 loudest frame, and the probability of each mouth shape from the phone
 posteriors; those of a few frames before and after are stacked beside it (a
 stop's closure is a quiet gap before a burst, a nasal murmur sits between two
-vowels).  A small network over them (16 ``tanh`` units, a logistic output) gives
-the probability that the lips are closed.  Its weights are a small data file in the package
-(``lip_closure.npz``), trained by ``soundsync_dev/evaluation/train_closures.py``
-on the tuning corpora and the espeak family's training corpus (six more espeak-ng
-voices), never on the benchmark's sentences or voices.
+vowels).  Three small networks over them (16 ``tanh`` units and a logistic output
+each, fitted from different starts), their logits averaged, give the probability
+that the lips are closed; they are stored as one network of 48 units, a small data
+file in the package (``lip_closure.npz``), trained by
+``soundsync_dev/evaluation/train_closures.py`` on the tuning corpora and the espeak
+family's training corpus (six more espeak-ng voices), each utterance also heard in
+a synthetic room (an echo or a room fills a closure's quiet gap), never on the
+benchmark's sentences or voices.
 """
 
 from __future__ import annotations

@@ -41,7 +41,7 @@ def test_festivals_check_corpus_is_the_training_sentences_in_every_voice_and_not
     assert all(f == family for family, corpora in pooled.SETS.items() for f, _ in corpora)
 
 
-def test_every_voice_gets_a_model_trained_without_its_frames(monkeypatch):
+def test_every_voice_gets_a_model_trained_without_its_frames_or_copies(monkeypatch):
     class It:
         def __init__(self, voice):
             self.voice = voice
@@ -49,26 +49,39 @@ def test_every_voice_gets_a_model_trained_without_its_frames(monkeypatch):
     tuning = [It("en-us+m1"), It("en-us+f3"), It("kal_diphone"), It("ked_diphone")]
     training = [It("en-us+f1"), It("en-us+f4")]
     voices = [it.voice for it in tuning + training]
-    v = np.repeat(np.arange(6), 6)
-    x = np.arange(36.0)[:, None]
-    y = (np.arange(36) % 3 == 0).astype(float)
+    # 6 dry frames a voice, then 6 of each voice's reverberant copy
+    v = np.concatenate([np.repeat(np.arange(6), 6)] * 2)
+    x = np.arange(72.0)[:, None]
+    y = (np.arange(72) % 3 == 0).astype(float)
+    copy = np.arange(72) >= 36
+    copied = []
 
-    def data(items, extra):
+    def copies(items):
+        copied.append([it.voice for it in items])
+        return [It(it.voice) for it in items]
+
+    def data(items, extra, made):
         assert items is tuning and extra is training
-        return x, y, v, v < 4, voices
+        assert [it.voice for it in made] == voices
+        return x, y, v, (v < 4) & ~copy, copy, voices
 
     given = {}
 
     def fit(xs, ys, weight, l2, units):
         given[len(given)] = {voices[int(i)] for i in v[np.isin(x[:, 0], xs[:, 0])]}
         assert len(weight) == len(xs) and np.isfinite(weight).all() and l2 == tc.L2
+        # the copies' frames weigh COPY_WEIGHT of the dry frames'
+        kept_copy = copy[np.isin(x[:, 0], xs[:, 0])]
+        assert np.isclose(weight[kept_copy].sum(), tc.COPY_WEIGHT * weight[~kept_copy].sum())
         return len(given) - 1
 
+    monkeypatch.setattr(tc.reverberant, "copies", copies)
     monkeypatch.setattr(tc, "_data", data)
     monkeypatch.setattr(tc, "fit", fit)
     models = tc.lovo_models(tuning, training, every_voice=True)
+    assert copied == [voices]  # a copy of every utterance the models train on
     assert list(models) == voices
-    for voice, k in models.items():
+    for voice, k in models.items():  # neither the voice's frames nor its copy's
         assert given[k] == set(voices) - {voice}
     # without every_voice, only the tuning voices (as the shipped cross-validation)
     assert list(tc.lovo_models(tuning, training)) == voices[:4]

@@ -1,5 +1,5 @@
 """Reverberant copies of the classifier's training speech
-(``soundsync_dev.evaluation.reverberant``), and the pooled check trained on them."""
+(``soundsync_dev.evaluation.reverberant``), and the pooled check's models."""
 
 from __future__ import annotations
 
@@ -48,7 +48,9 @@ def test_reverberation_fills_a_closures_gap_and_keeps_the_sound_in_range():
     assert not dry[inside].any()
 
 
-def test_the_pooled_check_can_train_its_classifiers_on_the_copies_too(monkeypatch, tmp_path):
+def test_the_pooled_check_trains_as_shipped_and_trains_again_when_the_recipe_changes(
+    monkeypatch, tmp_path
+):
     class Utt:
         text = "a"
 
@@ -57,24 +59,22 @@ def test_the_pooled_check_can_train_its_classifiers_on_the_copies_too(monkeypatc
             self.voice, self.utt, self.pieces = voice, Utt(), []
 
     corpora = {key: [It(f"{key[0]}-{key[1]}")] for key in (*tc.TUNING, *tc.TRAINING)}
-    made, given = [], []
-
-    def copies(items, settings):
-        made.append([it.voice for it in items])
-        return [It(it.voice) for it in items]
+    given = []
 
     def lovo_models(tuning, training, every_voice):
         given.append(([it.voice for it in tuning], [it.voice for it in training]))
         return {}
 
     monkeypatch.setattr(pooled, "CACHE", tmp_path)
-    monkeypatch.setattr(reverberant, "copies", copies)
     monkeypatch.setattr(tc, "lovo_models", lovo_models)
     tuning = [corpora[k][0].voice for k in tc.TUNING]
     training = [corpora[k][0].voice for k in tc.TRAINING]
     pooled.closed_probabilities(corpora)
-    pooled.closed_probabilities(corpora, reverberant=True)
-    assert given[0] == (tuning, training)
-    # each copy counts as its own voice, so a voice's fold leaves its copies out too
-    assert made == [tuning + training] and given[1] == (tuning, training + tuning + training)
-    assert len({p.name for p in tmp_path.iterdir()}) == 2  # the two kinds are cached apart
+    pooled.closed_probabilities(corpora)  # cached: not trained again
+    assert given == [(tuning, training)]
+    # the models' file is named for train_closures' source: another recipe, another file
+    source = tmp_path / "train_closures.py"
+    source.write_text("# another recipe\n")
+    monkeypatch.setattr(tc, "__file__", str(source))
+    pooled.closed_probabilities(corpora)
+    assert len(given) == 2 and len(list(tmp_path.glob("pooled_models_*.pkl"))) == 2
