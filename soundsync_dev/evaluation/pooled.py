@@ -15,8 +15,9 @@ The classifier is trained as shipped (``train_closures``: the tuning corpora and
 espeak training corpus and their reverberant copies, its frame weights, its L2, its
 ensemble), once per voice without that voice's frames or copies, and each voice's
 pieces get that model's lips-closed probability.  Never the benchmark's sentences or
-voices, never the held-out Flite family.  The models are cached under a hash of
-``train_closures``'s source too: a change to the recipe trains them again.
+voices, never the held-out Flite family.  The models are cached under
+:func:`.closure_cache.code_version`, which hashes ``train_closures`` too: a change to
+the recipe trains them again.
 
 Use it as sessions 11 and 12 did: write the adoption rule down before the run, compare
 a candidate with today's decision in the same run, then score the benchmark once.
@@ -36,11 +37,9 @@ bilabials shown and the closed runs that show none (false).
 from __future__ import annotations
 
 import argparse
-import hashlib
 import pickle
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
-from pathlib import Path
 
 from . import replay
 from .closure_cache import CACHE, SETTINGS, code_version, evidence
@@ -84,12 +83,10 @@ def closed_probabilities(corpora: Mapping[tuple[str, str], list], settings=SETTI
     """``id(piece) -> `` the lips-closed probability of each piece of ``corpora``
     (:func:`pooled`'s) from the classifier trained as shipped without the piece's
     voice (the models cached beside the evidence)."""
-    from . import train_closures
     from .train_closures import TRAINING, TUNING, lovo_models, piece_probabilities
 
     spread, model = float(settings["spread"]), settings.get("phone_model", "trigram")
-    recipe = hashlib.sha1(Path(train_closures.__file__).read_bytes()).hexdigest()[:8]
-    path = CACHE / f"pooled_models_spread{spread:g}_{model}_{code_version()}_{recipe}.pkl"
+    path = CACHE / f"pooled_models_spread{spread:g}_{model}_{code_version()}.pkl"
     if path.exists():
         models = pickle.loads(path.read_bytes())
     else:
@@ -126,7 +123,11 @@ def score(
     """``family -> ``:class:`Row` of the recognizer's decision with ``decision``'s
     settings (over ``replay.DEFAULTS``) replayed on the family's pooled corpora: the
     sum of its :func:`corpus_rows`."""
-    rows = corpus_rows(corpora, closed, decision)
+    return family_rows(corpus_rows(corpora, closed, decision))
+
+
+def family_rows(rows: Mapping[tuple[str, str], Row]) -> dict[str, Row]:
+    """``family -> `` the sum of its corpora's ``rows`` (:func:`corpus_rows`'s)."""
     return {family: sum((rows[key] for key in keys), Row()) for family, keys in SETS.items()}
 
 
@@ -144,10 +145,8 @@ def main() -> None:
         print("| --- |" + " --- | --- |" * len(SETS))
         for rise in args.rise:
             rows = corpus_rows(corpora, closed, {"closure_rise": rise})
-            cells = [
-                f"{sum((rows[k] for k in keys), Row())} | {rows[keys[0]].accuracy()}"
-                for keys in SETS.values()
-            ]
+            pools = family_rows(rows)
+            cells = [f"{pools[f]} | {rows[keys[0]].accuracy()}" for f, keys in SETS.items()]
             print(f"| {rise:g} | " + " | ".join(cells) + " |", flush=True)
 
 

@@ -3,9 +3,11 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
-from soundsync_dev.evaluation import pooled, reverberant
+from soundsync_dev.evaluation import closure_cache, pooled, reverberant
 from soundsync_dev.evaluation import train_closures as tc
 
 RATE = 16000
@@ -72,9 +74,15 @@ def test_the_pooled_check_trains_as_shipped_and_trains_again_when_the_recipe_cha
     pooled.closed_probabilities(corpora)
     pooled.closed_probabilities(corpora)  # cached: not trained again
     assert given == [(tuning, training)]
-    # the models' file is named for train_closures' source: another recipe, another file
-    source = tmp_path / "train_closures.py"
-    source.write_text("# another recipe\n")
-    monkeypatch.setattr(tc, "__file__", str(source))
+    # the models' file is named for the code (closure_cache.code_version), which
+    # hashes train_closures' source: another recipe, another file
+    here = Path(closure_cache.__file__).parent
+    other = tmp_path / "evaluation"
+    other.mkdir()
+    for name in closure_cache._MADE_BY:
+        (other / name).write_bytes((here / name).read_bytes())
+    with (other / "train_closures.py").open("a") as f:
+        f.write("# another recipe\n")
+    monkeypatch.setattr(closure_cache, "__file__", str(other / "closure_cache.py"))
     pooled.closed_probabilities(corpora)
     assert len(given) == 2 and len(list(tmp_path.glob("pooled_models_*.pkl"))) == 2
